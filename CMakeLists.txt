@@ -1,0 +1,71 @@
+# Tabor — trustworthy DEM for cohesive powders.
+cmake_minimum_required(VERSION 3.22)
+project(Tabor VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TABOR_WITH_OPENMP "Multithread the DEM force loop with OpenMP" ON)
+option(TABOR_WITH_FEM "Build the deal.II FEM reference (fem_reference/)" OFF)
+option(TABOR_WITH_SUNDIALS "Build the SUNDIALS CVODE single-contact references (verification/)" ON)
+option(TABOR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TABOR_BUILD_BENCH "Build the benchmarks (bench/)" ON)
+
+include(GNUInstallDirs)
+
+# --- dependencies: one find_package each, with the Debian package that provides it ------------
+macro(tabor_require pkg debian)
+  find_package(${pkg} ${ARGN} QUIET)
+  if(NOT ${pkg}_FOUND)
+    message(FATAL_ERROR "Tabor needs ${pkg}. On Debian 12: apt-get install ${debian} "
+                        "(or run scripts/install_deps.sh, which `make test` calls).")
+  endif()
+endmacro()
+
+tabor_require(tomlplusplus libtomlplusplus-dev)
+tabor_require(nlohmann_json nlohmann-json3-dev)
+tabor_require(fmt libfmt-dev)
+tabor_require(CLI11 libcli11-dev)
+if(TABOR_WITH_OPENMP)
+  tabor_require(OpenMP "g++ (libgomp)")
+endif()
+if(TABOR_WITH_SUNDIALS)
+  tabor_require(SUNDIALS libsundials-dev)
+endif()
+
+set(TABOR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  # -O3 without -ffast-math: bitwise reproducibility and IEEE semantics matter more than 5 %.
+  add_compile_options(-O3)
+endif()
+
+add_subdirectory(dem)
+add_subdirectory(verification)
+add_subdirectory(cli)
+if(TABOR_WITH_FEM)
+  add_subdirectory(fem_reference)
+endif()
+
+if(TABOR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TABOR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# --- exported targets: find_package(Tabor) gives tabor::dem ------------------------------------
+include(CMakePackageConfigHelpers)
+install(EXPORT TaborTargets NAMESPACE tabor:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tabor)
+configure_package_config_file(cmake/TaborConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/TaborConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tabor)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TaborConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TaborConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/TaborConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tabor)
+export(EXPORT TaborTargets NAMESPACE tabor:: FILE ${CMAKE_CURRENT_BINARY_DIR}/TaborTargets.cmake)

@@ -1,0 +1,37 @@
+# Tabor — the two commands of the README, plus a few more.
+#   make demo   install missing Debian packages, build (Release), run the main job on the PA6 data
+#   make test   same set-up, then every test through ctest
+#   make bench  the speed benchmarks (not tests)
+BUILD     ?= build
+JOBS      ?= $(shell nproc)
+CMAKE_ARGS ?=
+TABOR      = $(BUILD)/cli/tabor
+DEMO_OUT  ?= out/demo
+
+.PHONY: all deps build demo test bench clean
+
+all: build
+
+deps:
+	@scripts/install_deps.sh core
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(TABOR) run examples/demo/settle_pa6.toml --out $(DEMO_OUT) --threads $(JOBS)
+	$(TABOR) report $(DEMO_OUT)
+	@echo "Report: $(abspath $(DEMO_OUT))/report.html"
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 1500
+
+bench: build
+	@scripts/install_deps.sh core bench
+	$(BUILD)/bench/bench_settle
+
+clean:
+	rm -rf $(BUILD)

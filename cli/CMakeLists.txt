@@ -1,0 +1,6 @@
+file(GLOB TABOR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(tabor ${TABOR_CLI_SOURCES})
+target_compile_options(tabor PRIVATE ${TABOR_WARNINGS})
+target_link_libraries(tabor PRIVATE tabor::dem CLI11::CLI11)
+target_compile_definitions(tabor PRIVATE TABOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+install(TARGETS tabor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,243 @@
+// tabor — the one command-line program of the Tabor suite.
+//
+//   tabor run FILE [--set k=v]... [--out DIR] [--threads N] [--restart FILE] [--max-steps N]
+//   tabor contact --law NAME [material and adhesion options] --overlap-range LO HI N [--format csv|json]
+//   tabor report DIR
+//
+// Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
+// OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
+// --max-steps), continue with --restart.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "tabor/dem/binary_io.hpp"
+#include "tabor/dem/config.hpp"
+#include "tabor/dem/contact_force.hpp"
+#include "tabor/dem/contact_laws.hpp"
+#include "tabor/dem/scenario.hpp"
+
+using namespace tabor::dem;
+
+namespace {
+
+int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int threads,
+            const std::string& restart, std::uint64_t max_steps, bool quiet) {
+    std::unique_ptr<Scenario> sc;
+    try {
+        sc = load_scenario(file, sets);
+    } catch (const ConfigError& e) {
+        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+        return 2;
+    }
+    RunOptions opt;
+    opt.out_dir = out.empty() ? std::filesystem::path("out") / sc->name : std::filesystem::path(out);
+    opt.threads = threads;
+    opt.restart_file = restart;
+    opt.max_steps = max_steps;
+    opt.quiet = quiet;
+    RunResult r;
+    try {
+        r = run_scenario(*sc, opt);
+    } catch (const CheckpointError& e) {
+        fmt::print(stderr, "tabor: cannot restart: {}\n", e.what());
+        return 2;
+    } catch (const ConfigError& e) {
+        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "tabor: {}\n", e.what());
+        return 2;
+    }
+    switch (r.status) {
+        case RunStatus::finished:
+            fmt::print(stderr, "tabor: {}\ntabor: results in {}\n", r.message, opt.out_dir.string());
+            return 0;
+        case RunStatus::failed:
+            fmt::print(stderr, "tabor: run failed: {}\ntabor: state written to {}/failed_state.tabor; last good checkpoint (if any) {}\n",
+                       r.message, opt.out_dir.string(), (opt.out_dir / "checkpoint.tabor").string());
+            return 1;
+        case RunStatus::interrupted:
+        case RunStatus::step_limit:
+            fmt::print(stderr, "tabor: {}\n", r.message);
+            return 3;
+    }
+    return 1;
+}
+
+struct ContactOptions {
+    std::string law = "hertz";
+    double youngs_modulus_pa = 3.4e9, poisson_ratio = 0.35;
+    double youngs_modulus2_pa = std::numeric_limits<double>::quiet_NaN(), poisson_ratio2 = std::numeric_limits<double>::quiet_NaN();
+    double radius_m = 27.5e-6, radius2_m = std::numeric_limits<double>::quiet_NaN();
+    double work_of_adhesion = -1.0, edem_interfacial_energy = -1.0;
+    std::vector<double> range;
+    std::string format = "csv";
+    bool wall = false;
+};
+
+int cmd_contact(const ContactOptions& o) {
+    Interaction in;
+    try {
+        in.normal = parse_normal_model(o.law);
+    } catch (const std::invalid_argument& e) {
+        fmt::print(stderr, "tabor contact: --law: {}\n", e.what());
+        return 2;
+    }
+    if (o.work_of_adhesion >= 0 && o.edem_interfacial_energy >= 0) {
+        fmt::print(stderr, "tabor contact: give either --work-of-adhesion or --edem-interfacial-energy (Γ = w/2), not both\n");
+        return 2;
+    }
+    in.work_of_adhesion_j_m2 = o.work_of_adhesion >= 0 ? o.work_of_adhesion
+                               : o.edem_interfacial_energy >= 0 ? tabor::contact::work_of_adhesion_from_edem_interfacial_energy(o.edem_interfacial_energy)
+                                                                : 0.0;
+    in.restitution = 1.0;
+    in.sliding_friction = 0.0;
+    in.rolling_friction = 0.0;
+    const double e2 = std::isnan(o.youngs_modulus2_pa) ? o.youngs_modulus_pa : o.youngs_modulus2_pa;
+    const double nu2 = std::isnan(o.poisson_ratio2) ? o.poisson_ratio : o.poisson_ratio2;
+    const double r2 = o.wall ? std::numeric_limits<double>::infinity() : (std::isnan(o.radius2_m) ? o.radius_m : o.radius2_m);
+    if (!(o.youngs_modulus_pa > 0 && e2 > 0) || !(o.poisson_ratio > -1 && o.poisson_ratio < 0.5 && nu2 > -1 && nu2 < 0.5) ||
+        !(o.radius_m > 0 && r2 > 0)) {
+        fmt::print(stderr, "tabor contact: need E > 0, -1 < nu < 0.5 and R > 0\n");
+        return 2;
+    }
+    Material m1{"1", o.youngs_modulus_pa, o.poisson_ratio, 1.0}, m2{"2", o.wall ? std::numeric_limits<double>::infinity() : e2, nu2, 1.0};
+    InteractionTable table({m1}, {m2});
+    table.set_wall(0, 0, in);
+    table.set_pair(0, 0, in);
+    PairCoefficients c = table.pair(0, 0);
+    c.e_star_pa = tabor::contact::effective_modulus(o.youngs_modulus_pa, o.poisson_ratio, o.wall ? std::numeric_limits<double>::infinity() : e2, nu2);
+    c.g_star_pa = tabor::contact::effective_shear_modulus(o.youngs_modulus_pa, o.poisson_ratio, o.wall ? std::numeric_limits<double>::infinity() : e2, nu2);
+    const double rs = tabor::contact::effective_radius(o.radius_m, r2);
+    const double lo = o.range[0], hi = o.range[1];
+    const int n = static_cast<int>(o.range[2]);
+    if (n < 2 || !(hi > lo)) {
+        fmt::print(stderr, "tabor contact: --overlap-range LO HI N needs HI > LO and N >= 2\n");
+        return 2;
+    }
+    const bool hysteretic = in.normal == NormalModel::jkr_hysteretic;
+    nlohmann::json rows = nlohmann::json::array();
+    if (o.format == "csv") fmt::print("overlap_m,force_n,contact_radius_m{}\n", hysteretic ? ",retract_force_n,retract_contact_radius_m" : "");
+    for (int k = 0; k < n; ++k) {
+        const double d = lo + (hi - lo) * k / (n - 1);
+        ContactInput q;
+        q.overlap_m = d;
+        q.normal = {0, 0, 1};
+        q.r_star_m = rs;
+        q.m_star_kg = 1.0;
+        q.radius_i_m = o.radius_m;
+        q.radius_j_m = r2;
+        ContactState approach{}, retract{};
+        retract.touching = 1;  // an established contact being pulled apart
+        const ContactResult a = evaluate_contact(c, q, approach, 1.0);
+        const ContactResult b = evaluate_contact(c, q, retract, 1.0);
+        if (o.format == "csv") {
+            if (hysteretic) fmt::print("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", d, a.normal_force_n, a.contact_radius_m, b.normal_force_n, b.contact_radius_m);
+            else fmt::print("{:.17g},{:.17g},{:.17g}\n", d, a.normal_force_n, a.contact_radius_m);
+        } else {
+            nlohmann::json row = {{"overlap_m", d}, {"force_n", a.normal_force_n}, {"contact_radius_m", a.contact_radius_m}};
+            if (hysteretic) { row["retract_force_n"] = b.normal_force_n; row["retract_contact_radius_m"] = b.contact_radius_m; }
+            rows.push_back(row);
+        }
+    }
+    if (o.format == "json") {
+        nlohmann::json j;
+        j["law"] = o.law;
+        j["effective_modulus_pa"] = c.e_star_pa;
+        j["effective_radius_m"] = rs;
+        j["work_of_adhesion_j_m2"] = in.work_of_adhesion_j_m2;
+        if (in.work_of_adhesion_j_m2 > 0) {
+            j["jkr_pull_off_force_n"] = tabor::contact::jkr_pull_off_force(in.work_of_adhesion_j_m2, rs);
+            j["jkr_critical_overlap_m"] = tabor::contact::jkr_critical_overlap(in.work_of_adhesion_j_m2, c.e_star_pa, rs);
+            j["dmt_pull_off_force_n"] = tabor::contact::dmt_pull_off_force(in.work_of_adhesion_j_m2, rs);
+        }
+        j["curve"] = rows;
+        std::cout << j.dump(2) << "\n";
+    }
+    return 0;
+}
+
+std::string find_report_script() {
+    namespace fs = std::filesystem;
+    for (const fs::path& p : {fs::path(TABOR_SOURCE_DIR) / "reports" / "render_report.py",
+                              fs::path("/usr/local/share/tabor/reports/render_report.py")})
+        if (fs::exists(p)) return p.string();
+    return {};
+}
+
+int cmd_report(const std::string& dir) {
+    const std::string script = find_report_script();
+    if (script.empty()) {
+        fmt::print(stderr, "tabor report: reports/render_report.py not found\n");
+        return 2;
+    }
+    const char* py = std::getenv("TABOR_PYTHON");
+    const std::string python = py ? py : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+    const std::string cmd = fmt::format("'{}' '{}' '{}'", python, script, dir);
+    const int rc = std::system(cmd.c_str());
+    return rc == 0 ? 0 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Tabor: trustworthy DEM for cohesive powders (Hertz–Mindlin, JKR, DMT; staged protocols).\n"
+                 "Exit codes: 0 ok, 1 run failed (see OUT/diagnosis.txt), 2 bad input (nothing written), "
+                 "3 stopped early with a checkpoint."};
+    app.set_version_flag("--version", std::string("tabor ") + TABOR_VERSION);
+    app.require_subcommand(1);
+
+    std::string file, out, restart;
+    std::vector<std::string> sets;
+    int threads = 0;
+    std::uint64_t max_steps = 0;
+    bool quiet = false;
+    auto* run = app.add_subcommand("run", "Run a scenario file (TOML). Writes OUT/summary.json, OUT/timeseries.csv, "
+                                          "ParaView files OUT/particles.pvd + OUT/vtk/*.vtu, OUT/checkpoint.tabor.");
+    run->add_option("file", file, "scenario file (TOML); see README.md, section 'Scenario files'")->required()->check(CLI::ExistingFile);
+    run->add_option("--set", sets, "override a key: --set stages.0.max_duration_s=0.01 (TOML value syntax; repeatable)");
+    run->add_option("--out", out, "output directory (default out/<run.name>)");
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores); same seed and thread count give bitwise-identical results")
+        ->check(CLI::NonNegativeNumber);
+    run->add_option("--restart", restart, "continue from a checkpoint written by the same input")->check(CLI::ExistingFile);
+    run->add_option("--max-steps", max_steps, "stop after N steps of this invocation, with a checkpoint (exit code 3)");
+    run->add_flag("--quiet", quiet, "no progress lines on stderr");
+
+    ContactOptions co;
+    auto* contact = app.add_subcommand("contact", "Print a contact law's force–overlap curve (and contact radius) as CSV or JSON. "
+                                                  "Overlap > 0 in compression; force > 0 repulsive.");
+    contact->add_option("--law", co.law, "hertz | jkr_edem_v1 | jkr_hysteretic | dmt")->required();
+    contact->add_option("--youngs-modulus", co.youngs_modulus_pa, "Young's modulus of body 1 (Pa; default PA6 3.4e9)");
+    contact->add_option("--poisson-ratio", co.poisson_ratio, "Poisson ratio of body 1 (default 0.35)");
+    contact->add_option("--youngs-modulus-2", co.youngs_modulus2_pa, "Young's modulus of body 2 (Pa; default = body 1)");
+    contact->add_option("--poisson-ratio-2", co.poisson_ratio2, "Poisson ratio of body 2 (default = body 1)");
+    contact->add_option("--radius", co.radius_m, "radius of body 1 (m; default 27.5e-6)");
+    contact->add_option("--radius-2", co.radius2_m, "radius of body 2 (m; default = body 1)");
+    contact->add_flag("--wall", co.wall, "body 2 is a rigid flat wall");
+    contact->add_option("--work-of-adhesion", co.work_of_adhesion, "w (J/m^2), Johnson's notation: JKR pull-off 1.5 pi w R*");
+    contact->add_option("--edem-interfacial-energy", co.edem_interfacial_energy, "EDEM's Gamma = w/2 (J/m^2): pull-off 3 pi Gamma R*");
+    contact->add_option("--overlap-range", co.range, "LO HI N: N overlaps from LO to HI (m)")->expected(3)->required();
+    contact->add_option("--format", co.format, "csv (default) or json")->check(CLI::IsMember({"csv", "json"}));
+
+    std::string report_dir;
+    auto* report = app.add_subcommand("report", "Render OUT/report.html (figures with matplotlib) from the JSON/CSV a run wrote.");
+    report->add_option("dir", report_dir, "output directory of a run")->required()->check(CLI::ExistingDirectory);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet);
+    if (*contact) return cmd_contact(co);
+    if (*report) return cmd_report(report_dir);
+    return 2;
+}

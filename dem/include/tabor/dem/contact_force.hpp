@@ -1,0 +1,217 @@
+// Tabor DEM — one contact's force and torques: the pure laws of contact_laws.hpp composed into
+// the normal, tangential and rolling slots, with the per-contact history they need.
+//
+// Conventions (one place for all of them):
+//  * `normal` is the unit vector from body j to body i; overlap δ > 0 in compression, δ < 0 a gap.
+//  * the force returned acts on i; j (or the wall) receives its opposite.
+//  * relative velocity at the contact point: v_rel = v_i(c) − v_j(c).
+//  * lever arms: the contact point lies at x_i − l_i n and x_j + l_j n, with l = R − δ/2 for a
+//    particle pair and l_i = R_i − δ for a wall (the wall surface is the contact plane).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "tabor/dem/contact_laws.hpp"
+#include "tabor/dem/interaction.hpp"
+#include "tabor/dem/vec3.hpp"
+
+namespace tabor::dem {
+
+/// History of one contact. Plain data, written to checkpoints byte for byte.
+struct ContactState {
+    Vec3 tangential_displacement_m{};  ///< Mindlin spring elongation ξ (in the current tangent plane)
+    Vec3 rolling_spring_torque_nm{};   ///< type C spring torque M_k
+    double max_overlap_m = 0.0;        ///< largest δ seen (for plastic laws)
+    std::uint32_t touching = 0;        ///< 1 once the contact has formed (hysteretic JKR)
+    std::uint32_t sliding = 0;         ///< 1 if the Coulomb cap was active in the last evaluation
+};
+
+/// What the force loop knows about one contact.
+struct ContactInput {
+    double overlap_m = 0.0;
+    Vec3 normal{};           ///< unit, j → i
+    double r_star_m = 0.0;
+    double m_star_kg = 0.0;
+    double radius_i_m = 0.0, radius_j_m = 0.0;  ///< radius_j = +inf for a wall
+    double lever_i_m = 0.0, lever_j_m = 0.0;
+    double inertia_i = 0.0, inertia_j = 0.0;    ///< moments of inertia (kg m²); +inf for a wall
+    double mass_i = 0.0, mass_j = 0.0;          ///< +inf for a wall
+    Vec3 v_rel_contact{};    ///< v_i(c) − v_j(c)
+    Vec3 omega_i{}, omega_j{};
+};
+
+struct ContactResult {
+    bool active = false;      ///< false: no interaction; the history must be dropped
+    Vec3 force_on_i{};
+    Vec3 torque_i{};
+    Vec3 torque_j{};
+    double normal_force_n = 0.0;  ///< signed scalar along n (repulsive > 0), damping included
+    double contact_radius_m = 0.0;
+};
+
+/// Overlap beyond which (in tension) the law can still act: 0 for Hertz/DMT/hysteretic-on-approach,
+/// |δ_c| for EDEM's JKR V1 (attraction before contact) and for the hysteretic JKR once formed.
+inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
+    if (c.in.work_of_adhesion_j_m2 <= 0.0) return 0.0;
+    if (c.in.normal == NormalModel::jkr_edem_v1 || c.in.normal == NormalModel::jkr_hysteretic)
+        return -contact::jkr_critical_overlap(c.in.work_of_adhesion_j_m2, c.e_star_pa, r_star_m);
+    return 0.0;
+}
+
+/// Evaluate one contact and update its history. `dt` is the time step (history increments).
+///
+/// Normal slot: Hertz F = 4/3 E*√R* δ^{3/2}; JKR F(a) = 4E*a³/(3R*) − √(8πwE*a³) with a(δ) from
+/// `contact::jkr_contact_radius`; DMT F = Hertz − 2πwR*. Damping (EDEM): F_d = −2√(5/6) β √(S_n m*) v_n
+/// with S_n = 2E*a, a the contact radius (√(R*δ) for Hertz/DMT, the JKR radius for JKR).
+/// Tangential slot (Mindlin no-slip, EDEM): F_t = −S_t ξ − 2√(5/6) β √(S_t m*) v_t, S_t = 8G*a,
+/// Coulomb cap μ N with N = max(F_n + F_offset, 0), F_offset = 2F_c = 3πwR* for JKR (Thornton 1991:
+/// μ|F_JKR + 2F_c|), 2πwR* for DMT, 0 for Hertz. On slip ξ is reset so the spring carries the cap.
+/// Rolling slot: type A τ_i = −μ_r N R_i ω̂_i (and τ_j likewise with the particle's own ω_j),
+/// each capped so that it cannot reverse the spin within one step (|τ| ≤ I|ω|/Δt; removes the
+/// chatter of the sign function); type C (Ai et al. 2011): M_k += −k_r Δθ_r, k_r = 2.25 S_n μ_r² R*²,
+/// |M_k| ≤ μ_r R* N, damping −η_r 2√(I_r k_r) ω_r (switched off while the spring is at its cap).
+/// The same N (adhesion-augmented normal load) is used for rolling as for sliding: a documented choice.
+/// EDEM's damping coefficient c = −2√(5/6) β √(S m*) ≥ 0 from a pre-computed β
+/// (same as `contact::edem_damping_coefficient`, without the logarithm in the hot loop).
+inline double damping_coefficient(double beta, double stiffness, double mstar) {
+    return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness * mstar);
+}
+
+inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactInput& q, ContactState& h, double dt) {
+    ContactResult r;
+    const Interaction& in = c.in;
+    const double w = in.work_of_adhesion_j_m2;
+    const double d = q.overlap_m;
+    const double es = c.e_star_pa;
+    const double rs = q.r_star_m;
+
+    // ---- normal slot: elastic force and contact radius -------------------------------------
+    double a = 0.0, f_el = 0.0, f_offset = 0.0;
+    switch (in.normal) {
+        case NormalModel::hertz:
+            if (d <= 0.0) return r;
+            a = std::sqrt(rs * d);
+            f_el = (4.0 / 3.0) * es * a * d;
+            break;
+        case NormalModel::dmt:
+            if (d <= 0.0) return r;
+            a = std::sqrt(rs * d);
+            f_el = (4.0 / 3.0) * es * a * d - 2.0 * M_PI * w * rs;
+            f_offset = 2.0 * M_PI * w * rs;
+            break;
+        case NormalModel::jkr_edem_v1:
+        case NormalModel::jkr_hysteretic: {
+            if (w <= 0.0) {  // JKR with w = 0 is Hertz
+                if (d <= 0.0) return r;
+                a = std::sqrt(rs * d);
+                f_el = (4.0 / 3.0) * es * a * d;
+                break;
+            }
+            const double dc = contact::jkr_critical_overlap(w, es, rs);
+            if (in.normal == NormalModel::jkr_hysteretic) {
+                if (!h.touching && d < 0.0) return r;  // approaching: no force until first touch
+                if (d < dc) return r;                  // separated (history dropped by the caller)
+                h.touching = 1;
+            } else if (d < dc) {
+                return r;
+            }
+            a = contact::jkr_contact_radius(d, w, es, rs);
+            f_el = contact::jkr_force(a, w, es, rs);
+            f_offset = 2.0 * contact::jkr_pull_off_force(w, rs);
+            break;
+        }
+    }
+    r.active = true;
+    r.contact_radius_m = a;
+    if (d > h.max_overlap_m) h.max_overlap_m = d;
+
+    const Vec3& n = q.normal;
+    const double vn = dot(q.v_rel_contact, n);
+    const double s_n = 2.0 * es * a;
+    const double cn = damping_coefficient(c.damping_beta, s_n, q.m_star_kg);
+    const double fn = f_el - cn * vn;
+    const double load = std::max(f_el + f_offset - cn * vn, 0.0);  // normal load for the Coulomb cap
+    r.normal_force_n = fn;
+
+    // ---- tangential slot ---------------------------------------------------------------------
+    Vec3 ft{};
+    if (in.sliding_friction > 0.0 && a > 0.0) {
+        const Vec3 vt = q.v_rel_contact - vn * n;
+        // rotate the stored spring into the current tangent plane, keeping its length
+        Vec3 xi = h.tangential_displacement_m;
+        const double len0 = norm(xi);
+        xi -= dot(xi, n) * n;
+        const double len1 = norm(xi);
+        if (len1 > 0.0) xi *= len0 / len1;
+        xi += vt * dt;
+        const double s_t = 8.0 * c.g_star_pa * a;
+        const double ct = damping_coefficient(c.damping_beta, s_t, q.m_star_kg);
+        ft = -s_t * xi - ct * vt;
+        const double cap = in.sliding_friction * load;
+        const double ftn = norm(ft);
+        h.sliding = 0;
+        if (ftn > cap) {
+            ft = (ftn > 0.0 ? cap / ftn : 0.0) * ft;
+            xi = -(ft + ct * vt) / s_t;
+            h.sliding = 1;
+        }
+        h.tangential_displacement_m = xi;
+    } else {
+        h.tangential_displacement_m = {};
+    }
+
+    r.force_on_i = fn * n + ft;
+    r.torque_i = -q.lever_i_m * cross(n, ft);
+    r.torque_j = -q.lever_j_m * cross(n, ft);
+
+    // ---- rolling slot ------------------------------------------------------------------------
+    const double mur = in.rolling_friction;
+    if (mur > 0.0) {
+        if (in.rolling == RollingModel::type_a) {
+            const double wi = norm(q.omega_i);
+            if (wi > 0.0) {
+                double tau = mur * load * q.radius_i_m;
+                tau = std::min(tau, q.inertia_i * wi / dt);
+                r.torque_i -= (tau / wi) * q.omega_i;
+            }
+            const double wj = norm(q.omega_j);
+            if (wj > 0.0 && std::isfinite(q.inertia_j)) {
+                double tau = mur * load * q.radius_j_m;
+                tau = std::min(tau, q.inertia_j * wj / dt);
+                r.torque_j -= (tau / wj) * q.omega_j;
+            }
+        } else if (in.rolling == RollingModel::type_c) {
+            Vec3 wr = q.omega_i - q.omega_j;
+            wr -= dot(wr, n) * n;  // rolling part only (twisting is not resisted here)
+            Vec3 mk = h.rolling_spring_torque_nm;
+            const double len0 = norm(mk);
+            mk -= dot(mk, n) * n;
+            const double len1 = norm(mk);
+            if (len1 > 0.0) mk *= len0 / len1;
+            const double kr = contact::rolling_stiffness_type_c(s_n, mur, rs);
+            mk -= kr * dt * wr;
+            const double mmax = mur * rs * load;
+            const double mkn = norm(mk);
+            bool at_cap = false;
+            if (mkn > mmax) {
+                mk = (mkn > 0.0 ? mmax / mkn : 0.0) * mk;
+                at_cap = true;
+            }
+            h.rolling_spring_torque_nm = mk;
+            Vec3 md{};
+            if (!at_cap) {
+                // reduced rolling inertia about the contact point (Ai et al. 2011, eq. 18)
+                const double ii = q.inertia_i + q.mass_i * q.radius_i_m * q.radius_i_m;
+                const double ij = std::isfinite(q.inertia_j) ? q.inertia_j + q.mass_j * q.radius_j_m * q.radius_j_m : INFINITY;
+                const double ir = std::isfinite(ij) ? 1.0 / (1.0 / ii + 1.0 / ij) : ii;
+                md = -(in.rolling_damping_ratio * 2.0 * std::sqrt(ir * kr)) * wr;
+            }
+            r.torque_i += mk + md;
+            r.torque_j -= mk + md;
+        }
+    }
+    return r;
+}
+
+}  // namespace tabor::dem

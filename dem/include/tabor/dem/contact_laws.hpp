@@ -1,0 +1,179 @@
+// Tabor DEM — contact laws as pure functions of plain numbers (SI units throughout).
+//
+// Every function here is a side-effect-free map from numbers to a number, so it can be tested
+// without a simulation. The force loop wraps them. Symbols follow /shared/PHYSICS_NOTES.md:
+//   w   work of adhesion (J/m^2), Johnson's notation; EDEM's "interfacial energy" Gamma = w/2
+//   E*  contact (effective) modulus, G* effective shear modulus, R* effective radius, m* mass
+//   delta  normal overlap (> 0 when the undeformed surfaces interpenetrate), a contact radius
+// Forces are normal forces with repulsion positive.
+//
+// References (cited per function):
+//   [J85]  K.L. Johnson, Contact Mechanics, Cambridge University Press (1985), ch. 4 and 5.6.
+//   [JKR]  K.L. Johnson, K. Kendall, A.D. Roberts, Proc. R. Soc. Lond. A 324 (1971) 301.
+//   [DMT]  B.V. Derjaguin, V.M. Muller, Yu.P. Toporov, J. Colloid Interface Sci. 53 (1975) 314.
+//   [M92]  D. Maugis, J. Colloid Interface Sci. 150 (1992) 243 (JKR/DMT in Maugis units).
+//   [TN98] C. Thornton, Z. Ning, Powder Technol. 99 (1998) 154 (JKR adhesive impact, W = 7.09...).
+//   [EDEM] EDEM Theory Reference Guide (DEM Solutions / Altair), Hertz-Mindlin (no slip) and
+//          Hertz-Mindlin with JKR; the damping and stiffness forms are those of Tsuji et al.,
+//          Powder Technol. 71 (1992) 239, with the Mindlin tangential stiffness.
+//   [Ai11] J. Ai, J.-F. Chen, J.M. Rotter, J.Y. Ooi, Powder Technol. 206 (2011) 269, model C (EPSD).
+//   [LXT05] Y. Li, Y. Xu, C. Thornton, Powder Technol. 160 (2005) 219 (Rayleigh time step), as
+//          used by EDEM.
+// Equation numbers are not quoted where they were not checked against the printed source.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace tabor::contact {
+
+// ---------------------------------------------------------------------------------------------
+// Effective properties
+// ---------------------------------------------------------------------------------------------
+
+/// Contact modulus  E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2)   [J85, ch. 4].
+/// E2 = +inf (a rigid body) is allowed and gives E1/(1 - nu1^2). Symmetric in the two bodies.
+double effective_modulus(double E1, double nu1, double E2, double nu2);
+
+/// Effective shear modulus as EDEM and Mindlin define it:
+///   1/G* = (2 - nu1)/G1 + (2 - nu2)/G2 = 2(2 - nu1)(1 + nu1)/E1 + 2(2 - nu2)(1 + nu2)/E2
+/// with G = E/(2(1 + nu))  [EDEM; Mindlin, J. Appl. Mech. 16 (1949) 259]. E2 = +inf allowed.
+double effective_shear_modulus(double E1, double nu1, double E2, double nu2);
+
+/// Effective radius R* = R1 R2/(R1 + R2), evaluated as 1/(1/R1 + 1/R2) so that R2 = +inf
+/// (a flat wall) gives exactly R1 [J85, ch. 4]. Symmetric.
+double effective_radius(double R1, double R2);
+
+/// Effective (reduced) mass m* = m1 m2/(m1 + m2), evaluated as 1/(1/m1 + 1/m2); m2 = +inf
+/// (an immovable wall) gives m1. Symmetric.
+double effective_mass(double m1, double m2);
+
+/// Shear modulus of an isotropic solid, G = E/(2(1 + nu)).
+inline double shear_modulus(double E, double nu) { return E / (2.0 * (1.0 + nu)); }
+
+/// Rayleigh time step  dt_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766),  G = E/(2(1+nu)):
+/// the time a Rayleigh wave needs to cross a particle of radius R; EDEM's rule [EDEM; LXT05]. Use it for the smallest
+/// particle and take a fraction (20-40 %) as the integration step.
+double rayleigh_time_step(double radius, double density, double E, double nu);
+
+// ---------------------------------------------------------------------------------------------
+// The EDEM surface-energy convention: the one place where it is converted.
+// EDEM's "interfacial (surface) energy" Gamma in its JKR law is half of Johnson's work of
+// adhesion w (F_pull-off = 1.5 pi w R* = 3 pi Gamma R*); see data/pa6_sls_powder.toml
+// [convention]. LAMMPS `pair granular jkr` uses the same half-value convention.
+// ---------------------------------------------------------------------------------------------
+
+/// w = 2 Gamma  (Gamma = EDEM interfacial energy, J/m^2).
+constexpr double work_of_adhesion_from_edem_interfacial_energy(double edem_gamma) { return 2.0 * edem_gamma; }
+/// Gamma = w/2.
+constexpr double edem_interfacial_energy_from_work_of_adhesion(double w) { return 0.5 * w; }
+
+// ---------------------------------------------------------------------------------------------
+// Hertz-Mindlin (no slip), as EDEM defines it
+// ---------------------------------------------------------------------------------------------
+
+/// Hertz normal force F = (4/3) E* sqrt(R*) delta^{3/2} for delta > 0, and 0 for delta <= 0
+/// [J85, ch. 4; Hertz 1882].
+double hertz_force(double overlap, double Estar, double Rstar);
+
+/// Hertz contact radius a = sqrt(R* delta) for delta > 0, 0 otherwise [J85, ch. 4].
+double hertz_contact_radius(double overlap, double Rstar);
+
+/// Normal contact stiffness S_n = dF/d delta = 2 E* a (Hertz, with a = sqrt(R* delta)) [EDEM; J85].
+inline double normal_contact_stiffness(double contact_radius, double Estar) { return 2.0 * Estar * contact_radius; }
+
+/// Tangential (Mindlin no-slip) stiffness S_t = 8 G* a [EDEM; Mindlin 1949].
+inline double tangential_contact_stiffness(double contact_radius, double Gstar) { return 8.0 * Gstar * contact_radius; }
+
+/// EDEM damping ratio parameter beta = ln e / sqrt(ln^2 e + pi^2) for a coefficient of restitution
+/// 0 <= e <= 1 [EDEM; Tsuji et al. 1992]. beta <= 0; beta(1) = 0; beta(0) = -1 (limit, returned
+/// exactly); increasing in e. Values e > 1 give beta > 0 (energy injection) and are not meant.
+double edem_damping_beta(double restitution);
+
+/// EDEM damping coefficient c = -2 sqrt(5/6) beta sqrt(S m*) >= 0 for a spring of stiffness S
+/// (S_n or S_t) and reduced mass m*; the damping force is F_d = -c v_rel [EDEM].
+double edem_damping_coefficient(double restitution, double stiffness, double mstar);
+
+// ---------------------------------------------------------------------------------------------
+// JKR in Johnson's notation (w = work of adhesion, J/m^2). All from [JKR], [J85 sec. 5.6], [M92];
+// collected in PHYSICS_NOTES.md. Preconditions for all: w >= 0, E* > 0, R* > 0, all finite.
+// ---------------------------------------------------------------------------------------------
+
+/// Load-controlled pull-off force (magnitude) F_c = (3/2) pi w R* [JKR]. It is the minimum of
+/// jkr_force over a, reached at a = a0/4^{1/3}.
+inline double jkr_pull_off_force(double w, double Rstar) { return 1.5 * std::numbers::pi * w * Rstar; }
+
+/// Contact radius at zero load, a0 = (9 pi w R*^2 / (2 E*))^{1/3} [JKR]; there delta = a0^2/(3R*).
+double jkr_zero_load_contact_radius(double w, double Estar, double Rstar);
+
+/// Contact radius at first touch (delta = 0): a^3 = 2 pi w R*^2/E* (from delta(a) = 0);
+/// F there is -(8/9) F_c [M92; PHYSICS_NOTES].
+double jkr_first_touch_contact_radius(double w, double Estar, double Rstar);
+
+/// Displacement-controlled separation overlap (< 0 for w > 0; the minimum of delta(a)):
+///   delta_c = -(3/4) (pi^2 w^2 R*/E*^2)^{1/3} = -a0^2/(2 6^{1/3} R*)  [M92; PHYSICS_NOTES],
+/// with F = -(5/9) F_c there. Returns 0 for w = 0.
+double jkr_critical_overlap(double w, double Estar, double Rstar);
+
+/// Contact radius at delta_c (the turning point of delta(a)): a_c = a0/6^{2/3}.
+double jkr_critical_contact_radius(double w, double Estar, double Rstar);
+
+/// JKR overlap for a contact radius a >= 0:  delta = a^2/R* - sqrt(2 pi w a / E*)  [JKR; J85 5.6].
+inline double jkr_overlap(double a, double w, double Estar, double Rstar) {
+    return a * a / Rstar - std::sqrt(2.0 * std::numbers::pi * w * a / Estar);
+}
+
+/// JKR force for a contact radius a >= 0 (repulsive positive):
+///   F = 4 E* a^3/(3 R*) - sqrt(8 pi w E* a^3)  [JKR; J85 5.6].
+inline double jkr_force(double a, double w, double Estar, double Rstar) {
+    return 4.0 * Estar * a * a * a / (3.0 * Rstar) - std::sqrt(8.0 * std::numbers::pi * w * Estar * a * a * a);
+}
+
+/// Contact radius on the stable (larger-a) branch of delta = a^2/R* - sqrt(2 pi w a/E*), in
+/// closed form (Ferrari's solution of the quartic in sqrt(a), evaluated in long double and
+/// rearranged so that the only cancellation near the turning point is delta - delta_c itself).
+///   Domain: delta >= jkr_critical_overlap(w, E*, R*) (the very same double comparison callers
+///   should make). For delta < delta_c there is no contact on the stable branch: returns NaN.
+///   w = 0 reduces exactly to Hertz, sqrt(R* delta) for delta > 0 and 0 for delta <= 0.
+/// Accuracy (tests/dem/test_contact_laws.cpp, against a __float128 root for the same double
+/// delta): relative error <= 1e-12 (measured max 1.3e-16) for (delta - delta_c)/|delta_c| from
+/// 1e-6 to 1e12; closer to delta_c the problem itself is ill-conditioned (da/d delta -> inf,
+/// cond = |delta/a da/d delta|) and the bound is 1e-12 + 4 eps cond (measured max 6e-13, i.e.
+/// < 1e-3 eps cond, down to 1e-14). Backward error |delta(a) - delta| <= 1.2e-15 max(|delta|, |delta_c|).
+/// Cost: two cbrt and five sqrt in long double (~0.25 us).
+double jkr_contact_radius(double overlap, double w, double Estar, double Rstar);
+
+/// Energy dissipated in one displacement-controlled JKR cycle (contact made at delta = 0 with the
+/// jump to -(8/9) F_c, separation at delta_c with the jump from -(5/9) F_c to 0):
+///   W = int_{delta_c}^{0} (-F) d delta = pi^{5/3} (6 2^{2/3} + 1)/10 (w^5 R*^4/E*^2)^{1/3}
+///     = 7.0922 (w^5 R*^4 / E*^2)^{1/3}.
+/// The constant is the exact value of the integral (derivation in the .cpp); [TN98] quote 7.09.
+double jkr_hysteresis_energy(double w, double Estar, double Rstar);
+
+/// Exact constant of jkr_hysteresis_energy: pi^{5/3} (6 2^{2/3} + 1)/10 = 7.09219597186...
+double jkr_hysteresis_constant();
+
+// ---------------------------------------------------------------------------------------------
+// DMT
+// ---------------------------------------------------------------------------------------------
+
+/// DMT force F = (4/3) E* sqrt(R*) delta^{3/2} - 2 pi w R* for delta > 0; 0 for delta <= 0
+/// [DMT; M92]. Documented choice: the contact (and its adhesion) breaks at delta = 0; the
+/// attraction outside contact of the full DMT theory is not modelled.
+double dmt_force(double overlap, double w, double Estar, double Rstar);
+
+/// DMT pull-off force (magnitude) F = 2 pi w R* [DMT].
+inline double dmt_pull_off_force(double w, double Rstar) { return 2.0 * std::numbers::pi * w * Rstar; }
+
+// ---------------------------------------------------------------------------------------------
+// Rolling resistance
+// ---------------------------------------------------------------------------------------------
+
+/// Rolling stiffness of the elastic-plastic spring-dashpot rolling model (type C):
+///   k_r = 2.25 k_n mu_r^2 R_r^2  [Ai11, model C; after Iwashita & Oda 1998],
+/// k_n the normal contact stiffness, mu_r the rolling friction coefficient, R_r the rolling radius.
+inline double rolling_stiffness_type_c(double normal_stiffness, double rolling_friction, double rolling_radius) {
+    return 2.25 * normal_stiffness * rolling_friction * rolling_friction * rolling_radius * rolling_radius;
+}
+
+}  // namespace tabor::contact

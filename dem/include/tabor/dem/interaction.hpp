@@ -1,0 +1,82 @@
+// Tabor DEM — materials and the interaction table (per species pair and per species–geometry pair).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tabor::dem {
+
+/// Bulk elastic material of a particle species or a wall.
+struct Material {
+    std::string name;
+    double youngs_modulus_pa = 0.0;
+    double poisson_ratio = 0.0;
+    double density_kg_m3 = 0.0;  ///< solid density; unused for walls
+};
+
+/// Normal contact law, chosen by name at set-up.
+enum class NormalModel {
+    hertz,           ///< Hertz–Mindlin (no slip), EDEM's formulation
+    jkr_edem_v1,     ///< EDEM 2018/2019 JKR: one curve on approach and separation, force from δ_c on
+    jkr_hysteretic,  ///< physical JKR (Thornton–Ning; EDEM "JKR V2"; LAMMPS): forms at δ = 0, breaks at δ_c
+    dmt,             ///< Derjaguin–Muller–Toporov: Hertz minus the constant 2πwR*, breaks at δ = 0
+};
+
+/// Rolling resistance model.
+enum class RollingModel {
+    none,
+    type_a,  ///< EDEM standard: constant directional torque τ = −μ_r N R_i ω̂_i (Ai et al. 2011, model A)
+    type_c,  ///< elastic–plastic spring–dashpot (Ai et al. 2011, model C / EPSD)
+};
+
+NormalModel parse_normal_model(std::string_view name);    ///< throws std::invalid_argument listing the choices
+RollingModel parse_rolling_model(std::string_view name);  ///< throws std::invalid_argument listing the choices
+std::string_view to_string(NormalModel m);
+std::string_view to_string(RollingModel m);
+
+/// Coefficients of one interaction (a species pair, or a species with one geometry).
+/// Adhesion is stored as the work of adhesion w (J/m²) only; EDEM's interfacial energy Γ = w/2 is
+/// converted at input (`contact::work_of_adhesion_from_edem_interfacial_energy`).
+struct Interaction {
+    double restitution = 0.5;           ///< coefficient of restitution e ∈ (0, 1]
+    double sliding_friction = 0.5;      ///< μ ≥ 0
+    double rolling_friction = 0.0;      ///< μ_r ≥ 0 (dimensionless, lever arm = radius)
+    double work_of_adhesion_j_m2 = 0.0; ///< w ≥ 0
+    NormalModel normal = NormalModel::hertz;
+    RollingModel rolling = RollingModel::type_a;
+    double rolling_damping_ratio = 0.3; ///< η_r of type C (fraction of the critical rolling damping)
+};
+
+/// Pre-computed coefficients used by the force loop for one entry of the table.
+struct PairCoefficients {
+    Interaction in;
+    double e_star_pa = 0.0;  ///< E*
+    double g_star_pa = 0.0;  ///< G*
+    double damping_beta = 0.0;  ///< EDEM's β = ln e/√(ln²e + π²) of `in.restitution` (≤ 0)
+};
+
+/// Interaction table: `species × species` and `species × geometry` entries.
+class InteractionTable {
+public:
+    InteractionTable() = default;
+    InteractionTable(std::vector<Material> species_materials, std::vector<Material> geometry_materials);
+
+    std::size_t species_count() const { return species_.size(); }
+    std::size_t geometry_count() const { return geometries_.size(); }
+
+    void set_pair(std::size_t a, std::size_t b, const Interaction& in);       ///< symmetric
+    void set_wall(std::size_t species, std::size_t geometry, const Interaction& in);
+    const Interaction& pair_interaction(std::size_t a, std::size_t b) const { return pp_[a * species_.size() + b].in; }
+    const Interaction& wall_interaction(std::size_t s, std::size_t g) const { return pw_[s * geometries_.size() + g].in; }
+    const PairCoefficients& pair(std::size_t a, std::size_t b) const { return pp_[a * species_.size() + b]; }
+    const PairCoefficients& wall(std::size_t s, std::size_t g) const { return pw_[s * geometries_.size() + g]; }
+    const Material& species_material(std::size_t s) const { return species_[s]; }
+    const Material& geometry_material(std::size_t g) const { return geometries_[g]; }
+
+private:
+    std::vector<Material> species_, geometries_;
+    std::vector<PairCoefficients> pp_, pw_;
+};
+
+}  // namespace tabor::dem

@@ -1,0 +1,63 @@
+// Tabor DEM — particles in structure-of-arrays form.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "tabor/dem/vec3.hpp"
+
+namespace tabor::dem {
+
+/// All particles of a simulation, one array per field. Index order equals creation (id) order:
+/// new particles are appended and removal keeps the relative order, which the contact-history
+/// merge relies on.
+struct Particles {
+    std::vector<std::uint64_t> id;   ///< identity, never reused; keys the contact history
+    std::vector<std::int32_t> species;
+    std::vector<double> radius_m, mass_kg, inertia_kg_m2, inv_mass, inv_inertia;
+    std::vector<Vec3> x, v, omega, force, torque;
+
+    std::size_t size() const { return id.size(); }
+
+    /// Append a solid sphere of the given density at rest.
+    void add(std::uint64_t new_id, std::int32_t sp, double radius, double density, const Vec3& pos,
+             const Vec3& vel = {}, const Vec3& w = {}) {
+        const double m = density * (4.0 / 3.0) * M_PI * radius * radius * radius;
+        const double inertia = 0.4 * m * radius * radius;
+        id.push_back(new_id);
+        species.push_back(sp);
+        radius_m.push_back(radius);
+        mass_kg.push_back(m);
+        inertia_kg_m2.push_back(inertia);
+        inv_mass.push_back(1.0 / m);
+        inv_inertia.push_back(1.0 / inertia);
+        x.push_back(pos);
+        v.push_back(vel);
+        omega.push_back(w);
+        force.push_back({});
+        torque.push_back({});
+    }
+
+    /// Keep the particles for which keep[i] is true, preserving order.
+    void compact(const std::vector<char>& keep) {
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < size(); ++i) {
+            if (!keep[i]) continue;
+            id[k] = id[i]; species[k] = species[i]; radius_m[k] = radius_m[i]; mass_kg[k] = mass_kg[i];
+            inertia_kg_m2[k] = inertia_kg_m2[i]; inv_mass[k] = inv_mass[i]; inv_inertia[k] = inv_inertia[i];
+            x[k] = x[i]; v[k] = v[i]; omega[k] = omega[i]; force[k] = force[i]; torque[k] = torque[i];
+            ++k;
+        }
+        id.resize(k); species.resize(k); radius_m.resize(k); mass_kg.resize(k); inertia_kg_m2.resize(k);
+        inv_mass.resize(k); inv_inertia.resize(k); x.resize(k); v.resize(k); omega.resize(k);
+        force.resize(k); torque.resize(k);
+    }
+
+    double total_mass() const {
+        double m = 0.0;
+        for (double mi : mass_kg) m += mi;
+        return m;
+    }
+};
+
+}  // namespace tabor::dem

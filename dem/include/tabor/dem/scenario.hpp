@@ -1,0 +1,71 @@
+// Tabor DEM — a scenario file (TOML) turned into a ready simulation, a staged protocol and output
+// settings; and the runner that executes it with outputs, checkpoints and restart.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tabor/dem/factory.hpp"
+#include "tabor/dem/protocol.hpp"
+#include "tabor/dem/simulation.hpp"
+
+namespace tabor::dem {
+
+struct OutputSettings {
+    double timeseries_interval_s = 0.0;  ///< 0: every 1000 steps
+    double vtk_interval_s = 0.0;         ///< 0: first and last state only
+    double checkpoint_interval_s = 0.0;  ///< 0: only at the end and on SIGINT/SIGTERM
+    double progress_interval_wall_s = 2.0;
+    bool vtk = true;
+};
+
+/// Everything a `tabor run` needs, validated. Build with `load_scenario`.
+struct Scenario {
+    std::string file;
+    std::string name;
+    std::string effective_config;  ///< the input after --set, as TOML text (echoed, and hashed into checkpoints)
+    std::uint64_t seed = 1;
+    Simulation sim;
+    std::vector<std::string> material_names;
+    std::vector<Factory> factories;
+    std::vector<Stage> stages;
+    OutputSettings output;
+};
+
+/// Read and validate a scenario. Throws ConfigError (file, line, key, expected, got) for bad input;
+/// nothing is written and no particle is created.
+std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+struct RunOptions {
+    std::filesystem::path out_dir = "out";
+    int threads = 0;                ///< 0: OpenMP default
+    std::string restart_file;       ///< continue from this checkpoint
+    std::uint64_t max_steps = 0;    ///< stop (with a checkpoint) after this many steps in this invocation; 0 = no limit
+    bool progress = true;           ///< progress line on stderr
+    bool quiet = false;
+};
+
+enum class RunStatus { finished, interrupted, step_limit, failed };
+
+struct RunResult {
+    RunStatus status = RunStatus::finished;
+    std::string message;
+    std::filesystem::path checkpoint;  ///< last checkpoint written, if any
+};
+
+/// Run all stages. Writes OUT/summary.json (at the end), OUT/timeseries.csv, ParaView files
+/// (OUT/vtk/*.vtu + OUT/particles.pvd) and checkpoints (OUT/checkpoint.tabor).
+RunResult run_scenario(Scenario& sc, const RunOptions& opt);
+
+/// Request a graceful stop (what SIGINT/SIGTERM do): checkpoint at the end of the current step.
+void request_stop();
+
+/// Bytes of the full simulation state, as written into a checkpoint (for bitwise comparisons).
+std::vector<std::byte> state_bytes(const Scenario& sc);
+
+}  // namespace tabor::dem

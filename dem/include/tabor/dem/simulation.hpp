@@ -1,0 +1,123 @@
+// Tabor DEM — the simulation state and one velocity-Verlet step.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tabor/dem/contact_force.hpp"
+#include "tabor/dem/domain.hpp"
+#include "tabor/dem/geometry.hpp"
+#include "tabor/dem/interaction.hpp"
+#include "tabor/dem/neighbor_list.hpp"
+#include "tabor/dem/particles.hpp"
+#include "tabor/dem/size_distribution.hpp"
+
+namespace tabor::dem {
+
+class BinaryWriter;
+class BinaryReader;
+
+/// A particle species: a material and a size distribution.
+struct Species {
+    std::string name;
+    Material material;
+    SizeDistribution size = SizeDistribution::mono(1e-4);
+};
+
+/// A particle–wall contact with its history. The list is kept in particle order.
+struct WallContact {
+    std::uint64_t particle_id = 0;
+    std::int32_t geometry = 0;
+    std::int32_t element = 0;
+    ContactState state{};
+};
+
+/// What went wrong when a run must stop: which particle, where, touching what.
+struct Diagnosis {
+    std::string message;
+    std::uint64_t particle_id = 0;
+};
+
+class Simulation {
+public:
+    // ---- set-up (filled by the scenario reader or by tests), then call initialize() -------
+    Domain domain;
+    std::vector<Species> species;
+    InteractionTable table;  ///< built by initialize() if empty; stages may change entries
+    std::vector<std::unique_ptr<Geometry>> geometries;
+    Vec3 gravity{};
+    double dt = 0.0;                 ///< time step (s); 0 → timestep_fraction × Rayleigh step
+    double timestep_fraction = 0.2;  ///< of the Rayleigh step of the smallest particle
+    double skin_m = 0.0;             ///< Verlet skin; 0 → 0.2 × largest radius
+
+    // ---- state -------------------------------------------------------------------------------
+    Particles particles;
+    double time = 0.0;
+    std::uint64_t step = 0;
+    std::uint64_t next_id = 0;
+    NeighborList neighbors;
+    std::vector<WallContact> wall_contacts;
+
+    /// Compute the time step, skin and ranges, build the neighbour list, evaluate the forces.
+    /// Call once after set-up (and after restoring a checkpoint, with `recompute_forces = false`).
+    void initialize(bool recompute_forces = true);
+
+    /// Smallest Rayleigh time step over the species (at their smallest diameter).
+    double rayleigh_time_step() const;
+    /// Largest particle radius any species can produce.
+    double max_radius() const;
+
+    /// Append a particle; returns its id. The neighbour list is rebuilt before the next force evaluation.
+    std::uint64_t add_particle(int species_index, double radius_m, const Vec3& x, const Vec3& v = {});
+    /// Remove particles where keep[i] == 0 (order preserved).
+    void remove_particles(const std::vector<char>& keep);
+
+    /// One velocity-Verlet step (translation and rotation). Returns a diagnosis if the state became
+    /// non-finite or a particle left the domain; the state is then that of the failed step.
+    std::optional<Diagnosis> advance();
+
+    /// Evaluate all forces and torques at the current positions (updates contact histories).
+    void compute_forces();
+    /// Force the neighbour list to be rebuilt before the next force evaluation.
+    void invalidate_neighbors() { dirty_ = true; }
+
+    // ---- observables ---------------------------------------------------------------------------
+    double kinetic_energy() const;  ///< translational + rotational (J)
+    double max_speed() const;       ///< m/s
+    std::size_t pair_contacts() const { return pair_contacts_; }
+    std::size_t wall_contact_count() const { return wall_contacts.size(); }
+    double interaction_range_pp() const { return range_pp_; }
+    double interaction_range_pw() const { return range_pw_; }
+    /// Full check of every particle (finite state, inside the domain).
+    std::optional<Diagnosis> check_state() const;
+
+    /// Recompute the interaction ranges after the table changed (a stage switched a law).
+    void refresh_interaction_ranges();
+
+    /// Write / read the complete dynamic state (particles, histories, neighbour list, geometries,
+    /// interaction table, clock) so that a restarted run continues bitwise identically.
+    void save_state(BinaryWriter& w) const;
+    void load_state(BinaryReader& r);
+
+private:
+    void ensure_neighbors();
+    void compute_pair_forces();
+    void compute_wall_forces();
+    std::string describe_contacts(std::size_t i) const;
+
+    bool dirty_ = true;
+    bool initialized_ = false;
+    double range_pp_ = 0.0, range_pw_ = 0.0;
+    std::size_t pair_contacts_ = 0;
+    // scratch (kept between steps: no allocation in the step loop once sizes settle)
+    std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    std::vector<std::vector<WallContact>> wall_scratch_;
+    std::vector<std::vector<Vec3>> geo_force_scratch_, geo_torque_scratch_;
+    std::vector<std::uint32_t> wall_offsets_;
+    std::vector<WallContact> wall_old_;
+};
+
+}  // namespace tabor::dem

@@ -1,0 +1,178 @@
+// Tabor DEM — contact laws as pure functions (see the header for equations and sources).
+#include "tabor/dem/contact_laws.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace tabor::contact {
+
+namespace {
+constexpr double pi = std::numbers::pi;
+}  // namespace
+
+// ----------------------------------------------------------------------------- effective props
+
+double effective_modulus(double E1, double nu1, double E2, double nu2) {
+    // (1 - nu^2)/inf == 0, so a rigid partner drops out without a special case.
+    return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2);
+}
+
+double effective_shear_modulus(double E1, double nu1, double E2, double nu2) {
+    return 1.0 / (2.0 * (2.0 - nu1) * (1.0 + nu1) / E1 + 2.0 * (2.0 - nu2) * (1.0 + nu2) / E2);
+}
+
+double effective_radius(double R1, double R2) { return 1.0 / (1.0 / R1 + 1.0 / R2); }
+
+double effective_mass(double m1, double m2) { return 1.0 / (1.0 / m1 + 1.0 / m2); }
+
+double rayleigh_time_step(double radius, double density, double E, double nu) {
+    const double G = shear_modulus(E, nu);
+    return pi * radius * std::sqrt(density / G) / (0.1631 * nu + 0.8766);
+}
+
+// ----------------------------------------------------------------------------- Hertz-Mindlin
+
+double hertz_force(double overlap, double Estar, double Rstar) {
+    if (!(overlap > 0.0)) return 0.0;
+    return (4.0 / 3.0) * Estar * std::sqrt(Rstar) * overlap * std::sqrt(overlap);
+}
+
+double hertz_contact_radius(double overlap, double Rstar) {
+    if (!(overlap > 0.0)) return 0.0;
+    return std::sqrt(Rstar * overlap);
+}
+
+double edem_damping_beta(double restitution) {
+    if (restitution <= 0.0) return -1.0;  // limit of ln e / sqrt(ln^2 e + pi^2) as e -> 0+
+    const double l = std::log(restitution);
+    return l / std::sqrt(l * l + pi * pi);
+}
+
+double edem_damping_coefficient(double restitution, double stiffness, double mstar) {
+    return -2.0 * std::sqrt(5.0 / 6.0) * edem_damping_beta(restitution) * std::sqrt(stiffness * mstar);
+}
+
+// ----------------------------------------------------------------------------- JKR
+
+double jkr_zero_load_contact_radius(double w, double Estar, double Rstar) {
+    // a0^3 = 9 pi w R*^2 / (2 E*), grouped to avoid forming R*^2.
+    return std::cbrt(4.5 * pi * w / Estar * Rstar) * std::cbrt(Rstar);
+}
+
+double jkr_first_touch_contact_radius(double w, double Estar, double Rstar) {
+    // a^3 = 2 pi w R*^2 / E*
+    return std::cbrt(2.0 * pi * w / Estar * Rstar) * std::cbrt(Rstar);
+}
+
+namespace {
+// Shared long-double scales of the JKR curve: c = sqrt(2 pi w/E*) and (R* c)^{1/3}. In these,
+// delta_c = D_c (R* c)^{1/3} c = -(3/4)(pi^2 w^2 R*/E*^2)^{1/3}, with D_c = -(3/4) 4^{-1/3}.
+struct JkrScales {
+    long double c, Rc13;
+};
+JkrScales jkr_scales(double w, double Estar, double Rstar) {
+    const long double c = std::sqrt(2.0L * std::numbers::pi_v<long double> * static_cast<long double>(w) /
+                                    static_cast<long double>(Estar));
+    return {c, std::cbrt(static_cast<long double>(Rstar) * c)};
+}
+constexpr long double cbrt4_L = 1.587401051968199474751705639272308L;  // 4^{1/3}
+constexpr long double Dc_L = -0.75L / cbrt4_L;                          // -(3/4) 4^{-1/3}
+double critical_overlap_from(const JkrScales& k) { return static_cast<double>(Dc_L * k.Rc13 * k.c); }
+}  // namespace
+
+double jkr_critical_overlap(double w, double Estar, double Rstar) {
+    // -(3/4) (pi^2 w^2 R*/E*^2)^{1/3}, evaluated in long double and rounded once; jkr_contact_radius
+    // uses the very same code for its domain test, so `delta >= jkr_critical_overlap(...)` is
+    // exactly its domain.
+    return critical_overlap_from(jkr_scales(w, Estar, Rstar));
+}
+
+double jkr_critical_contact_radius(double w, double Estar, double Rstar) {
+    // a_c = a0 / 6^{2/3}; a_c^3 = a0^3/36 = pi w R*^2/(8 E*)
+    return std::cbrt(0.125 * pi * w / Estar * Rstar) * std::cbrt(Rstar);
+}
+
+// Closed-form stable branch a(delta).
+//
+// With x = sqrt(a) and c = sqrt(2 pi w/E*), delta = a^2/R* - c sqrt(a) becomes x^4 - R* c x - R* delta = 0.
+// Scaling x = X (R* c)^{1/3} gives the one-parameter quartic
+//     X^4 - X - D = 0,   D = R* delta / (R* c)^{4/3} = delta / (R*^{1/3} c^{4/3}),
+// whose turning point (double root) is X_c = 4^{-1/3}, D_c = -(3/4) 4^{-1/3} (this is delta_c).
+// Ferrari: (X^2 + m)^2 = 2m X^2 + X + D + m^2 is a perfect square 2m (X + 1/(4m))^2 when m solves
+// the resolvent cubic m^3 + D m - 1/8 = 0 (its positive root; the only real root for D > D_c; at
+// D = D_c it is the SIMPLE root m_c = 2^{-1/3}, the double root is -2^{-4/3}, so m(D) is smooth and
+// well conditioned there). Taking the + branch twice, with s = sqrt(2m):
+//     X = ( s + sqrt(t) ) / 2,     t = 2/s - s^2.
+// t -> 0 at the turning point (this is the square-root singularity of a(delta)). To avoid the
+// cancellation in 2/s - s^2 we use  t = (4 - s^6)/(s (2 + s^3)),  4 - s^6 = 4 - 8 m^3 = 3 + 8 D m,
+// and, from the cubic, the exact rearrangement
+//     3 + 8 D m = (D - D_c) [ 8 m + K m_c / (m^2 + m m_c + m_c^2 + D) ],   K = 6 2^{-2/3},
+// (K m_c = 3; the denominator is > m_c^2 + D_c = 0.157 on the branch), so the only subtraction left is
+// D - D_c itself, i.e. the conditioning of the problem. Everything is evaluated in long double
+// (x87 80-bit on x86-64, 64-bit mantissa; where long double is plain double the error near delta_c
+// grows to a few eps * cond, which the tests would flag).
+// Cubic: Cardano u = cbrt(1/16 + sqrt(1/256 + D^3/27)), v = -D/(3u); m = u + v for D < 0 (u, v > 0)
+// and m = (u^3 + v^3)/(u^2 - uv + v^2) = 1/(8 (u^2 + v^2 + D/3)) for D >= 0 (no cancellation);
+// for D > 1e7 the series m = 1/(8D) (1 - 1/(64 D^3)); then one Newton step on the cubic (simple,
+// well-separated root: f' = 3m^2 + D > 0.5 on the branch). Then a = X^2 (R* c)^{2/3}.
+double jkr_contact_radius(double overlap, double w, double Estar, double Rstar) {
+    using L = long double;
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    if (std::isnan(overlap) || std::isnan(w) || std::isnan(Estar) || std::isnan(Rstar)) return nan;
+    if (w == 0.0) return hertz_contact_radius(overlap, Rstar);
+    const JkrScales k = jkr_scales(w, Estar, Rstar);
+    if (overlap < critical_overlap_from(k)) return nan;
+
+    const L c = k.c, Rc13 = k.Rc13;                    // Rc13 = (R* c)^{1/3}
+    const L D = static_cast<L>(overlap) / (Rc13 * c);  // R* delta/(R* c)^{4/3}
+    constexpr L cbrt4 = cbrt4_L;
+    constexpr L mc = 0.793700525984099737375852819636154L;  // 2^{-1/3}
+    constexpr L Dc = Dc_L;
+    L Delta = D - Dc;
+    if (Delta < 0.0L) Delta = 0.0L;  // overlap == delta_c up to the rounding of the bound
+
+    L m;
+    if (D > 1e7L) {
+        m = 1.0L / (8.0L * D) * (1.0L - 1.0L / (64.0L * D * D * D));
+    } else {
+        L disc = 1.0L / 256.0L + D * D * D / 27.0L;
+        if (disc < 0.0L) disc = 0.0L;
+        const L u = std::cbrt(1.0L / 16.0L + std::sqrt(disc));
+        const L v = -D / (3.0L * u);
+        m = (D >= 0.0L) ? 1.0L / (8.0L * (u * u + v * v + D / 3.0L)) : u + v;
+    }
+    m -= (m * m * m + D * m - 0.125L) / (3.0L * m * m + D);
+
+    const L s = std::sqrt(2.0L * m);
+    constexpr L K = 6.0L / cbrt4;  // 6 * 2^{-2/3}
+    const L num = Delta * (8.0L * m + K * mc / (m * m + m * mc + mc * mc + D));
+    const L t = num / (s * (2.0L + s * s * s));
+    const L X = 0.5L * (s + std::sqrt(t));
+    return static_cast<double>(X * X * Rc13 * Rc13);
+}
+
+double jkr_hysteresis_constant() {
+    // W = -int_{a_c}^{a_1} F(a) delta'(a) da. With w = E* = R* = 1:
+    //   -F delta' = -(8/3) a^4 + (14/3) sqrt(2 pi) a^{5/2} - 2 pi a,
+    //   primitive P(a) = -(8/15) a^5 + (4/3) sqrt(2 pi) a^{7/2} - pi a^2.
+    // With a = t pi^{1/3}: P = pi^{5/3} g(t), g(t) = -(8/15) t^5 + (4 sqrt2/3) t^{7/2} - t^2,
+    // t_1 = 2^{1/3} (first touch), t_c = 1/2 (turning point): g(t_1) = (3/5) 2^{2/3}, g(t_c) = -1/10.
+    // Hence W = pi^{5/3} (6 2^{2/3} + 1)/10 = 7.0921959718639...
+    return std::pow(pi, 5.0 / 3.0) * (6.0 * std::cbrt(4.0) + 1.0) / 10.0;
+}
+
+double jkr_hysteresis_energy(double w, double Estar, double Rstar) {
+    // (w^5 R*^4/E*^2)^{1/3} = w R* (w/E*)^{2/3} R*^{1/3}
+    const double q = std::cbrt(w / Estar);
+    return jkr_hysteresis_constant() * w * Rstar * q * q * std::cbrt(Rstar);
+}
+
+// ----------------------------------------------------------------------------- DMT
+
+double dmt_force(double overlap, double w, double Estar, double Rstar) {
+    if (!(overlap > 0.0)) return 0.0;
+    return hertz_force(overlap, Estar, Rstar) - dmt_pull_off_force(w, Rstar);
+}
+
+}  // namespace tabor::contact

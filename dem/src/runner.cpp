@@ -1,0 +1,436 @@
+// Executing a scenario: stages, outputs, checkpoints, restart, signals.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "tabor/dem/binary_io.hpp"
+#include "tabor/dem/config.hpp"
+#include "tabor/dem/scenario.hpp"
+#include "tabor/dem/vtk_output.hpp"
+
+namespace tabor::dem {
+
+namespace {
+
+constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
+constexpr std::uint64_t kCheckpointVersion = 1;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+struct StageRecord {
+    std::string name, end_reason;
+    double start_time_s = 0.0, end_time_s = 0.0;
+    std::uint64_t start_step = 0, end_step = 0;
+};
+
+/// Everything of the run besides the simulation itself that a checkpoint must carry.
+struct RunnerState {
+    std::uint64_t stage = 0;
+    bool stage_started = false;
+    double stage_start_time = 0.0;
+    std::uint64_t stage_start_step = 0;
+    std::vector<StageRecord> records;
+    std::vector<std::vector<double>> rows;  // time series
+    std::vector<PvdSeries::Entry> vtk_entries;
+    std::uint64_t vtk_index = 0;
+    std::mt19937_64 rng;
+};
+
+std::uint64_t every_steps(double interval_s, double dt, std::uint64_t fallback) {
+    if (interval_s <= 0.0) return fallback;
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval_s / dt)));
+}
+
+std::vector<std::string> timeseries_columns(const Simulation& sim) {
+    std::vector<std::string> c = {"time_s", "step", "stage", "particles", "kinetic_energy_j", "max_speed_m_s", "pair_contacts",
+                                  "wall_contacts"};
+    for (const auto& g : sim.geometries)
+        for (const char* k : {"force_x_n", "force_y_n", "force_z_n", "position_x_m", "position_y_m", "position_z_m"})
+            c.push_back(g->name() + "_" + k);
+    return c;
+}
+
+std::vector<double> timeseries_row(const Simulation& sim, std::uint64_t stage) {
+    std::vector<double> r = {sim.time,
+                             static_cast<double>(sim.step),
+                             static_cast<double>(stage),
+                             static_cast<double>(sim.particles.size()),
+                             sim.kinetic_energy(),
+                             sim.max_speed(),
+                             static_cast<double>(sim.pair_contacts()),
+                             static_cast<double>(sim.wall_contact_count())};
+    for (const auto& g : sim.geometries) {
+        const Vec3 f = g->force(), x = g->position();
+        for (double v : {f.x, f.y, f.z, x.x, x.y, x.z}) r.push_back(v);
+    }
+    return r;
+}
+
+std::string csv_line(const std::vector<double>& r) {
+    std::string s;
+    for (std::size_t k = 0; k < r.size(); ++k) s += (k ? "," : "") + fmt::format("{:.17g}", r[k]);
+    return s + "\n";
+}
+
+std::string csv_header(const Simulation& sim) {
+    std::string s;
+    const auto cols = timeseries_columns(sim);
+    for (std::size_t k = 0; k < cols.size(); ++k) s += (k ? "," : "") + cols[k];
+    return s + "\n";
+}
+
+void write_checkpoint(const std::filesystem::path& path, const Scenario& sc, const RunnerState& st) {
+    BinaryWriter w;
+    w.begin_section("meta");
+    w.write(fnv1a64(std::as_bytes(std::span(sc.effective_config.data(), sc.effective_config.size()))));
+    w.write(sc.name);
+    w.end_section();
+    w.begin_section("runner");
+    w.write(st.stage);
+    w.write(static_cast<std::uint64_t>(st.stage_started));
+    w.write(st.stage_start_time);
+    w.write(st.stage_start_step);
+    w.write(static_cast<std::uint64_t>(st.records.size()));
+    for (const StageRecord& r : st.records) {
+        w.write(r.name); w.write(r.end_reason); w.write(r.start_time_s); w.write(r.end_time_s); w.write(r.start_step); w.write(r.end_step);
+    }
+    const std::uint64_t ncol = st.rows.empty() ? 0 : st.rows.front().size();
+    w.write(ncol);
+    std::vector<double> flat;
+    flat.reserve(st.rows.size() * ncol);
+    for (const auto& r : st.rows) flat.insert(flat.end(), r.begin(), r.end());
+    w.write_vector(flat);
+    w.write(static_cast<std::uint64_t>(st.vtk_entries.size()));
+    for (const auto& e : st.vtk_entries) { w.write(e.time); w.write(e.file); }
+    w.write(st.vtk_index);
+    std::ostringstream rng;
+    rng << st.rng;
+    w.write(rng.str());
+    w.end_section();
+    w.begin_section("factories");
+    w.write(static_cast<std::uint64_t>(sc.factories.size()));
+    for (const Factory& f : sc.factories) {
+        w.write(f.created); w.write(f.created_mass_kg); w.write(f.owed); w.write(f.pending_diameter_m); w.write(static_cast<std::uint64_t>(f.done));
+    }
+    w.end_section();
+    w.begin_section("simulation");
+    sc.sim.save_state(w);
+    w.end_section();
+    w.save(path, kCheckpointFormat, kCheckpointVersion);
+}
+
+void read_checkpoint(const std::filesystem::path& path, Scenario& sc, RunnerState& st) {
+    BinaryReader r = BinaryReader::load(path, kCheckpointFormat, kCheckpointVersion);
+    r.expect_section("meta");
+    const std::uint64_t hash = r.read<std::uint64_t>();
+    const std::string name = r.read<std::string>();
+    r.end_section();
+    if (hash != fnv1a64(std::as_bytes(std::span(sc.effective_config.data(), sc.effective_config.size()))))
+        throw CheckpointError(fmt::format("checkpoint {}: written by a run of different input (scenario '{}'); restart with the "
+                                          "same file and the same --set options",
+                                          path.string(), name));
+    r.expect_section("runner");
+    st.stage = r.read<std::uint64_t>();
+    st.stage_started = r.read<std::uint64_t>() != 0;
+    st.stage_start_time = r.read<double>();
+    st.stage_start_step = r.read<std::uint64_t>();
+    const std::uint64_t nrec = r.read<std::uint64_t>();
+    st.records.resize(nrec);
+    for (StageRecord& rec : st.records) {
+        rec.name = r.read<std::string>(); rec.end_reason = r.read<std::string>(); rec.start_time_s = r.read<double>();
+        rec.end_time_s = r.read<double>(); rec.start_step = r.read<std::uint64_t>(); rec.end_step = r.read<std::uint64_t>();
+    }
+    const std::uint64_t ncol = r.read<std::uint64_t>();
+    const auto flat = r.read_vector<double>();
+    st.rows.clear();
+    for (std::size_t k = 0; ncol && k < flat.size(); k += ncol) st.rows.emplace_back(flat.begin() + static_cast<long>(k), flat.begin() + static_cast<long>(k + ncol));
+    const std::uint64_t nv = r.read<std::uint64_t>();
+    st.vtk_entries.resize(nv);
+    for (auto& e : st.vtk_entries) { e.time = r.read<double>(); e.file = r.read<std::string>(); }
+    st.vtk_index = r.read<std::uint64_t>();
+    std::istringstream rng(r.read<std::string>());
+    rng >> st.rng;
+    r.end_section();
+    r.expect_section("factories");
+    if (r.read<std::uint64_t>() != sc.factories.size()) throw CheckpointError("checkpoint " + path.string() + ": factory count differs");
+    for (Factory& f : sc.factories) {
+        f.created = r.read<std::uint64_t>(); f.created_mass_kg = r.read<double>(); f.owed = r.read<double>();
+        f.pending_diameter_m = r.read<double>(); f.done = r.read<std::uint64_t>() != 0;
+    }
+    r.end_section();
+    r.expect_section("simulation");
+    sc.sim.load_state(r);
+    r.end_section();
+    if (!r.at_end()) throw CheckpointError("checkpoint " + path.string() + ": trailing data");
+}
+
+void write_snapshot(const std::filesystem::path& out, const Simulation& sim, RunnerState& st) {
+    std::filesystem::create_directories(out / "vtk");
+    const std::string rel = fmt::format("vtk/particles_{:06d}.vtu", st.vtk_index++);
+    const Particles& p = sim.particles;
+    std::vector<double> radius = p.radius_m, species(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) species[i] = p.species[i];
+    VtkPointData pd;
+    pd.scalars = {{"radius_m", radius}, {"species", species}};
+    pd.vectors = {{"velocity_m_s", p.v}, {"angular_velocity_rad_s", p.omega}, {"force_n", p.force}};
+    pd.ids = {{"id", p.id}};
+    write_particles_vtu(out / rel, p.x, pd);
+    st.vtk_entries.push_back({sim.time, rel});
+    PvdSeries(out / "particles.pvd", st.vtk_entries).write();
+}
+
+nlohmann::json toml_to_json(const std::string& toml_text) {
+    try {
+        const toml::table t = toml::parse(toml_text);
+        std::ostringstream os;
+        os << toml::json_formatter{t};
+        return nlohmann::json::parse(os.str());
+    } catch (const std::exception&) {
+        return toml_text;
+    }
+}
+
+std::string format_duration(double s) {
+    if (!std::isfinite(s)) return "?";
+    if (s < 120) return fmt::format("{:.0f} s", s);
+    if (s < 7200) return fmt::format("{:.1f} min", s / 60);
+    return fmt::format("{:.1f} h", s / 3600);
+}
+
+}  // namespace
+
+void request_stop() { g_stop.store(true); }
+
+std::vector<std::byte> state_bytes(const Scenario& sc) {
+    BinaryWriter w;
+    sc.sim.save_state(w);
+    return {w.bytes().begin(), w.bytes().end()};
+}
+
+RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
+#ifdef _OPENMP
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    const int threads = omp_get_max_threads();
+#else
+    const int threads = 1;
+#endif
+    g_stop.store(false);
+    auto old_int = std::signal(SIGINT, on_signal);
+    auto old_term = std::signal(SIGTERM, on_signal);
+    struct Restore {
+        decltype(old_int) a, b;
+        ~Restore() { std::signal(SIGINT, a); std::signal(SIGTERM, b); }
+    } restore{old_int, old_term};
+
+    Simulation& sim = sc.sim;
+    RunnerState st;
+    st.rng.seed(sc.seed);
+    const std::filesystem::path out = opt.out_dir;
+    const std::filesystem::path ckp = out / "checkpoint.tabor";
+    RunResult result;
+
+    if (!opt.restart_file.empty()) {
+        read_checkpoint(opt.restart_file, sc, st);
+    } else {
+        sim.initialize(false);
+    }
+    const std::uint64_t ts_every = every_steps(sc.output.timeseries_interval_s, sim.dt, 1000);
+    const std::uint64_t vtk_every = sc.output.vtk ? every_steps(sc.output.vtk_interval_s, sim.dt, 0) : 0;
+    const std::uint64_t ckp_every = every_steps(sc.output.checkpoint_interval_s, sim.dt, 0);
+
+    bool out_ready = false;
+    std::ofstream csv;
+    auto open_outputs = [&]() {
+        if (out_ready) return;
+        std::filesystem::create_directories(out);
+        // (re)write the time series up to now, then append
+        std::string text = csv_header(sim);
+        for (const auto& r : st.rows) text += csv_line(r);
+        write_text_file_atomic(out / "timeseries.csv", text);
+        csv.open(out / "timeseries.csv", std::ios::app);
+        if (st.vtk_entries.size()) {
+            PvdSeries(out / "particles.pvd", st.vtk_entries).write();
+        }
+        out_ready = true;
+    };
+    auto add_row = [&]() {
+        st.rows.push_back(timeseries_row(sim, st.stage));
+        if (out_ready) csv << csv_line(st.rows.back());
+    };
+    auto checkpoint = [&](const std::filesystem::path& path) {
+        open_outputs();
+        csv.flush();
+        write_checkpoint(path, sc, st);
+        result.checkpoint = path;
+    };
+
+    const auto wall0 = std::chrono::steady_clock::now();
+    auto wall_elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+    double last_progress = 0.0;
+    double particle_steps = 0.0;
+    std::uint64_t steps_this_run = 0;
+
+    while (st.stage < sc.stages.size()) {
+        const Stage& S = sc.stages[st.stage];
+        if (!st.stage_started) {
+            if (S.gravity_m_s2) sim.gravity = *S.gravity_m_s2;
+            for (auto& g : sim.geometries) {
+                g->set_velocity({});
+                g->set_angular_velocity({}, g->position());
+            }
+            for (const Motion& m : S.motions) {
+                Geometry& g = *sim.geometries[static_cast<std::size_t>(m.geometry)];
+                g.set_velocity(m.velocity_m_s);
+                g.set_angular_velocity(m.angular_velocity_rad_s, m.rotation_centre_m.value_or(g.position()));
+            }
+            for (const InteractionChange& c : S.interactions) {
+                if (c.wall) sim.table.set_wall(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), c.apply(sim.table.wall_interaction(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b))));
+                else sim.table.set_pair(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), c.apply(sim.table.pair_interaction(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b))));
+            }
+            sim.refresh_interaction_ranges();
+            for (int fi : S.factories) {
+                Factory& f = sc.factories[static_cast<std::size_t>(fi)];
+                if (!f.dynamic && !f.done) run_static_factory(sim, f, st.rng);
+            }
+            sim.invalidate_neighbors();
+            sim.compute_forces();
+            st.stage_started = true;
+            st.stage_start_time = sim.time;
+            st.stage_start_step = sim.step;
+            open_outputs();
+            add_row();
+            if (vtk_every || st.vtk_entries.empty()) write_snapshot(out, sim, st);
+            if (!opt.quiet) fmt::print(stderr, "tabor: stage {}/{} '{}' started at t = {:.6g} s with {} particles\n", st.stage + 1, sc.stages.size(), S.name, sim.time, sim.particles.size());
+        }
+        open_outputs();
+        std::string reason;
+        while (reason.empty()) {
+            for (int fi : S.factories) {
+                Factory& f = sc.factories[static_cast<std::size_t>(fi)];
+                if (f.dynamic) run_dynamic_factory(sim, f, st.rng, sim.dt);
+            }
+            particle_steps += static_cast<double>(sim.particles.size());
+            if (auto diag = sim.advance()) {
+                add_row();
+                csv.flush();
+                write_snapshot(out, sim, st);
+                write_checkpoint(out / "failed_state.tabor", sc, st);
+                write_text_file_atomic(out / "diagnosis.txt", diag->message + "\n");
+                result.status = RunStatus::failed;
+                result.message = diag->message;
+                return result;
+            }
+            ++steps_this_run;
+            const double elapsed = sim.time - st.stage_start_time;
+            if (sim.step % ts_every == 0) add_row();
+            if (vtk_every && sim.step % vtk_every == 0) write_snapshot(out, sim, st);
+            for (const StopCondition& c : S.stop) {
+                if (elapsed < c.after_s) continue;
+                const double q = c.kind == StopCondition::Kind::elapsed ? elapsed : c.measure(sim);
+                if (c.above ? q >= c.value : q <= c.value) { reason = c.label; break; }
+            }
+            if (reason.empty() && elapsed >= S.max_duration_s * (1.0 - 1e-12)) reason = fmt::format("max_duration_s = {:g} s reached", S.max_duration_s);
+            if (!reason.empty()) {
+                st.records.push_back({S.name, reason, st.stage_start_time, sim.time, st.stage_start_step, sim.step});
+                if (sim.step % ts_every != 0) add_row();
+                if (!opt.quiet) fmt::print(stderr, "tabor: stage '{}' ended at t = {:.6g} s: {}\n", S.name, sim.time, reason);
+                ++st.stage;
+                st.stage_started = false;
+            }
+            if (ckp_every && sim.step % ckp_every == 0) checkpoint(ckp);
+            if (g_stop.load()) {
+                checkpoint(ckp);
+                result.status = RunStatus::interrupted;
+                result.message = fmt::format("interrupted at t = {:.9g} s (step {}); continue with --restart {}", sim.time, sim.step, ckp.string());
+                return result;
+            }
+            if (opt.max_steps && steps_this_run >= opt.max_steps) {
+                checkpoint(ckp);
+                result.status = RunStatus::step_limit;
+                result.message = fmt::format("stopped after {} steps at t = {:.9g} s; continue with --restart {}", steps_this_run, sim.time, ckp.string());
+                return result;
+            }
+            const double wall = wall_elapsed();
+            if (opt.progress && !opt.quiet && wall - last_progress >= sc.output.progress_interval_wall_s) {
+                last_progress = wall;
+                const double frac = std::min(1.0, elapsed / S.max_duration_s);
+                const double sps = steps_this_run / std::max(wall, 1e-9);
+                const double eta = (S.max_duration_s - elapsed) / sim.dt / std::max(sps, 1e-9);
+                fmt::print(stderr, "tabor: stage {}/{} '{}' {:5.1f}% t = {:.6g} s, {} particles, {:.0f} steps/s, stage ETA <= {}\n",
+                           st.stage + 1, sc.stages.size(), S.name, 100.0 * frac, sim.time, sim.particles.size(), sps, format_duration(eta));
+            }
+        }
+    }
+
+    // ---- the end: final snapshot, series, checkpoint, summary ---------------------------------
+    const double wall = wall_elapsed();
+    if (!vtk_every || sim.step % vtk_every != 0) write_snapshot(out, sim, st);
+    checkpoint(ckp);
+    csv.close();
+
+    nlohmann::json j;
+    j["tabor_version"] = TABOR_VERSION;
+    j["status"] = "finished";
+    j["scenario"] = sc.name;
+    j["input_file"] = sc.file;
+    j["inputs"] = toml_to_json(sc.effective_config);
+    j["restarted_from"] = opt.restart_file;
+    j["threads"] = threads;
+    j["seed"] = sc.seed;
+    j["time_step_s"] = sim.dt;
+    j["rayleigh_time_step_s"] = sim.rayleigh_time_step();
+    j["time_step_fraction_of_rayleigh"] = sim.dt / sim.rayleigh_time_step();
+    j["neighbour_skin_m"] = sim.skin_m;
+    j["neighbour_list_builds"] = sim.neighbors.build_count();
+    j["steps"] = sim.step;
+    j["steps_this_invocation"] = steps_this_run;
+    j["simulated_time_s"] = sim.time;
+    j["wall_time_s"] = wall;
+    j["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.0;
+    nlohmann::json stages = nlohmann::json::array();
+    for (const StageRecord& r : st.records)
+        stages.push_back({{"name", r.name}, {"end_reason", r.end_reason}, {"start_time_s", r.start_time_s}, {"end_time_s", r.end_time_s},
+                          {"steps", r.end_step - r.start_step}});
+    j["stages"] = stages;
+    nlohmann::json fin;
+    fin["particles"] = sim.particles.size();
+    fin["total_mass_kg"] = sim.particles.total_mass();
+    fin["kinetic_energy_j"] = sim.kinetic_energy();
+    fin["max_speed_m_s"] = sim.max_speed();
+    fin["pair_contacts"] = sim.pair_contacts();
+    fin["wall_contacts"] = sim.wall_contact_count();
+    fin["contacts_per_particle"] = sim.particles.size() ? 2.0 * static_cast<double>(sim.pair_contacts()) / static_cast<double>(sim.particles.size()) : 0.0;
+    double zmax = -INFINITY;
+    for (std::size_t i = 0; i < sim.particles.size(); ++i) zmax = std::max(zmax, sim.particles.x[i].z + sim.particles.radius_m[i]);
+    fin["bed_top_z_m"] = sim.particles.size() ? zmax : 0.0;
+    nlohmann::json geos = nlohmann::json::object();
+    for (const auto& g : sim.geometries) {
+        const Vec3 f = g->force(), x = g->position();
+        geos[g->name()] = {{"force_n", {f.x, f.y, f.z}}, {"position_m", {x.x, x.y, x.z}}};
+    }
+    fin["geometries"] = geos;
+    j["final"] = fin;
+    nlohmann::json factories = nlohmann::json::object();
+    for (const Factory& f : sc.factories) factories[f.name] = {{"created", f.created}, {"created_mass_kg", f.created_mass_kg}};
+    j["factories"] = factories;
+    j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"checkpoint", "checkpoint.tabor"}};
+    write_text_file_atomic(out / "summary.json", j.dump(2) + "\n");
+    result.status = RunStatus::finished;
+    result.message = fmt::format("finished: {} stages, {} steps, t = {:.6g} s, {:.3g} particle-steps/s, wall {:.1f} s", st.records.size(), sim.step, sim.time,
+                                 wall > 0 ? particle_steps / wall : 0.0, wall);
+    return result;
+}
+
+}  // namespace tabor::dem

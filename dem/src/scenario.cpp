@@ -1,0 +1,523 @@
+// Reading a scenario file. The schema is documented in README.md ("Scenario files"); every key
+// read here is validated and every unknown key refused.
+#include "tabor/dem/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "tabor/dem/config.hpp"
+#include "tabor/dem/contact_laws.hpp"
+
+namespace tabor::dem {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Names {
+    std::map<std::string, int> materials, species, geometries, factories;
+    std::vector<Material> material_list;
+    std::vector<double> geometry_area;     // natural area for stress (0 = none)
+    std::vector<Vec3> geometry_normal;     // natural direction for stress/position (0 = none)
+};
+
+Material read_material(const TableReader& t) {
+    Material m;
+    m.name = t.string("name");
+    m.youngs_modulus_pa = t.positive("youngs_modulus_pa");
+    m.poisson_ratio = t.in_range("poisson_ratio", -1.0, true, 0.5, true);
+    m.density_kg_m3 = t.has("density_kg_m3") ? t.positive("density_kg_m3") : (t.non_negative("density_kg_m3", 0.0));
+    t.finish();
+    return m;
+}
+
+SizeDistribution read_size_distribution(const TableReader& t) {
+    const std::string kind = t.choice("kind", {"truncated_gaussian", "lognormal", "bins", "mono"});
+    const std::string key = t.path();
+    try {
+        if (kind == "truncated_gaussian") {
+            auto d = SizeDistribution::truncated_gaussian(t.positive("mean_m"), t.positive("sigma_m"), t.positive("min_m"),
+                                                          t.positive("max_m"), key);
+            t.finish();
+            return d;
+        }
+        if (kind == "lognormal") {
+            const double mn = t.non_negative("min_m", 0.0);
+            if (!t.has("max_m"))
+                t.fail("max_m", "a maximum diameter (the neighbour search is sized on the largest particle; an "
+                                "untruncated upper tail has no largest particle)", "nothing");
+            const double mx = t.positive("max_m");
+            SizeDistribution d = t.has("d50_m")
+                                     ? SizeDistribution::lognormal_from_quantiles(t.positive("d10_m"), t.positive("d50_m"),
+                                                                                  t.positive("d90_m"), mn, mx, key)
+                                     : SizeDistribution::lognormal(std::log(t.positive("median_m")), t.positive("sigma_ln"), mn, mx, key);
+            if (mn <= 0.0)
+                t.fail("min_m", "a stated minimum diameter > 0 (an untruncated log-normal has arbitrarily small particles, "
+                                "whose Rayleigh time step would be 0)", "nothing");
+            t.finish();
+            return d;
+        }
+        if (kind == "bins") {
+            const std::string basis = t.choice("basis", {"number", "volume", "mass"});
+            std::vector<SizeBin> bins;
+            for (const TableReader& b : t.tables("bins")) {
+                SizeBin s;
+                s.lower_m = b.positive("lower_m");
+                s.upper_m = b.positive("upper_m");
+                s.fraction = b.non_negative("fraction");
+                b.finish();
+                bins.push_back(s);
+            }
+            if (bins.empty()) t.fail("bins", "a non-empty array of {lower_m, upper_m, fraction}", "nothing");
+            auto d = SizeDistribution::bins(bins, basis == "number" ? BinBasis::number : BinBasis::volume, key);
+            t.finish();
+            return d;
+        }
+        auto d = SizeDistribution::mono(t.positive("diameter_m"), key);
+        t.finish();
+        return d;
+    } catch (const std::invalid_argument& e) {
+        throw ConfigError(t.file(), t.line_of("kind"), key, "a valid size distribution", e.what());
+    }
+}
+
+std::unique_ptr<Geometry> read_geometry(const TableReader& t, int material, Names& names) {
+    const std::string name = t.string("name");
+    const std::string kind = t.choice("kind", {"plane", "disk", "cylinder", "half_cylinder", "truncated_cone", "box", "mesh"});
+    std::unique_ptr<Geometry> g;
+    double area = 0.0;
+    Vec3 normal{};
+    try {
+        if (kind == "plane") {
+            normal = normalized(t.vec3("normal"));
+            g = std::make_unique<Plane>(t.vec3("point_m"), normal, name, material);
+        } else if (kind == "disk") {
+            const double r = t.positive("radius_m");
+            normal = normalized(t.vec3("normal"));
+            g = std::make_unique<Disk>(t.vec3("centre_m"), normal, r, name, material);
+            area = M_PI * r * r;
+        } else if (kind == "cylinder") {
+            g = std::make_unique<Cylinder>(t.vec3("axis_point_m"), t.vec3("axis"), t.positive("radius_m"), t.positive("height_m"), name, material);
+        } else if (kind == "half_cylinder") {
+            normal = normalized(t.vec3("outward"));
+            g = std::make_unique<HalfCylinder>(t.vec3("axis_point_m"), t.vec3("axis"), t.positive("radius_m"), t.positive("height_m"),
+                                               normal, name, material);
+        } else if (kind == "truncated_cone") {
+            const double h = t.positive("height_m");
+            g = std::make_unique<TruncatedCone>(t.vec3("axis_point_m"), t.vec3("axis"), 0.0, h, t.non_negative("bottom_radius_m"),
+                                                t.non_negative("top_radius_m"), name, material);
+        } else if (kind == "box") {
+            g = std::make_unique<Box>(t.vec3("min_m"), t.vec3("max_m"), name, material);
+        } else {
+            std::filesystem::path file = t.string("file");
+            if (file.is_relative()) file = std::filesystem::path(t.file()).parent_path() / file;
+            g = std::make_unique<TriangleMesh>(TriangleMesh::from_stl(file.string(), t.positive("scale", 1.0),
+                                                                      t.vec3("translation_m", {}), name, material));
+        }
+    } catch (const ConfigError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw ConfigError(t.file(), t.line_of("kind"), t.path(), "a valid " + kind + " geometry", e.what());
+    }
+    if (t.has("area_m2")) area = t.positive("area_m2");
+    t.string("material");
+    t.finish();
+    names.geometry_area.push_back(area);
+    names.geometry_normal.push_back(normal);
+    return g;
+}
+
+/// Interaction fields shared by [[interactions]] and stage changes.
+void read_interaction_fields(const TableReader& t, InteractionChange& c) {
+    if (t.has("restitution")) c.restitution = t.in_range("restitution", 0.0, true, 1.0, false);
+    if (t.has("sliding_friction")) c.sliding_friction = t.non_negative("sliding_friction");
+    if (t.has("rolling_friction")) c.rolling_friction = t.non_negative("rolling_friction");
+    if (t.has("rolling_damping_ratio")) c.rolling_damping_ratio = t.non_negative("rolling_damping_ratio");
+    if (t.has("work_of_adhesion_j_m2") && t.has("edem_interfacial_energy_j_m2"))
+        t.fail("edem_interfacial_energy_j_m2", "either work_of_adhesion_j_m2 (w) or edem_interfacial_energy_j_m2 (Γ = w/2), not both",
+               "both");
+    if (t.has("work_of_adhesion_j_m2")) c.work_of_adhesion_j_m2 = t.non_negative("work_of_adhesion_j_m2");
+    if (t.has("edem_interfacial_energy_j_m2"))
+        c.work_of_adhesion_j_m2 = contact::work_of_adhesion_from_edem_interfacial_energy(t.non_negative("edem_interfacial_energy_j_m2"));
+    if (t.has("normal_model"))
+        c.normal = parse_normal_model(t.choice("normal_model", {"hertz", "jkr_edem_v1", "jkr_hysteretic", "dmt"}));
+    if (t.has("rolling_model")) c.rolling = parse_rolling_model(t.choice("rolling_model", {"none", "type_a", "type_c"}));
+    for (const char* k : {"restitution", "sliding_friction", "rolling_friction", "rolling_damping_ratio", "work_of_adhesion_j_m2",
+                          "edem_interfacial_energy_j_m2", "normal_model", "rolling_model"})
+        (void)t.has(k);
+}
+
+/// Resolve `between = [a, b]` into entries: species × species, species × geometry, or species × all
+/// geometries ("*").
+std::vector<InteractionChange> resolve_between(const TableReader& t, const Names& names) {
+    const auto between = t.strings("between", {});
+    if (between.size() != 2) t.fail("between", "an array of two names: [species, species or geometry or \"*\"]",
+                                     fmt::format("{} names", between.size()));
+    auto sp = names.species.find(between[0]);
+    if (sp == names.species.end()) t.fail("between", "the first name to be a species", "\"" + between[0] + "\"");
+    std::vector<InteractionChange> out;
+    InteractionChange c;
+    c.a = sp->second;
+    if (between[1] == "*") {
+        for (const auto& [n, g] : names.geometries) {
+            c.wall = true;
+            c.b = g;
+            out.push_back(c);
+        }
+        return out;
+    }
+    if (auto s2 = names.species.find(between[1]); s2 != names.species.end()) {
+        c.wall = false;
+        c.b = s2->second;
+    } else if (auto g = names.geometries.find(between[1]); g != names.geometries.end()) {
+        c.wall = true;
+        c.b = g->second;
+    } else {
+        t.fail("between", "the second name to be a species, a geometry or \"*\"", "\"" + between[1] + "\"");
+    }
+    out.push_back(c);
+    return out;
+}
+
+Region read_region(const TableReader& t) {
+    Region r;
+    const std::string kind = t.choice("kind", {"box", "cylinder"});
+    if (kind == "box") {
+        r.kind = Region::Kind::box;
+        r.lo = t.vec3("min_m");
+        r.hi = t.vec3("max_m");
+        for (int k = 0; k < 3; ++k)
+            if (!(r.hi[k] > r.lo[k])) t.fail("max_m", "max_m > min_m in every component", fmt::format("component {}", k));
+    } else {
+        r.kind = Region::Kind::cylinder;
+        r.base_centre = t.vec3("base_centre_m");
+        r.radius_m = t.positive("radius_m");
+        r.height_m = t.positive("height_m");
+    }
+    t.finish();
+    return r;
+}
+
+StopCondition read_stop(const TableReader& t, const Names& names) {
+    StopCondition s;
+    const std::string kind = t.choice("kind", {"elapsed", "geometry_stress", "geometry_force", "geometry_position", "kinetic_energy",
+                                               "max_speed", "particle_count"});
+    s.after_s = t.non_negative("after_s", 0.0);
+    auto threshold = [&](const std::string& unit) {
+        const std::string which = t.one_of({"above_" + unit, "below_" + unit});
+        s.above = which.rfind("above_", 0) == 0;
+        s.value = t.number(which);
+        return which;
+    };
+    auto geometry = [&]() {
+        const std::string g = t.string("geometry");
+        auto it = names.geometries.find(g);
+        if (it == names.geometries.end()) t.fail("geometry", "the name of a geometry", "\"" + g + "\"");
+        s.geometry = it->second;
+        const Vec3 natural = names.geometry_normal[static_cast<std::size_t>(s.geometry)];
+        s.direction = t.has("direction") ? normalized(t.vec3("direction")) : (norm(natural) > 0 ? natural : Vec3{0, 0, 1});
+        if (t.has("direction") && norm(t.vec3("direction")) == 0.0) t.fail("direction", "a non-zero vector", "[0, 0, 0]");
+        return g;
+    };
+    std::string label;
+    if (kind == "elapsed") {
+        s.kind = StopCondition::Kind::elapsed;
+        s.above = true;
+        s.value = t.positive("value_s");
+        label = fmt::format("elapsed >= {:g} s", s.value);
+    } else if (kind == "geometry_stress") {
+        s.kind = StopCondition::Kind::geometry_stress;
+        const std::string g = geometry();
+        threshold("pa");
+        s.area_m2 = t.has("area_m2") ? t.positive("area_m2") : names.geometry_area[static_cast<std::size_t>(s.geometry)];
+        if (s.area_m2 <= 0.0) t.fail("area_m2", "an area (this geometry has no natural area)", "nothing");
+        label = fmt::format("{} stress {} {:g} Pa", g, s.above ? ">=" : "<=", s.value);
+    } else if (kind == "geometry_force") {
+        s.kind = StopCondition::Kind::geometry_force;
+        const std::string g = geometry();
+        threshold("n");
+        label = fmt::format("{} force {} {:g} N", g, s.above ? ">=" : "<=", s.value);
+    } else if (kind == "geometry_position") {
+        s.kind = StopCondition::Kind::geometry_position;
+        const std::string g = geometry();
+        threshold("m");
+        label = fmt::format("{} position {} {:g} m", g, s.above ? ">=" : "<=", s.value);
+    } else if (kind == "kinetic_energy") {
+        s.kind = StopCondition::Kind::kinetic_energy;
+        threshold("j");
+        label = fmt::format("kinetic energy {} {:g} J", s.above ? ">=" : "<=", s.value);
+    } else if (kind == "max_speed") {
+        s.kind = StopCondition::Kind::max_speed;
+        threshold("m_s");
+        label = fmt::format("max speed {} {:g} m/s", s.above ? ">=" : "<=", s.value);
+    } else {
+        s.kind = StopCondition::Kind::particle_count;
+        s.above = true;
+        s.value = static_cast<double>(t.integer("at_least"));
+        label = fmt::format("particles >= {:g}", s.value);
+    }
+    if (s.after_s > 0) label += fmt::format(" (after {:g} s)", s.after_s);
+    s.label = label;
+    t.finish();
+    return s;
+}
+
+std::string toml_text(const toml::table& t) {
+    std::ostringstream os;
+    os << t;
+    return os.str();
+}
+
+}  // namespace
+
+std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+    const toml::table root_table = parse_config_file(path, overrides);
+    TableReader root(root_table, path);
+    auto sc = std::make_unique<Scenario>();
+    sc->file = path;
+    sc->effective_config = toml_text(root_table);
+    Simulation& sim = sc->sim;
+    Names names;
+
+    // 1. run
+    {
+        const TableReader run = root.table("run");
+        sc->name = run.string("name", std::filesystem::path(path).stem().string());
+        sc->seed = static_cast<std::uint64_t>(run.integer("seed", 1));
+        if (run.has("timestep_s") && run.has("timestep_fraction_of_rayleigh"))
+            run.fail("timestep_s", "either timestep_s or timestep_fraction_of_rayleigh", "both");
+        if (run.has("timestep_s")) sim.dt = run.positive("timestep_s");
+        sim.timestep_fraction = run.in_range("timestep_fraction_of_rayleigh", 0.0, true, 1.0, false, 0.2);
+        sim.skin_m = run.non_negative("neighbour_skin_m", 0.0);
+        run.finish();
+    }
+    // 2. domain
+    {
+        const TableReader d = root.table("domain");
+        sim.domain.lo = d.vec3("min_m");
+        sim.domain.hi = d.vec3("max_m");
+        for (int k = 0; k < 3; ++k)
+            if (!(sim.domain.hi[k] > sim.domain.lo[k])) d.fail("max_m", "max_m > min_m in every component", fmt::format("component {} not", k));
+        const auto per = d.booleans("periodic", {false, false, false});
+        if (per.size() != 3) d.fail("periodic", "an array of 3 booleans", fmt::format("{} values", per.size()));
+        for (int k = 0; k < 3; ++k) sim.domain.periodic[k] = per[static_cast<std::size_t>(k)];
+        d.finish();
+    }
+    // 3. output
+    if (auto o = root.optional_table("output")) {
+        sc->output.timeseries_interval_s = o->non_negative("timeseries_interval_s", 0.0);
+        sc->output.vtk_interval_s = o->non_negative("vtk_interval_s", 0.0);
+        sc->output.checkpoint_interval_s = o->non_negative("checkpoint_interval_s", 0.0);
+        sc->output.progress_interval_wall_s = o->non_negative("progress_interval_s", 2.0);
+        sc->output.vtk = o->boolean("vtk", true);
+        o->finish();
+    }
+    // 4. materials
+    for (const TableReader& t : root.tables("materials")) {
+        Material m = read_material(t);
+        if (names.materials.count(m.name)) t.fail("name", "a unique material name", "\"" + m.name + "\" again");
+        names.materials[m.name] = static_cast<int>(names.material_list.size());
+        names.material_list.push_back(m);
+        sc->material_names.push_back(m.name);
+    }
+    if (names.material_list.empty()) root.fail("materials", "at least one [[materials]] entry", "none");
+    auto material_of = [&](const TableReader& t) -> const Material& {
+        const std::string m = t.string("material");
+        auto it = names.materials.find(m);
+        if (it == names.materials.end()) t.fail("material", "the name of a [[materials]] entry", "\"" + m + "\"");
+        return names.material_list[static_cast<std::size_t>(it->second)];
+    };
+    // 5. species
+    for (const TableReader& t : root.tables("species")) {
+        Species s;
+        s.name = t.string("name");
+        s.material = material_of(t);
+        if (s.material.density_kg_m3 <= 0.0)
+            t.fail("material", "a material with density_kg_m3 > 0 (particles need a density)", "\"" + s.material.name + "\"");
+        s.size = read_size_distribution(t.table("size_distribution"));
+        t.finish();
+        if (names.species.count(s.name)) t.fail("name", "a unique species name", "\"" + s.name + "\" again");
+        names.species[s.name] = static_cast<int>(sim.species.size());
+        sim.species.push_back(std::move(s));
+    }
+    if (sim.species.empty()) root.fail("species", "at least one [[species]] entry", "none");
+    // 6. geometries
+    std::vector<Material> geometry_materials;
+    for (const TableReader& t : root.tables("geometries")) {
+        const std::string gname = t.string("name");
+        if (names.geometries.count(gname) || names.species.count(gname))
+            t.fail("name", "a name not used by another geometry or species", "\"" + gname + "\"");
+        const Material& m = material_of(t);
+        const int gi = static_cast<int>(sim.geometries.size());
+        sim.geometries.push_back(read_geometry(t, names.materials.at(m.name), names));
+        names.geometries[gname] = gi;
+        geometry_materials.push_back(m);
+    }
+    // 7. interactions: every pair must be given
+    std::vector<Material> species_materials;
+    for (const Species& s : sim.species) species_materials.push_back(s.material);
+    sim.table = InteractionTable(species_materials, geometry_materials);
+    const std::size_t ns = sim.species.size(), ng = sim.geometries.size();
+    std::vector<char> given_pp(ns * ns, 0), given_pw(ns * ng, 0);
+    for (const TableReader& t : root.tables("interactions")) {
+        InteractionChange fields;
+        read_interaction_fields(t, fields);
+        for (const char* k : {"normal_model", "restitution", "sliding_friction"})
+            if (!t.has(k)) t.fail(k, "a value (required in [[interactions]])", "nothing");
+        for (InteractionChange c : resolve_between(t, names)) {
+            InteractionChange f = fields;
+            f.wall = c.wall;
+            f.a = c.a;
+            f.b = c.b;
+            const Interaction in = f.apply(Interaction{});
+            if (c.wall) {
+                sim.table.set_wall(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), in);
+                given_pw[static_cast<std::size_t>(c.a) * ng + static_cast<std::size_t>(c.b)] = 1;
+            } else {
+                sim.table.set_pair(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), in);
+                given_pp[static_cast<std::size_t>(c.a) * ns + static_cast<std::size_t>(c.b)] = 1;
+                given_pp[static_cast<std::size_t>(c.b) * ns + static_cast<std::size_t>(c.a)] = 1;
+            }
+        }
+        t.finish();
+    }
+    for (std::size_t a = 0; a < ns; ++a) {
+        for (std::size_t b = 0; b < ns; ++b)
+            if (!given_pp[a * ns + b])
+                root.fail("interactions", fmt::format("an [[interactions]] entry with between = [\"{}\", \"{}\"]", sim.species[a].name,
+                                                      sim.species[b].name),
+                          "none");
+        for (std::size_t g = 0; g < ng; ++g)
+            if (!given_pw[a * ng + g])
+                root.fail("interactions",
+                          fmt::format("an [[interactions]] entry with between = [\"{}\", \"{}\"] (or \"*\" for all geometries)",
+                                      sim.species[a].name, sim.geometries[g]->name()),
+                          "none");
+    }
+    // 8. factories
+    for (const TableReader& t : root.tables("factories")) {
+        Factory f;
+        f.name = t.string("name");
+        f.dynamic = t.choice("kind", {"static", "dynamic"}) == "dynamic";
+        const std::string sp = t.string("species");
+        auto it = names.species.find(sp);
+        if (it == names.species.end()) t.fail("species", "the name of a species", "\"" + sp + "\"");
+        f.species = it->second;
+        f.region = read_region(t.table("region"));
+        for (int k = 0; k < 3; ++k)
+            f.region.wraps[k] = f.region.kind == Region::Kind::box && sim.domain.periodic[k] &&
+                                f.region.lo[k] <= sim.domain.lo[k] && f.region.hi[k] >= sim.domain.hi[k];
+        const std::string target = t.one_of({"count", "mass_kg", "solid_fraction"});
+        if (target == "count") {
+            const auto c = t.integer("count");
+            if (c <= 0) t.fail("count", "an integer > 0", std::to_string(c));
+            f.target_count = static_cast<std::uint64_t>(c);
+        } else if (target == "mass_kg") {
+            f.target_mass_kg = t.positive("mass_kg");
+        } else {
+            f.target_solid_fraction = t.in_range("solid_fraction", 0.0, true, 0.74, false);
+        }
+        if (f.dynamic) {
+            const std::string rate = t.one_of({"rate_per_s", "mass_rate_kg_s"});
+            (rate == "rate_per_s" ? f.rate_per_s : f.mass_rate_kg_s) = t.positive(rate);
+        }
+        f.initial_velocity_m_s = t.vec3("initial_velocity_m_s", {});
+        f.max_attempts = static_cast<int>(t.integer("max_attempts", 2000));
+        if (f.max_attempts <= 0) t.fail("max_attempts", "an integer > 0", std::to_string(f.max_attempts));
+        const double dmax = sim.species[static_cast<std::size_t>(f.species)].size.max_diameter();
+        Vec3 probe;
+        std::mt19937_64 rng(1);
+        if (!f.region.sample_centre(rng, 0.5 * dmax, probe))
+            t.fail("region", fmt::format("a region that can hold the largest particle of '{}' (diameter {:g} m)", sp, dmax),
+                   "a region too small for it");
+        Vec3 rlo, rhi;
+        f.region.bounds(rlo, rhi);
+        if (!sim.domain.contains(rlo) || !sim.domain.contains(rhi))
+            t.fail("region", "a region inside the domain", "a region reaching outside [domain]");
+        t.finish();
+        if (names.factories.count(f.name)) t.fail("name", "a unique factory name", "\"" + f.name + "\" again");
+        names.factories[f.name] = static_cast<int>(sc->factories.size());
+        sc->factories.push_back(std::move(f));
+    }
+    // 9. stages
+    for (const TableReader& t : root.tables("stages")) {
+        Stage s;
+        s.name = t.string("name");
+        s.max_duration_s = t.positive("max_duration_s");
+        if (t.has("gravity_m_s2")) s.gravity_m_s2 = t.vec3("gravity_m_s2");
+        for (const std::string& fn : t.strings("factories", {})) {
+            auto it = names.factories.find(fn);
+            if (it == names.factories.end()) t.fail("factories", "names of [[factories]] entries", "\"" + fn + "\"");
+            s.factories.push_back(it->second);
+        }
+        for (const TableReader& m : t.tables("motions")) {
+            Motion mo;
+            const std::string g = m.string("geometry");
+            auto it = names.geometries.find(g);
+            if (it == names.geometries.end()) m.fail("geometry", "the name of a geometry", "\"" + g + "\"");
+            mo.geometry = it->second;
+            mo.velocity_m_s = m.vec3("velocity_m_s", {});
+            mo.angular_velocity_rad_s = m.vec3("angular_velocity_rad_s", {});
+            if (m.has("rotation_centre_m")) mo.rotation_centre_m = m.vec3("rotation_centre_m");
+            m.finish();
+            s.motions.push_back(mo);
+        }
+        for (const TableReader& c : t.tables("interactions")) {
+            InteractionChange fields;
+            read_interaction_fields(c, fields);
+            for (InteractionChange e : resolve_between(c, names)) {
+                InteractionChange f = fields;
+                f.wall = e.wall;
+                f.a = e.a;
+                f.b = e.b;
+                s.interactions.push_back(f);
+            }
+            c.finish();
+        }
+        for (const TableReader& c : t.tables("stop")) s.stop.push_back(read_stop(c, names));
+        t.finish();
+        sc->stages.push_back(std::move(s));
+    }
+    if (sc->stages.empty()) root.fail("stages", "at least one [[stages]] entry", "none");
+    root.finish();
+
+    // 10. physical consistency that needs everything above
+    if (sim.dt <= 0.0) sim.dt = sim.timestep_fraction * sim.rayleigh_time_step();
+    const double rmax = sim.max_radius();
+    for (int k = 0; k < 3; ++k)
+        if (sim.domain.periodic[k] && sim.domain.length(k) < 6.0 * rmax)
+            throw ConfigError(path, 0, "domain.periodic",
+                              fmt::format("a periodic length of at least 3 largest diameters ({:g} m) along axis {}", 6.0 * rmax, k),
+                              fmt::format("{:g} m", sim.domain.length(k)));
+    return sc;
+}
+
+Interaction InteractionChange::apply(Interaction in) const {
+    if (restitution) in.restitution = *restitution;
+    if (sliding_friction) in.sliding_friction = *sliding_friction;
+    if (rolling_friction) in.rolling_friction = *rolling_friction;
+    if (work_of_adhesion_j_m2) in.work_of_adhesion_j_m2 = *work_of_adhesion_j_m2;
+    if (rolling_damping_ratio) in.rolling_damping_ratio = *rolling_damping_ratio;
+    if (normal) in.normal = *normal;
+    if (rolling) in.rolling = *rolling;
+    return in;
+}
+
+double StopCondition::measure(const Simulation& sim) const {
+    switch (kind) {
+        case Kind::elapsed: return 0.0;  // handled by the runner (stage time)
+        case Kind::geometry_stress: return -dot(sim.geometries[static_cast<std::size_t>(geometry)]->force(), direction) / area_m2;
+        case Kind::geometry_force: return -dot(sim.geometries[static_cast<std::size_t>(geometry)]->force(), direction);
+        case Kind::geometry_position: return dot(sim.geometries[static_cast<std::size_t>(geometry)]->position(), direction);
+        case Kind::kinetic_energy: return sim.kinetic_energy();
+        case Kind::max_speed: return sim.max_speed();
+        case Kind::particle_count: return static_cast<double>(sim.particles.size());
+    }
+    return 0.0;
+}
+
+}  // namespace tabor::dem

@@ -1,0 +1,492 @@
+#include "tabor/dem/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "tabor/dem/binary_io.hpp"
+#include "tabor/dem/contact_laws.hpp"
+
+namespace tabor::dem {
+
+namespace {
+int thread_count() {
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+int thread_id() {
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+double Simulation::rayleigh_time_step() const {
+    double t = kInf;
+    for (const Species& s : species) {
+        const double r = 0.5 * s.size.min_diameter();
+        t = std::min(t, contact::rayleigh_time_step(r, s.material.density_kg_m3, s.material.youngs_modulus_pa,
+                                                    s.material.poisson_ratio));
+    }
+    return t;
+}
+
+double Simulation::max_radius() const {
+    double r = 0.0;
+    for (const Species& s : species) r = std::max(r, 0.5 * s.size.max_diameter());
+    for (double ri : particles.radius_m) r = std::max(r, ri);
+    return r;
+}
+
+void Simulation::initialize(bool recompute_forces) {
+    if (species.empty()) throw std::invalid_argument("simulation has no particle species");
+    if (table.species_count() != species.size() || table.geometry_count() != geometries.size()) {
+        std::vector<Material> sm, gm;
+        for (const Species& s : species) sm.push_back(s.material);
+        for (const auto& g : geometries) gm.push_back(Material{g->name(), kInf, 0.0, 0.0});
+        table = InteractionTable(sm, gm);
+    }
+    if (dt <= 0.0) dt = timestep_fraction * rayleigh_time_step();
+    const double rmax = max_radius();
+    if (skin_m <= 0.0) skin_m = 0.2 * rmax;
+    refresh_interaction_ranges();
+    initialized_ = true;
+    dirty_ = true;
+    if (recompute_forces) {
+        compute_forces();
+    }
+}
+
+void Simulation::refresh_interaction_ranges() {
+    // Largest range beyond touching over the table (R* at most rmax/2 between particles, rmax at a wall).
+    const double rmax = max_radius();
+    const double old = range_pp_;
+    range_pp_ = range_pw_ = 0.0;
+    for (std::size_t a = 0; a < species.size(); ++a) {
+        for (std::size_t b = 0; b < species.size(); ++b)
+            range_pp_ = std::max(range_pp_, interaction_range_m(table.pair(a, b), 0.5 * rmax));
+        for (std::size_t g = 0; g < geometries.size(); ++g)
+            range_pw_ = std::max(range_pw_, interaction_range_m(table.wall(a, g), rmax));
+    }
+    if (range_pp_ != old) dirty_ = true;
+}
+
+std::uint64_t Simulation::add_particle(int s, double radius_m, const Vec3& x, const Vec3& v) {
+    const std::uint64_t id = next_id++;
+    particles.add(id, s, radius_m, species.at(static_cast<std::size_t>(s)).material.density_kg_m3, x, v);
+    dirty_ = true;
+    return id;
+}
+
+void Simulation::remove_particles(const std::vector<char>& keep) {
+    particles.compact(keep);
+    dirty_ = true;
+}
+
+void Simulation::ensure_neighbors() {
+    // A stage may have switched to a law with a longer range: recompute ranges cheaply.
+    if (dirty_ || neighbors.needs_rebuild(particles, domain)) {
+        neighbors.build(particles, domain, range_pp_, skin_m);
+        dirty_ = false;
+    }
+}
+
+void Simulation::compute_forces() {
+    ensure_neighbors();
+    const std::size_t n = particles.size();
+    compute_pair_forces();
+    // gather pair forces in the fixed CSR order, add gravity
+    const auto& off = neighbors.offsets;
+    const auto& ent = neighbors.entries;
+#pragma omp parallel for schedule(static)
+    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+        const std::size_t i = static_cast<std::size_t>(ii);
+        Vec3 f = particles.mass_kg[i] * gravity;
+        Vec3 t{};
+        for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+            const std::int32_t e = ent[k];
+            if (e > 0) {
+                f += pair_force_[e - 1];
+                t += pair_torque_i_[e - 1];
+            } else {
+                f -= pair_force_[-e - 1];
+                t += pair_torque_j_[-e - 1];
+            }
+        }
+        particles.force[i] = f;
+        particles.torque[i] = t;
+    }
+    compute_wall_forces();
+}
+
+void Simulation::compute_pair_forces() {
+    const std::size_t np = neighbors.pair_count();
+    pair_force_.resize(np);
+    pair_torque_i_.resize(np);
+    pair_torque_j_.resize(np);
+    const Particles& p = particles;
+    const double range = range_pp_;
+    const double h = dt;
+    std::size_t active = 0;
+#pragma omp parallel for schedule(static) reduction(+ : active)
+    for (long kk = 0; kk < static_cast<long>(np); ++kk) {
+        const std::size_t k = static_cast<std::size_t>(kk);
+        const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
+        const Vec3 dx = domain.min_image(p.x[i] - p.x[j]);
+        const double ri = p.radius_m[i], rj = p.radius_m[j];
+        const double dist2 = norm2(dx);
+        const double reach = ri + rj + range;
+        ContactState& hist = neighbors.history[k];
+        if (dist2 >= reach * reach) {
+            hist = ContactState{};
+            pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
+            continue;
+        }
+        const double dist = std::sqrt(dist2);
+        ContactInput q;
+        q.overlap_m = ri + rj - dist;
+        q.normal = dx / dist;
+        q.r_star_m = ri * rj / (ri + rj);
+        q.mass_i = p.mass_kg[i];
+        q.mass_j = p.mass_kg[j];
+        q.m_star_kg = q.mass_i * q.mass_j / (q.mass_i + q.mass_j);
+        q.radius_i_m = ri;
+        q.radius_j_m = rj;
+        q.lever_i_m = ri - 0.5 * q.overlap_m;
+        q.lever_j_m = rj - 0.5 * q.overlap_m;
+        q.inertia_i = p.inertia_kg_m2[i];
+        q.inertia_j = p.inertia_kg_m2[j];
+        q.omega_i = p.omega[i];
+        q.omega_j = p.omega[j];
+        q.v_rel_contact = (p.v[i] + cross(p.omega[i], -q.lever_i_m * q.normal)) -
+                          (p.v[j] + cross(p.omega[j], q.lever_j_m * q.normal));
+        const PairCoefficients& c = table.pair(static_cast<std::size_t>(p.species[i]), static_cast<std::size_t>(p.species[j]));
+        const ContactResult r = evaluate_contact(c, q, hist, h);
+        if (!r.active) {
+            hist = ContactState{};
+            pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
+            continue;
+        }
+        ++active;
+        pair_force_[k] = r.force_on_i;
+        pair_torque_i_[k] = r.torque_i;
+        pair_torque_j_[k] = r.torque_j;
+    }
+    pair_contacts_ = active;
+}
+
+void Simulation::compute_wall_forces() {
+    const std::size_t n = particles.size();
+    const std::size_t ng = geometries.size();
+    for (auto& g : geometries) g->reset_load();
+    if (ng == 0) {
+        wall_contacts.clear();
+        return;
+    }
+    // Locate each particle's previous wall contacts (both lists are in id order).
+    wall_old_.swap(wall_contacts);
+    wall_offsets_.assign(n + 1, 0);
+    {
+        std::size_t o = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            while (o < wall_old_.size() && wall_old_[o].particle_id < particles.id[i]) ++o;
+            wall_offsets_[i] = static_cast<std::uint32_t>(o);
+            while (o < wall_old_.size() && wall_old_[o].particle_id == particles.id[i]) ++o;
+        }
+        wall_offsets_[n] = static_cast<std::uint32_t>(o);
+    }
+    const int nt = thread_count();
+    wall_scratch_.resize(nt);
+    geo_force_scratch_.resize(nt);
+    geo_torque_scratch_.resize(nt);
+    std::vector<Vec3> lo(ng), hi(ng);
+    for (std::size_t g = 0; g < ng; ++g) geometries[g]->bounding_box(lo[g], hi[g]);
+    const double range = range_pw_;
+    const double h = dt;
+#pragma omp parallel num_threads(nt)
+    {
+        const int t = thread_id();
+        auto& out = wall_scratch_[t];
+        auto& gf = geo_force_scratch_[t];
+        auto& gt = geo_torque_scratch_[t];
+        out.clear();
+        gf.assign(ng, Vec3{});
+        gt.assign(ng, Vec3{});
+        std::vector<SurfaceContact> sc;
+        sc.reserve(8);
+#pragma omp for schedule(static)
+        for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+            const std::size_t i = static_cast<std::size_t>(ii);
+            const Vec3 x = particles.x[i];
+            const double ri = particles.radius_m[i];
+            const double cutoff = ri + range;
+            const std::int32_t sp = particles.species[i];
+            for (std::size_t g = 0; g < ng; ++g) {
+                if (x.x < lo[g].x - cutoff || x.y < lo[g].y - cutoff || x.z < lo[g].z - cutoff ||
+                    x.x > hi[g].x + cutoff || x.y > hi[g].y + cutoff || x.z > hi[g].z + cutoff)
+                    continue;
+                sc.clear();
+                geometries[g]->contacts(x, cutoff, sc);
+                const PairCoefficients& c = table.wall(static_cast<std::size_t>(sp), g);
+                for (const SurfaceContact& s : sc) {
+                    WallContact wc;
+                    wc.particle_id = particles.id[i];
+                    wc.geometry = static_cast<std::int32_t>(g);
+                    wc.element = s.element;
+                    for (std::uint32_t o = wall_offsets_[i]; o < wall_offsets_[i + 1]; ++o)
+                        if (wall_old_[o].geometry == wc.geometry && wall_old_[o].element == wc.element) {
+                            wc.state = wall_old_[o].state;
+                            break;
+                        }
+                    ContactInput q;
+                    q.overlap_m = ri - s.distance;
+                    q.normal = s.normal;
+                    q.r_star_m = ri;
+                    q.mass_i = particles.mass_kg[i];
+                    q.mass_j = kInf;
+                    q.m_star_kg = q.mass_i;
+                    q.radius_i_m = ri;
+                    q.radius_j_m = kInf;
+                    q.lever_i_m = s.distance;
+                    q.lever_j_m = 0.0;
+                    q.inertia_i = particles.inertia_kg_m2[i];
+                    q.inertia_j = kInf;
+                    q.omega_i = particles.omega[i];
+                    q.omega_j = geometries[g]->angular_velocity();
+                    q.v_rel_contact = particles.v[i] + cross(particles.omega[i], -s.distance * s.normal) -
+                                      geometries[g]->velocity_at(s.point);
+                    const ContactResult r = evaluate_contact(c, q, wc.state, h);
+                    if (!r.active) continue;
+                    particles.force[i] += r.force_on_i;
+                    particles.torque[i] += r.torque_i;
+                    gf[g] -= r.force_on_i;
+                    gt[g] += cross(s.point - geometries[g]->position(), -r.force_on_i);
+                    out.push_back(wc);
+                }
+            }
+        }
+    }
+    wall_contacts.clear();
+    for (int t = 0; t < nt; ++t) {
+        wall_contacts.insert(wall_contacts.end(), wall_scratch_[t].begin(), wall_scratch_[t].end());
+        for (std::size_t g = 0; g < ng; ++g) geometries[g]->add_wrench(geo_force_scratch_[t][g], geo_torque_scratch_[t][g]);
+    }
+}
+
+std::optional<Diagnosis> Simulation::advance() {
+    if (!initialized_) initialize();
+    const std::size_t n = particles.size();
+    const double h = dt, hh = 0.5 * dt;
+    Particles& p = particles;
+#pragma omp parallel for schedule(static)
+    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+        const std::size_t i = static_cast<std::size_t>(ii);
+        p.v[i] += (hh * p.inv_mass[i]) * p.force[i];
+        p.omega[i] += (hh * p.inv_inertia[i]) * p.torque[i];
+        p.x[i] += h * p.v[i];
+        domain.wrap(p.x[i]);
+    }
+    for (auto& g : geometries) g->advance(h);
+    time += h;
+    ++step;
+    compute_forces();
+    int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad)
+    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+        const std::size_t i = static_cast<std::size_t>(ii);
+        p.v[i] += (hh * p.inv_mass[i]) * p.force[i];
+        p.omega[i] += (hh * p.inv_inertia[i]) * p.torque[i];
+        if (!is_finite(p.x[i]) || !is_finite(p.v[i]) || !is_finite(p.force[i]) || !is_finite(p.omega[i]) ||
+            !domain.contains(p.x[i]))
+            bad = 1;
+    }
+    if (bad) return check_state();
+    return std::nullopt;
+}
+
+std::string Simulation::describe_contacts(std::size_t i) const {
+    std::ostringstream os;
+    int count = 0;
+    for (std::uint32_t k = neighbors.offsets.size() > i + 1 ? neighbors.offsets[i] : 0;
+         neighbors.offsets.size() > i + 1 && k < neighbors.offsets[i + 1]; ++k) {
+        const std::int32_t e = neighbors.entries[k];
+        const std::size_t pair = static_cast<std::size_t>(std::abs(e) - 1);
+        const std::uint32_t other = e > 0 ? neighbors.pj[pair] : neighbors.pi[pair];
+        if (other >= particles.size()) continue;
+        const double gap = norm(domain.min_image(particles.x[i] - particles.x[other])) - particles.radius_m[i] - particles.radius_m[other];
+        if (gap < range_pp_) {
+            os << (count++ ? ", " : "") << fmt::format("particle {} (overlap {:.3g} m)", particles.id[other], -gap);
+        }
+    }
+    for (const WallContact& w : wall_contacts)
+        if (w.particle_id == particles.id[i])
+            os << (count++ ? ", " : "") << "geometry '" << geometries[static_cast<std::size_t>(w.geometry)]->name() << "'";
+    return count ? os.str() : std::string("nothing");
+}
+
+std::optional<Diagnosis> Simulation::check_state() const {
+    const Particles& p = particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const char* what = nullptr;
+        if (!is_finite(p.x[i])) what = "non-finite position";
+        else if (!is_finite(p.v[i])) what = "non-finite velocity";
+        else if (!is_finite(p.omega[i])) what = "non-finite angular velocity";
+        else if (!is_finite(p.force[i])) what = "non-finite force";
+        else if (!domain.contains(p.x[i])) what = "particle left the domain";
+        if (!what) continue;
+        Diagnosis d;
+        d.particle_id = p.id[i];
+        d.message = fmt::format(
+            "{} at t = {:.9g} s (step {}): particle {} (species '{}', radius {:.4g} m) at ({:.6g}, {:.6g}, {:.6g}) m, "
+            "velocity ({:.4g}, {:.4g}, {:.4g}) m/s, force ({:.4g}, {:.4g}, {:.4g}) N; domain [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] x "
+            "[{:.6g}, {:.6g}] m; in contact with: {}. Typical causes: time step too large for the stiffness "
+            "(timestep_fraction), a wall that moves through the particles, or an open container.",
+            what, time, step, p.id[i], species[static_cast<std::size_t>(p.species[i])].name, p.radius_m[i], p.x[i].x, p.x[i].y,
+            p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z, p.force[i].x, p.force[i].y, p.force[i].z, domain.lo.x, domain.hi.x,
+            domain.lo.y, domain.hi.y, domain.lo.z, domain.hi.z, describe_contacts(i));
+        return d;
+    }
+    return std::nullopt;
+}
+
+namespace {
+void write_interaction(BinaryWriter& w, const Interaction& in) {
+    w.write(in.restitution);
+    w.write(in.sliding_friction);
+    w.write(in.rolling_friction);
+    w.write(in.work_of_adhesion_j_m2);
+    w.write(static_cast<std::uint64_t>(in.normal));
+    w.write(static_cast<std::uint64_t>(in.rolling));
+    w.write(in.rolling_damping_ratio);
+}
+Interaction read_interaction(BinaryReader& r) {
+    Interaction in;
+    in.restitution = r.read<double>();
+    in.sliding_friction = r.read<double>();
+    in.rolling_friction = r.read<double>();
+    in.work_of_adhesion_j_m2 = r.read<double>();
+    in.normal = static_cast<NormalModel>(r.read<std::uint64_t>());
+    in.rolling = static_cast<RollingModel>(r.read<std::uint64_t>());
+    in.rolling_damping_ratio = r.read<double>();
+    return in;
+}
+}  // namespace
+
+void Simulation::save_state(BinaryWriter& w) const {
+    w.begin_section("clock");
+    w.write(time);
+    w.write(step);
+    w.write(next_id);
+    w.write(dt);
+    w.write(skin_m);
+    w.write(gravity.x);
+    w.write(gravity.y);
+    w.write(gravity.z);
+    w.write(static_cast<std::uint64_t>(dirty_));
+    w.end_section();
+    w.begin_section("particles");
+    const Particles& p = particles;
+    w.write_vector(p.id); w.write_vector(p.species); w.write_vector(p.radius_m); w.write_vector(p.mass_kg);
+    w.write_vector(p.inertia_kg_m2); w.write_vector(p.inv_mass); w.write_vector(p.inv_inertia);
+    w.write_vector(p.x); w.write_vector(p.v); w.write_vector(p.omega); w.write_vector(p.force); w.write_vector(p.torque);
+    w.end_section();
+    w.begin_section("neighbors");
+    const NeighborList& n = neighbors;
+    w.write(n.skin_m());
+    w.write(static_cast<std::uint64_t>(n.build_count()));
+    w.write_vector(n.pi); w.write_vector(n.pj); w.write_vector(n.id_i); w.write_vector(n.id_j); w.write_vector(n.history);
+    w.write_vector(n.offsets); w.write_vector(n.entries); w.write_vector(n.x_ref); w.write_vector(n.ids_ref);
+    w.end_section();
+    w.begin_section("walls");
+    w.write_vector(wall_contacts);
+    w.write(static_cast<std::uint64_t>(geometries.size()));
+    for (const auto& g : geometries) w.write_vector(g->save_state());
+    w.end_section();
+    w.begin_section("table");
+    for (std::size_t a = 0; a < table.species_count(); ++a) {
+        for (std::size_t b = 0; b < table.species_count(); ++b) write_interaction(w, table.pair_interaction(a, b));
+        for (std::size_t g = 0; g < table.geometry_count(); ++g) write_interaction(w, table.wall_interaction(a, g));
+    }
+    w.end_section();
+}
+
+void Simulation::load_state(BinaryReader& r) {
+    r.expect_section("clock");
+    time = r.read<double>();
+    step = r.read<std::uint64_t>();
+    next_id = r.read<std::uint64_t>();
+    dt = r.read<double>();
+    skin_m = r.read<double>();
+    gravity.x = r.read<double>();
+    gravity.y = r.read<double>();
+    gravity.z = r.read<double>();
+    const bool dirty = r.read<std::uint64_t>() != 0;
+    r.end_section();
+    r.expect_section("particles");
+    Particles& p = particles;
+    p.id = r.read_vector<std::uint64_t>(); p.species = r.read_vector<std::int32_t>(); p.radius_m = r.read_vector<double>();
+    p.mass_kg = r.read_vector<double>(); p.inertia_kg_m2 = r.read_vector<double>(); p.inv_mass = r.read_vector<double>();
+    p.inv_inertia = r.read_vector<double>(); p.x = r.read_vector<Vec3>(); p.v = r.read_vector<Vec3>();
+    p.omega = r.read_vector<Vec3>(); p.force = r.read_vector<Vec3>(); p.torque = r.read_vector<Vec3>();
+    r.end_section();
+    r.expect_section("neighbors");
+    NeighborList& n = neighbors;
+    const double skin = r.read<double>();
+    const std::uint64_t builds = r.read<std::uint64_t>();
+    n.set_state(skin, builds);
+    n.pi = r.read_vector<std::uint32_t>(); n.pj = r.read_vector<std::uint32_t>(); n.id_i = r.read_vector<std::uint64_t>();
+    n.id_j = r.read_vector<std::uint64_t>(); n.history = r.read_vector<ContactState>(); n.offsets = r.read_vector<std::uint32_t>();
+    n.entries = r.read_vector<std::int32_t>(); n.x_ref = r.read_vector<Vec3>(); n.ids_ref = r.read_vector<std::uint64_t>();
+    r.end_section();
+    r.expect_section("walls");
+    wall_contacts = r.read_vector<WallContact>();
+    const std::uint64_t ng = r.read<std::uint64_t>();
+    if (ng != geometries.size())
+        throw CheckpointError(fmt::format("checkpoint has {} geometries, the scenario {}", ng, geometries.size()));
+    for (auto& g : geometries) g->restore_state(r.read_vector<double>());
+    r.end_section();
+    r.expect_section("table");
+    for (std::size_t a = 0; a < table.species_count(); ++a) {
+        for (std::size_t b = 0; b < table.species_count(); ++b) {
+            const Interaction in = read_interaction(r);
+            if (b >= a) table.set_pair(a, b, in);
+        }
+        for (std::size_t g = 0; g < table.geometry_count(); ++g) table.set_wall(a, g, read_interaction(r));
+    }
+    r.end_section();
+    const std::size_t np = particles.size();
+    if (p.species.size() != np || p.x.size() != np || p.torque.size() != np || n.offsets.size() != n.ids_ref.size() + 1)
+        throw CheckpointError("checkpoint: inconsistent array sizes");
+    initialize(false);
+    dirty_ = dirty;
+}
+
+double Simulation::kinetic_energy() const {
+    const Particles& p = particles;
+    double e = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        e += 0.5 * (p.mass_kg[i] * norm2(p.v[i]) + p.inertia_kg_m2[i] * norm2(p.omega[i]));
+    return e;
+}
+
+double Simulation::max_speed() const {
+    double v2 = 0.0;
+    for (const Vec3& v : particles.v) v2 = std::max(v2, norm2(v));
+    return std::sqrt(v2);
+}
+
+}  // namespace tabor::dem

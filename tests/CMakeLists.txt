@@ -1,0 +1,18 @@
+# GoogleTest suite. One executable per tests/<folder>/test_*.cpp, registered with ctest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB_RECURSE TABOR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+foreach(src ${TABOR_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  get_filename_component(dir ${src} DIRECTORY)
+  get_filename_component(folder ${dir} NAME)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${TABOR_WARNINGS})
+  target_link_libraries(${name} PRIVATE tabor::dem GTest::gtest_main quadmath)
+  if(TARGET tabor_verification AND folder STREQUAL "verification")
+    target_link_libraries(${name} PRIVATE tabor_verification)
+  endif()
+  target_compile_definitions(${name} PRIVATE TABOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             TABOR_CLI="$<TARGET_FILE:tabor>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+endforeach()

@@ -1,0 +1,10 @@
+# Verification references (analytic, SUNDIALS ODE) — filled by the verification issue.
+file(GLOB TABOR_VERIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(TABOR_VERIFICATION_SOURCES)
+  add_library(tabor_verification STATIC ${TABOR_VERIFICATION_SOURCES})
+  target_include_directories(tabor_verification PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(tabor_verification PUBLIC tabor::dem)
+  if(TABOR_WITH_SUNDIALS)
+    target_link_libraries(tabor_verification PUBLIC SUNDIALS::cvode)
+  endif()
+endif()
