@@ -12,6 +12,7 @@ foreach(src ${TABOR_TEST_SOURCES})
   if(TARGET tabor_verification AND folder STREQUAL "verification")
     target_link_libraries(${name} PRIVATE tabor_verification)
   endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE TABOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              TABOR_CLI="$<TARGET_FILE:tabor>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})

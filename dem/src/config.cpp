@@ -46,7 +46,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 void apply_override(toml::table& root, const std::string& file, const std::string& text) {
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0)
-        throw ConfigError(fmt::format("--set '{}': expected key.path=value", text));
+        throw ConfigError(file, 0, text, "an override of the form key.path=value", "'" + text + "'");
     const std::string key = text.substr(0, eq);
     const std::string value = text.substr(eq + 1);
     toml::table parsed;
@@ -58,6 +58,16 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
     }
     const toml::node* v = parsed.get("v");
     const auto parts = split(key, '.');
+    auto bad_index = [&](const std::string& part, const toml::array& a) {
+        const std::string expected = a.empty() ? std::string("an index into an array, but the array is empty")
+                                               : fmt::format("an index from 0 to {} into an array of {}", a.size() - 1, a.size());
+        return ConfigError(file, 0, key, expected, "'" + part + "'");
+    };
+    // cur is the node named by parts[0..k-1]; only tables and arrays can be descended into
+    auto not_a_container = [&](std::size_t k, const toml::node& cur) {
+        return ConfigError(file, 0, key, "a path through tables and arrays of tables",
+                           fmt::format("'{}', which is {}", parts[k - 1], describe_node(cur)));
+    };
     toml::node* cur = &root;
     for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
         const std::string& part = parts[k];
@@ -69,22 +79,20 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
             }
             cur = next;
         } else if (auto* a = cur->as_array()) {
-            if (!is_index(part) || std::stoul(part) >= a->size())
-                throw ConfigError(fmt::format("--set '{}': '{}' is not a valid index into an array of {}", text, part, a->size()));
+            if (!is_index(part) || std::stoul(part) >= a->size()) throw bad_index(part, *a);
             cur = a->get(std::stoul(part));
         } else {
-            throw ConfigError(fmt::format("--set '{}': '{}' is not a table or an array in {}", text, part, file));
+            throw not_a_container(k, *cur);
         }
     }
     const std::string& last = parts.back();
     if (auto* t = cur->as_table()) {
         t->insert_or_assign(last, *v);
     } else if (auto* a = cur->as_array()) {
-        if (!is_index(last) || std::stoul(last) >= a->size())
-            throw ConfigError(fmt::format("--set '{}': '{}' is not a valid index into an array of {}", text, last, a->size()));
+        if (!is_index(last) || std::stoul(last) >= a->size()) throw bad_index(last, *a);
         a->replace(a->cbegin() + static_cast<long>(std::stoul(last)), *v);
     } else {
-        throw ConfigError(fmt::format("--set '{}': cannot set a key inside a value", text));
+        throw not_a_container(parts.size() - 1, *cur);
     }
 }
 
@@ -98,7 +106,13 @@ toml::table parse_config_file(const std::string& path, const std::vector<std::st
         const auto& src = e.source();
         if (src.begin.line == 0)
             throw ConfigError(fmt::format("{}: cannot read the file: {}", path, e.description()));
-        throw ConfigError(fmt::format("{}:{}:{}: TOML syntax error: {}", path, src.begin.line, src.begin.column, e.description()));
+        ConfigError err(fmt::format("{}:{}:{}: TOML syntax error: {}", path, src.begin.line, src.begin.column, e.description()));
+        err.file = path;
+        err.line = static_cast<int>(src.begin.line);
+        err.key = "(TOML syntax)";
+        err.expected = "valid TOML";
+        err.got = std::string(e.description());
+        throw err;
     }
     for (const std::string& o : overrides) apply_override(root, path, o);
     return root;

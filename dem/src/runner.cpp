@@ -54,7 +54,7 @@ std::uint64_t every_steps(double interval_s, double dt, std::uint64_t fallback) 
 }
 
 std::vector<std::string> timeseries_columns(const Simulation& sim) {
-    std::vector<std::string> c = {"time_s", "step", "stage", "particles", "kinetic_energy_j", "max_speed_m_s", "pair_contacts",
+    std::vector<std::string> c = {"time_s", "step", "stage", "particles", "kinetic_energy_j", "translational_kinetic_energy_j", "max_speed_m_s", "pair_contacts",
                                   "wall_contacts"};
     for (const auto& g : sim.geometries)
         for (const char* k : {"force_x_n", "force_y_n", "force_z_n", "position_x_m", "position_y_m", "position_z_m"})
@@ -68,6 +68,7 @@ std::vector<double> timeseries_row(const Simulation& sim, std::uint64_t stage) {
                              static_cast<double>(stage),
                              static_cast<double>(sim.particles.size()),
                              sim.kinetic_energy(),
+                             sim.translational_kinetic_energy(),
                              sim.max_speed(),
                              static_cast<double>(sim.pair_contacts()),
                              static_cast<double>(sim.wall_contact_count())};
@@ -80,15 +81,23 @@ std::vector<double> timeseries_row(const Simulation& sim, std::uint64_t stage) {
 
 std::string csv_line(const std::vector<double>& r) {
     std::string s;
-    for (std::size_t k = 0; k < r.size(); ++k) s += (k ? "," : "") + fmt::format("{:.17g}", r[k]);
-    return s + "\n";
+    for (std::size_t k = 0; k < r.size(); ++k) {
+        if (k) s.push_back(',');
+        s.append(fmt::format("{:.17g}", r[k]));
+    }
+    s.push_back('\n');
+    return s;
 }
 
 std::string csv_header(const Simulation& sim) {
     std::string s;
     const auto cols = timeseries_columns(sim);
-    for (std::size_t k = 0; k < cols.size(); ++k) s += (k ? "," : "") + cols[k];
-    return s + "\n";
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+        if (k) s.push_back(',');
+        s.append(cols[k]);
+    }
+    s.push_back('\n');
+    return s;
 }
 
 void write_checkpoint(const std::filesystem::path& path, const Scenario& sc, const RunnerState& st) {

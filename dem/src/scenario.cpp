@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -249,7 +250,11 @@ StopCondition read_stop(const TableReader& t, const Names& names) {
     } else if (kind == "kinetic_energy") {
         s.kind = StopCondition::Kind::kinetic_energy;
         threshold("j");
-        label = fmt::format("kinetic energy {} {:g} J", s.above ? ">=" : "<=", s.value);
+        const std::string part = t.choice("part", {"total", "translational", "rotational"}, std::string("total"));
+        s.energy_part = part == "total" ? StopCondition::EnergyPart::total
+                        : part == "translational" ? StopCondition::EnergyPart::translational
+                                                  : StopCondition::EnergyPart::rotational;
+        label = fmt::format("{}kinetic energy {} {:g} J", part == "total" ? "" : part + " ", s.above ? ">=" : "<=", s.value);
     } else if (kind == "max_speed") {
         s.kind = StopCondition::Kind::max_speed;
         threshold("m_s");
@@ -287,7 +292,9 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
     {
         const TableReader run = root.table("run");
         sc->name = run.string("name", std::filesystem::path(path).stem().string());
-        sc->seed = static_cast<std::uint64_t>(run.integer("seed", 1));
+        const std::int64_t seed = run.integer("seed", 1);
+        if (seed < 0) run.fail("seed", "an integer >= 0", std::to_string(seed));
+        sc->seed = static_cast<std::uint64_t>(seed);
         if (run.has("timestep_s") && run.has("timestep_fraction_of_rayleigh"))
             run.fail("timestep_s", "either timestep_s or timestep_fraction_of_rayleigh", "both");
         if (run.has("timestep_s")) sim.dt = run.positive("timestep_s");
@@ -296,6 +303,7 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         run.finish();
     }
     // 2. domain
+    int periodic_line = 0;
     {
         const TableReader d = root.table("domain");
         sim.domain.lo = d.vec3("min_m");
@@ -303,6 +311,7 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         for (int k = 0; k < 3; ++k)
             if (!(sim.domain.hi[k] > sim.domain.lo[k])) d.fail("max_m", "max_m > min_m in every component", fmt::format("component {} not", k));
         const auto per = d.booleans("periodic", {false, false, false});
+        periodic_line = d.line_of("periodic");
         if (per.size() != 3) d.fail("periodic", "an array of 3 booleans", fmt::format("{} values", per.size()));
         for (int k = 0; k < 3; ++k) sim.domain.periodic[k] = per[static_cast<std::size_t>(k)];
         d.finish();
@@ -426,8 +435,10 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
             (rate == "rate_per_s" ? f.rate_per_s : f.mass_rate_kg_s) = t.positive(rate);
         }
         f.initial_velocity_m_s = t.vec3("initial_velocity_m_s", {});
-        f.max_attempts = static_cast<int>(t.integer("max_attempts", 2000));
-        if (f.max_attempts <= 0) t.fail("max_attempts", "an integer > 0", std::to_string(f.max_attempts));
+        const std::int64_t attempts = t.integer("max_attempts", 2000);
+        if (attempts <= 0 || attempts > std::numeric_limits<int>::max())
+            t.fail("max_attempts", fmt::format("an integer in [1, {}]", std::numeric_limits<int>::max()), std::to_string(attempts));
+        f.max_attempts = static_cast<int>(attempts);
         const double dmax = sim.species[static_cast<std::size_t>(f.species)].size.max_diameter();
         Vec3 probe;
         std::mt19937_64 rng(1);
@@ -490,7 +501,7 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
     const double rmax = sim.max_radius();
     for (int k = 0; k < 3; ++k)
         if (sim.domain.periodic[k] && sim.domain.length(k) < 6.0 * rmax)
-            throw ConfigError(path, 0, "domain.periodic",
+            throw ConfigError(path, periodic_line, "domain.periodic",
                               fmt::format("a periodic length of at least 3 largest diameters ({:g} m) along axis {}", 6.0 * rmax, k),
                               fmt::format("{:g} m", sim.domain.length(k)));
     return sc;
@@ -513,7 +524,10 @@ double StopCondition::measure(const Simulation& sim) const {
         case Kind::geometry_stress: return -dot(sim.geometries[static_cast<std::size_t>(geometry)]->force(), direction) / area_m2;
         case Kind::geometry_force: return -dot(sim.geometries[static_cast<std::size_t>(geometry)]->force(), direction);
         case Kind::geometry_position: return dot(sim.geometries[static_cast<std::size_t>(geometry)]->position(), direction);
-        case Kind::kinetic_energy: return sim.kinetic_energy();
+        case Kind::kinetic_energy:
+            return energy_part == EnergyPart::total           ? sim.kinetic_energy()
+                   : energy_part == EnergyPart::translational ? sim.translational_kinetic_energy()
+                                                              : sim.rotational_kinetic_energy();
         case Kind::max_speed: return sim.max_speed();
         case Kind::particle_count: return static_cast<double>(sim.particles.size());
     }

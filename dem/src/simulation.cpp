@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -106,6 +107,12 @@ void Simulation::ensure_neighbors() {
 }
 
 void Simulation::compute_forces() {
+    v_pred_ = particles.v;
+    omega_pred_ = particles.omega;
+    compute_forces_at(false);
+}
+
+void Simulation::compute_forces_at(bool) {
     ensure_neighbors();
     const std::size_t n = particles.size();
     compute_pair_forces();
@@ -170,10 +177,13 @@ void Simulation::compute_pair_forces() {
         q.lever_j_m = rj - 0.5 * q.overlap_m;
         q.inertia_i = p.inertia_kg_m2[i];
         q.inertia_j = p.inertia_kg_m2[j];
-        q.omega_i = p.omega[i];
-        q.omega_j = p.omega[j];
-        q.v_rel_contact = (p.v[i] + cross(p.omega[i], -q.lever_i_m * q.normal)) -
-                          (p.v[j] + cross(p.omega[j], q.lever_j_m * q.normal));
+        q.omega_i = omega_pred_[i];
+        q.omega_j = omega_pred_[j];
+        q.v_rel_contact = (v_pred_[i] + cross(omega_pred_[i], -q.lever_i_m * q.normal)) -
+                          (v_pred_[j] + cross(omega_pred_[j], q.lever_j_m * q.normal));
+        q.v_rel_increment = (p.v[i] + cross(p.omega[i], -q.lever_i_m * q.normal)) -
+                            (p.v[j] + cross(p.omega[j], q.lever_j_m * q.normal));
+        q.omega_rel_increment = p.omega[i] - p.omega[j];
         const PairCoefficients& c = table.pair(static_cast<std::size_t>(p.species[i]), static_cast<std::size_t>(p.species[j]));
         const ContactResult r = evaluate_contact(c, q, hist, h);
         if (!r.active) {
@@ -265,10 +275,12 @@ void Simulation::compute_wall_forces() {
                     q.lever_j_m = 0.0;
                     q.inertia_i = particles.inertia_kg_m2[i];
                     q.inertia_j = kInf;
-                    q.omega_i = particles.omega[i];
+                    q.omega_i = omega_pred_[i];
                     q.omega_j = geometries[g]->angular_velocity();
-                    q.v_rel_contact = particles.v[i] + cross(particles.omega[i], -s.distance * s.normal) -
-                                      geometries[g]->velocity_at(s.point);
+                    const Vec3 vw = geometries[g]->velocity_at(s.point);
+                    q.v_rel_contact = v_pred_[i] + cross(omega_pred_[i], -s.distance * s.normal) - vw;
+                    q.v_rel_increment = particles.v[i] + cross(particles.omega[i], -s.distance * s.normal) - vw;
+                    q.omega_rel_increment = particles.omega[i] - q.omega_j;
                     const ContactResult r = evaluate_contact(c, q, wc.state, h);
                     if (!r.active) continue;
                     particles.force[i] += r.force_on_i;
@@ -292,18 +304,26 @@ std::optional<Diagnosis> Simulation::advance() {
     const std::size_t n = particles.size();
     const double h = dt, hh = 0.5 * dt;
     Particles& p = particles;
+    v_pred_.resize(n);
+    omega_pred_.resize(n);
 #pragma omp parallel for schedule(static)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
-        p.v[i] += (hh * p.inv_mass[i]) * p.force[i];
-        p.omega[i] += (hh * p.inv_inertia[i]) * p.torque[i];
+        const Vec3 dv = (hh * p.inv_mass[i]) * p.force[i];
+        const Vec3 dw = (hh * p.inv_inertia[i]) * p.torque[i];
+        p.v[i] += dv;
+        p.omega[i] += dw;
         p.x[i] += h * p.v[i];
         domain.wrap(p.x[i]);
+        // velocities at the new time predicted with the old acceleration: used only by the
+        // velocity-dependent terms (damping), which makes them second order as well
+        v_pred_[i] = p.v[i] + dv;
+        omega_pred_[i] = p.omega[i] + dw;
     }
     for (auto& g : geometries) g->advance(h);
     time += h;
     ++step;
-    compute_forces();
+    compute_forces_at(true);
     int bad = 0;
 #pragma omp parallel for schedule(static) reduction(| : bad)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
@@ -328,9 +348,8 @@ std::string Simulation::describe_contacts(std::size_t i) const {
         const std::uint32_t other = e > 0 ? neighbors.pj[pair] : neighbors.pi[pair];
         if (other >= particles.size()) continue;
         const double gap = norm(domain.min_image(particles.x[i] - particles.x[other])) - particles.radius_m[i] - particles.radius_m[other];
-        if (gap < range_pp_) {
-            os << (count++ ? ", " : "") << fmt::format("particle {} (overlap {:.3g} m)", particles.id[other], -gap);
-        }
+        if (std::isnan(gap)) os << (count++ ? ", " : "") << fmt::format("particle {} (non-finite position)", particles.id[other]);
+        else if (gap < range_pp_) os << (count++ ? ", " : "") << fmt::format("particle {} (overlap {:.3g} m)", particles.id[other], -gap);
     }
     for (const WallContact& w : wall_contacts)
         if (w.particle_id == particles.id[i])
@@ -340,14 +359,24 @@ std::string Simulation::describe_contacts(std::size_t i) const {
 
 std::optional<Diagnosis> Simulation::check_state() const {
     const Particles& p = particles;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const char* what = nullptr;
-        if (!is_finite(p.x[i])) what = "non-finite position";
-        else if (!is_finite(p.v[i])) what = "non-finite velocity";
-        else if (!is_finite(p.omega[i])) what = "non-finite angular velocity";
-        else if (!is_finite(p.force[i])) what = "non-finite force";
-        else if (!domain.contains(p.x[i])) what = "particle left the domain";
-        if (!what) continue;
+    // Report the most primary symptom first: a non-finite position (usually the origin) before
+    // velocities, spins and forces it then contaminates, and those before leaving the domain.
+    auto find = [&](auto bad) -> std::optional<std::size_t> {
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (bad(i)) return i;
+        return std::nullopt;
+    };
+    const std::pair<const char*, std::function<bool(std::size_t)>> checks[] = {
+        {"non-finite position", [&](std::size_t i) { return !is_finite(p.x[i]); }},
+        {"non-finite velocity", [&](std::size_t i) { return !is_finite(p.v[i]); }},
+        {"non-finite angular velocity", [&](std::size_t i) { return !is_finite(p.omega[i]); }},
+        {"non-finite force", [&](std::size_t i) { return !is_finite(p.force[i]) || !is_finite(p.torque[i]); }},
+        {"particle left the domain", [&](std::size_t i) { return !domain.contains(p.x[i]); }},
+    };
+    for (const auto& [what, bad] : checks) {
+        const auto found = find(bad);
+        if (!found) continue;
+        const std::size_t i = *found;
         Diagnosis d;
         d.particle_id = p.id[i];
         d.message = fmt::format(
@@ -480,6 +509,18 @@ double Simulation::kinetic_energy() const {
     double e = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
         e += 0.5 * (p.mass_kg[i] * norm2(p.v[i]) + p.inertia_kg_m2[i] * norm2(p.omega[i]));
+    return e;
+}
+
+double Simulation::translational_kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < particles.size(); ++i) e += 0.5 * particles.mass_kg[i] * norm2(particles.v[i]);
+    return e;
+}
+
+double Simulation::rotational_kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < particles.size(); ++i) e += 0.5 * particles.inertia_kg_m2[i] * norm2(particles.omega[i]);
     return e;
 }
 

@@ -37,8 +37,13 @@ struct ContactInput {
     double lever_i_m = 0.0, lever_j_m = 0.0;
     double inertia_i = 0.0, inertia_j = 0.0;    ///< moments of inertia (kg m²); +inf for a wall
     double mass_i = 0.0, mass_j = 0.0;          ///< +inf for a wall
-    Vec3 v_rel_contact{};    ///< v_i(c) − v_j(c)
+    Vec3 v_rel_contact{};    ///< v_i(c) − v_j(c) at the force time (damping, rolling direction)
     Vec3 omega_i{}, omega_j{};
+    /// Relative velocities over the step just taken (displacement / Δt): they increment the
+    /// tangential spring and the type C rolling spring. In velocity Verlet these are the half-step
+    /// velocities, while the damping uses velocities predicted at the force time (second order).
+    Vec3 v_rel_increment{};
+    Vec3 omega_rel_increment{};
 };
 
 struct ContactResult {
@@ -144,7 +149,8 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
         xi -= dot(xi, n) * n;
         const double len1 = norm(xi);
         if (len1 > 0.0) xi *= len0 / len1;
-        xi += vt * dt;
+        const Vec3 vi = q.v_rel_increment;
+        xi += (vi - dot(vi, n) * n) * dt;
         const double s_t = 8.0 * c.g_star_pa * a;
         const double ct = damping_coefficient(c.damping_beta, s_t, q.m_star_kg);
         ft = -s_t * xi - ct * vt;
@@ -184,13 +190,15 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
         } else if (in.rolling == RollingModel::type_c) {
             Vec3 wr = q.omega_i - q.omega_j;
             wr -= dot(wr, n) * n;  // rolling part only (twisting is not resisted here)
+            Vec3 wr_inc = q.omega_rel_increment;
+            wr_inc -= dot(wr_inc, n) * n;
             Vec3 mk = h.rolling_spring_torque_nm;
             const double len0 = norm(mk);
             mk -= dot(mk, n) * n;
             const double len1 = norm(mk);
             if (len1 > 0.0) mk *= len0 / len1;
             const double kr = contact::rolling_stiffness_type_c(s_n, mur, rs);
-            mk -= kr * dt * wr;
+            mk -= kr * dt * wr_inc;
             const double mmax = mur * rs * load;
             const double mkn = norm(mk);
             bool at_cap = false;

@@ -30,6 +30,9 @@ struct StopCondition {
     Vec3 direction{0, 0, 1};
     double area_m2 = 0.0;
     double after_s = 0.0;     ///< not before this stage time
+    /// kinetic_energy: which part (spheres spinning about a contact normal keep their spin when no
+    /// twisting resistance acts, so "at rest" is usually judged on the translational part)
+    enum class EnergyPart { total, translational, rotational } energy_part = EnergyPart::total;
     std::string label;        ///< e.g. "lid stress >= 988 Pa", for logs and summary.json
 
     /// The measured quantity (compared with `value`).

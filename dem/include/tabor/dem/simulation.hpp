@@ -86,6 +86,8 @@ public:
 
     // ---- observables ---------------------------------------------------------------------------
     double kinetic_energy() const;  ///< translational + rotational (J)
+    double translational_kinetic_energy() const;  ///< Σ ½ m v² (J)
+    double rotational_kinetic_energy() const;     ///< Σ ½ I ω² (J)
     double max_speed() const;       ///< m/s
     std::size_t pair_contacts() const { return pair_contacts_; }
     std::size_t wall_contact_count() const { return wall_contacts.size(); }
@@ -104,6 +106,7 @@ public:
 
 private:
     void ensure_neighbors();
+    void compute_forces_at(bool predicted);
     void compute_pair_forces();
     void compute_wall_forces();
     std::string describe_contacts(std::size_t i) const;
@@ -114,6 +117,7 @@ private:
     std::size_t pair_contacts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
     std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    std::vector<Vec3> v_pred_, omega_pred_;  ///< velocities predicted at the force time (damping)
     std::vector<std::vector<WallContact>> wall_scratch_;
     std::vector<std::vector<Vec3>> geo_force_scratch_, geo_torque_scratch_;
     std::vector<std::uint32_t> wall_offsets_;
