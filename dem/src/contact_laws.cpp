@@ -68,24 +68,30 @@ double jkr_first_touch_contact_radius(double w, double Estar, double Rstar) {
 namespace {
 // Shared long-double scales of the JKR curve: c = sqrt(2 pi w/E*) and (R* c)^{1/3}. In these,
 // delta_c = D_c (R* c)^{1/3} c = -(3/4)(pi^2 w^2 R*/E*^2)^{1/3}, with D_c = -(3/4) 4^{-1/3}.
+template <class L>
 struct JkrScales {
-    long double c, Rc13;
+    L c, Rc13;
 };
-JkrScales jkr_scales(double w, double Estar, double Rstar) {
-    const long double c = std::sqrt(2.0L * std::numbers::pi_v<long double> * static_cast<long double>(w) /
-                                    static_cast<long double>(Estar));
-    return {c, std::cbrt(static_cast<long double>(Rstar) * c)};
+template <class L = long double>
+JkrScales<L> jkr_scales(double w, double Estar, double Rstar) {
+    const L c = std::sqrt(2 * std::numbers::pi_v<L> * static_cast<L>(w) / static_cast<L>(Estar));
+    return {c, std::cbrt(static_cast<L>(Rstar) * c)};
 }
 constexpr long double cbrt4_L = 1.587401051968199474751705639272308L;  // 4^{1/3}
 constexpr long double Dc_L = -0.75L / cbrt4_L;                          // -(3/4) 4^{-1/3}
-double critical_overlap_from(const JkrScales& k) { return static_cast<double>(Dc_L * k.Rc13 * k.c); }
+template <class L>
+double critical_overlap_from(const JkrScales<L>& k) { return static_cast<double>(static_cast<L>(Dc_L) * k.Rc13 * k.c); }
+/// Double precision suffices unless w/E* is so small that the scales underflow.
+bool jkr_double_scales_ok(const JkrScales<double>& k) { return std::isnormal(k.c) && std::isnormal(k.Rc13) && k.c > 1e-100; }
 }  // namespace
 
 double jkr_critical_overlap(double w, double Estar, double Rstar) {
-    // -(3/4) (pi^2 w^2 R*/E*^2)^{1/3}, evaluated in long double and rounded once; jkr_contact_radius
+    // -(3/4) (pi^2 w^2 R*/E*^2)^{1/3} = D_c (R* c)^{1/3} c; jkr_contact_radius
     // uses the very same code for its domain test, so `delta >= jkr_critical_overlap(...)` is
     // exactly its domain.
-    return critical_overlap_from(jkr_scales(w, Estar, Rstar));
+    const JkrScales<double> kd = jkr_scales<double>(w, Estar, Rstar);
+    if (jkr_double_scales_ok(kd)) return critical_overlap_from(kd);
+    return critical_overlap_from(jkr_scales<long double>(w, Estar, Rstar));
 }
 
 double jkr_critical_contact_radius(double w, double Estar, double Rstar) {
@@ -109,47 +115,63 @@ double jkr_critical_contact_radius(double w, double Estar, double Rstar) {
 // and, from the cubic, the exact rearrangement
 //     3 + 8 D m = (D - D_c) [ 8 m + K m_c / (m^2 + m m_c + m_c^2 + D) ],   K = 6 2^{-2/3},
 // (K m_c = 3; the denominator is > m_c^2 + D_c = 0.157 on the branch), so the only subtraction left is
-// D - D_c itself, i.e. the conditioning of the problem. Everything is evaluated in long double
-// (x87 80-bit on x86-64, 64-bit mantissa; where long double is plain double the error near delta_c
-// grows to a few eps * cond, which the tests would flag).
+// D - D_c itself, i.e. the conditioning of the problem. Evaluated in double (the force loop calls
+// it for every JKR contact); the error stays within ~1.5 eps * cond, cond = |delta/a da/ddelta|, the
+// best any method can do from a double delta (measured against a __float128 reference in
+// tests/dem/test_contact_laws.cpp). Long double is used only when the scales underflow in double.
 // Cubic: Cardano u = cbrt(1/16 + sqrt(1/256 + D^3/27)), v = -D/(3u); m = u + v for D < 0 (u, v > 0)
 // and m = (u^3 + v^3)/(u^2 - uv + v^2) = 1/(8 (u^2 + v^2 + D/3)) for D >= 0 (no cancellation);
 // for D > 1e7 the series m = 1/(8D) (1 - 1/(64 D^3)); then one Newton step on the cubic (simple,
 // well-separated root: f' = 3m^2 + D > 0.5 on the branch). Then a = X^2 (R* c)^{2/3}.
+namespace {
+/// The algorithm above in floating type L. In double its error stays within a few eps·cond (the
+/// conditioning of a(δ) itself: measured ≤ 1.5 eps·cond near δ_c, ≤ 2.3e-13 relative elsewhere, by
+/// tests/dem/test_contact_laws.cpp); long double is used only when w/E* is so small that the scales
+/// underflow in double (w below ~1e-280 J/m², never physical, but the limit w → 0 stays exact).
+template <class L>
+double jkr_contact_radius_in(double overlap, const JkrScales<L>& k) {
+    const L c = k.c, Rc13 = k.Rc13;                    // Rc13 = (R* c)^{1/3}
+    const L D = static_cast<L>(overlap) / (Rc13 * c);  // R* delta/(R* c)^{4/3}
+    constexpr L cbrt4 = static_cast<L>(cbrt4_L);
+    constexpr L mc = static_cast<L>(0.793700525984099737375852819636154L);  // 2^{-1/3}
+    constexpr L Dc = static_cast<L>(Dc_L);
+    L Delta = D - Dc;
+    if (Delta < L(0)) Delta = L(0);  // overlap == delta_c up to the rounding of the bound
+
+    L m;
+    if (D > L(1e7)) {
+        m = L(1) / (L(8) * D) * (L(1) - L(1) / (L(64) * D * D * D));
+    } else {
+        L disc = L(1) / L(256) + D * D * D / L(27);
+        if (disc < L(0)) disc = L(0);
+        const L u = std::cbrt(L(1) / L(16) + std::sqrt(disc));
+        const L v = -D / (L(3) * u);
+        m = (D >= L(0)) ? L(1) / (L(8) * (u * u + v * v + D / L(3))) : u + v;
+    }
+    m -= (m * m * m + D * m - L(0.125)) / (L(3) * m * m + D);
+
+    const L s = std::sqrt(L(2) * m);
+    constexpr L K = L(6) / cbrt4;  // 6 * 2^{-2/3}
+    const L num = Delta * (L(8) * m + K * mc / (m * m + m * mc + mc * mc + D));
+    const L t = num / (s * (L(2) + s * s * s));
+    const L X = L(0.5) * (s + std::sqrt(t));
+    return static_cast<double>(X * X * Rc13 * Rc13);
+}
+}  // namespace
+
 double jkr_contact_radius(double overlap, double w, double Estar, double Rstar) {
-    using L = long double;
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     if (std::isnan(overlap) || std::isnan(w) || std::isnan(Estar) || std::isnan(Rstar)) return nan;
     if (w == 0.0) return hertz_contact_radius(overlap, Rstar);
-    const JkrScales k = jkr_scales(w, Estar, Rstar);
-    if (overlap < critical_overlap_from(k)) return nan;
-
-    const L c = k.c, Rc13 = k.Rc13;                    // Rc13 = (R* c)^{1/3}
-    const L D = static_cast<L>(overlap) / (Rc13 * c);  // R* delta/(R* c)^{4/3}
-    constexpr L cbrt4 = cbrt4_L;
-    constexpr L mc = 0.793700525984099737375852819636154L;  // 2^{-1/3}
-    constexpr L Dc = Dc_L;
-    L Delta = D - Dc;
-    if (Delta < 0.0L) Delta = 0.0L;  // overlap == delta_c up to the rounding of the bound
-
-    L m;
-    if (D > 1e7L) {
-        m = 1.0L / (8.0L * D) * (1.0L - 1.0L / (64.0L * D * D * D));
-    } else {
-        L disc = 1.0L / 256.0L + D * D * D / 27.0L;
-        if (disc < 0.0L) disc = 0.0L;
-        const L u = std::cbrt(1.0L / 16.0L + std::sqrt(disc));
-        const L v = -D / (3.0L * u);
-        m = (D >= 0.0L) ? 1.0L / (8.0L * (u * u + v * v + D / 3.0L)) : u + v;
+    // the domain test uses the very same scales as jkr_critical_overlap, so both agree exactly
+    const JkrScales<double> kd = jkr_scales<double>(w, Estar, Rstar);
+    if (jkr_double_scales_ok(kd)) {
+        if (overlap < critical_overlap_from(kd)) return nan;
+        return jkr_contact_radius_in(overlap, kd);
     }
-    m -= (m * m * m + D * m - 0.125L) / (3.0L * m * m + D);
-
-    const L s = std::sqrt(2.0L * m);
-    constexpr L K = 6.0L / cbrt4;  // 6 * 2^{-2/3}
-    const L num = Delta * (8.0L * m + K * mc / (m * m + m * mc + mc * mc + D));
-    const L t = num / (s * (2.0L + s * s * s));
-    const L X = 0.5L * (s + std::sqrt(t));
-    return static_cast<double>(X * X * Rc13 * Rc13);
+    const JkrScales<long double> kl = jkr_scales<long double>(w, Estar, Rstar);
+    if (overlap < critical_overlap_from(kl)) return nan;
+    return jkr_contact_radius_in(overlap, kl);
 }
 
 double jkr_hysteresis_constant() {

@@ -130,17 +130,18 @@ inline double jkr_force(double a, double w, double Estar, double Rstar) {
 }
 
 /// Contact radius on the stable (larger-a) branch of delta = a^2/R* - sqrt(2 pi w a/E*), in
-/// closed form (Ferrari's solution of the quartic in sqrt(a), evaluated in long double and
-/// rearranged so that the only cancellation near the turning point is delta - delta_c itself).
+/// closed form (Ferrari's solution of the quartic in sqrt(a), evaluated in double and rearranged
+/// so that the only cancellation near the turning point is delta - delta_c itself).
 ///   Domain: delta >= jkr_critical_overlap(w, E*, R*) (the very same double comparison callers
 ///   should make). For delta < delta_c there is no contact on the stable branch: returns NaN.
 ///   w = 0 reduces exactly to Hertz, sqrt(R* delta) for delta > 0 and 0 for delta <= 0.
 /// Accuracy (tests/dem/test_contact_laws.cpp, against a __float128 root for the same double
-/// delta): relative error <= 1e-12 (measured max 1.3e-16) for (delta - delta_c)/|delta_c| from
+/// delta): relative error <= 1e-12 (measured max 2.3e-13) for (delta - delta_c)/|delta_c| from
 /// 1e-6 to 1e12; closer to delta_c the problem itself is ill-conditioned (da/d delta -> inf,
-/// cond = |delta/a da/d delta|) and the bound is 1e-12 + 4 eps cond (measured max 6e-13, i.e.
-/// < 1e-3 eps cond, down to 1e-14). Backward error |delta(a) - delta| <= 1.2e-15 max(|delta|, |delta_c|).
-/// Cost: two cbrt and five sqrt in long double (~0.25 us).
+/// cond = |delta/a da/d delta|) and the bound is 1e-12 + 4 eps cond (measured max 1.5 eps cond,
+/// down to 1e-14). Backward error |delta(a) - delta| <= 5.3e-15 max(|delta|, |delta_c|).
+/// Cost: two cbrt and four sqrt in double (a long-double path is kept only for w/E* so small
+/// that the scales underflow in double).
 double jkr_contact_radius(double overlap, double w, double Estar, double Rstar);
 
 /// Energy dissipated in one displacement-controlled JKR cycle (contact made at delta = 0 with the

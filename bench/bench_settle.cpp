@@ -1,0 +1,195 @@
+// bench_settle — particle-steps per second of Tabor's DEM on a settled, dense, polydisperse PA6
+// bed (JKR EDEM V1 between particles, Hertz–Mindlin with the floor, Mindlin tangential spring
+// and type A rolling resistance on, 40 % of the Rayleigh step), for N particles and 1..T threads.
+//
+//   bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]
+//
+// The bed is prepared once per N (RSA fill of a periodic box, settled under a temporarily raised
+// gravity, then relaxed at 9.81 m/s²) and cached as a state file; preparation is not timed. Each
+// measurement restores that state and times `steps` steps; the median of `repeats` runs is printed
+// with the contacts per particle, because a speed figure means nothing without it.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "tabor/dem/binary_io.hpp"
+#include "tabor/dem/factory.hpp"
+#include "tabor/dem/simulation.hpp"
+
+using namespace tabor::dem;
+
+namespace {
+
+std::vector<long> parse_list(const std::string& s) {
+    std::vector<long> out;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ',')) out.push_back(std::stol(item));
+    return out;
+}
+
+/// The benchmark system: PA6 (data/pa6_sls_powder.toml), study PSD, JKR with EDEM Γ = 2e-3 J/m²
+/// (Rumpf estimate, w = 4e-3), μ = 0.57, μ_r = 0.1 (type A), e = 0.5; aluminium floor μ = 0.33.
+std::unique_ptr<Simulation> make_bed(std::size_t n) {
+    auto sim = std::make_unique<Simulation>();
+    Material pa6{"pa6", 3.4e9, 0.35, 1140.0}, al{"aluminium", 69e9, 0.33, 0.0};
+    sim->species.push_back({"powder", pa6, SizeDistribution::truncated_gaussian(55e-6, 10e-6, 25e-6, 95e-6)});
+    // square periodic footprint holding a bed ~12 mean diameters deep at solid fraction ~0.55
+    const double vp = M_PI / 6.0 * (55e-6 * 55e-6 * 55e-6 + 3 * 55e-6 * 10e-6 * 10e-6);
+    const double solid = n * vp;
+    const double depth = 12 * 55e-6;
+    const double side = std::max(std::sqrt(solid / 0.55 / depth), 6 * 95e-6);
+    const double fill_h = solid / (0.22 * side * side);
+    sim->domain.lo = {0, 0, -0.1e-3};
+    sim->domain.hi = {side, side, fill_h + 0.3e-3};
+    sim->domain.periodic[0] = sim->domain.periodic[1] = true;
+    sim->geometries.push_back(std::make_unique<Plane>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, "floor", 0));
+    sim->table = InteractionTable({pa6}, {al});
+    Interaction pp;
+    pp.normal = NormalModel::jkr_edem_v1;
+    pp.restitution = 0.5;
+    pp.sliding_friction = 0.57;
+    pp.rolling_friction = 0.1;
+    pp.rolling = RollingModel::type_a;
+    pp.work_of_adhesion_j_m2 = 4e-3;
+    Interaction pw = pp;
+    pw.normal = NormalModel::hertz;
+    pw.work_of_adhesion_j_m2 = 0.0;
+    pw.sliding_friction = 0.33;
+    sim->table.set_pair(0, 0, pp);
+    sim->table.set_wall(0, 0, pw);
+    sim->timestep_fraction = 0.4;
+    Factory f;
+    f.name = "fill";
+    f.species = 0;
+    f.region.kind = Region::Kind::box;
+    f.region.lo = {0, 0, 0};
+    f.region.hi = {side, side, fill_h};
+    f.region.wraps[0] = f.region.wraps[1] = true;
+    f.target_count = n;
+    std::mt19937_64 rng(2024);
+    run_static_factory(*sim, f, rng);
+    sim->initialize();
+    return sim;
+}
+
+void prepare(Simulation& sim) {
+    // Pack frictionless (μ = μ_r = 0, e = 0.1, no adhesion) under 1000 g: frictionless spheres jam
+    // dense with ~6 contacts each; then switch the benchmark's friction, rolling resistance and
+    // adhesion back on and relax at 1 g.
+    const Interaction keep_pp = sim.table.pair_interaction(0, 0), keep_pw = sim.table.wall_interaction(0, 0);
+    Interaction pp = keep_pp, pw = keep_pw;
+    pp.restitution = pw.restitution = 0.1;
+    pp.sliding_friction = pw.sliding_friction = 0.0;
+    pp.rolling_friction = pw.rolling_friction = 0.0;
+    pp.work_of_adhesion_j_m2 = 0.0;
+    sim.table.set_pair(0, 0, pp);
+    sim.table.set_wall(0, 0, pw);
+    sim.refresh_interaction_ranges();
+    sim.gravity = {0, 0, -1000 * 9.81};
+    const auto t0 = std::chrono::steady_clock::now();
+    const double n = static_cast<double>(sim.particles.size());
+    int s = 1;
+    for (; s <= 300000; ++s) {
+        sim.advance();
+        if (s % 2000 == 0 && 2.0 * sim.pair_contacts() / n > 5.2) break;
+    }
+    // friction, rolling resistance and adhesion on while still compressed; then lower gravity
+    // geometrically to 1 g so the stored elastic energy is released slowly
+    sim.table.set_pair(0, 0, keep_pp);
+    sim.table.set_wall(0, 0, keep_pw);
+    sim.refresh_interaction_ranges();
+    for (int k = 0; k < 5000; ++k) sim.advance();
+    const int ramp = 30000;
+    for (int k = 0; k <= ramp; ++k) {
+        sim.gravity = {0, 0, -9.81 * std::pow(1000.0, 1.0 - double(k) / ramp)};
+        sim.advance();
+    }
+    sim.gravity = {0, 0, -9.81};
+    for (int k = 0; k < 5000; ++k) sim.advance();
+    std::fprintf(stderr, "bench_settle: prepared N=%zu in %d + 40000 steps, %.1f s (contacts/particle %.2f, max speed %.3g m/s)\n",
+                 sim.particles.size(), s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                 2.0 * sim.pair_contacts() / n, sim.max_speed());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<long> ns = {2000, 20000}, threads = {1, 2};
+    long steps = 2000, repeats = 3;
+    std::filesystem::path cache = "bench_cache";
+    for (int a = 1; a < argc; ++a) {
+        const std::string k = argv[a];
+        const std::string v = a + 1 < argc ? argv[a + 1] : "";
+        if (k == "--n") ns = parse_list(v), ++a;
+        else if (k == "--threads") threads = parse_list(v), ++a;
+        else if (k == "--steps") steps = std::stol(v), ++a;
+        else if (k == "--repeats") repeats = std::stol(v), ++a;
+        else if (k == "--cache") cache = v, ++a;
+        else {
+            std::fprintf(stderr, "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]\n");
+            return 2;
+        }
+    }
+    std::filesystem::create_directories(cache);
+    for (long n : ns) {
+        const auto file = cache / ("bed_" + std::to_string(n) + ".state");
+        auto sim = make_bed(static_cast<std::size_t>(n));
+        bool loaded = false;
+        if (std::filesystem::exists(file)) {
+            try {
+                BinaryReader r = BinaryReader::load(file, "tabor-bench-bed", 1);
+                sim->load_state(r);
+                loaded = true;
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "bench_settle: ignoring cache %s: %s\n", file.c_str(), e.what());
+            }
+        }
+        if (!loaded) {
+            prepare(*sim);
+            BinaryWriter w;
+            sim->save_state(w);
+            w.save(file, "tabor-bench-bed", 1);
+        }
+        BinaryWriter w0;
+        sim->save_state(w0);
+        const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
+        double base_rate = 0.0;
+        for (long t : threads) {
+#ifdef _OPENMP
+            omp_set_num_threads(static_cast<int>(t));
+#endif
+            std::vector<double> rates;
+            double contacts = 0.0;
+            for (long r = 0; r < repeats; ++r) {
+                auto s = make_bed(static_cast<std::size_t>(n));
+                BinaryReader rd = BinaryReader::from_image(image, "bed", "tabor-bench-bed", 1);
+                s->load_state(rd);
+                const auto t0 = std::chrono::steady_clock::now();
+                for (long k = 0; k < steps; ++k) s->advance();
+                const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                rates.push_back(static_cast<double>(n) * steps / wall);
+                contacts = 2.0 * s->pair_contacts() / n;
+            }
+            std::sort(rates.begin(), rates.end());
+            const double med = rates[rates.size() / 2];
+            if (t == threads.front()) base_rate = med;
+            std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f particle-steps/s=%.4g (median of %ld x %ld steps)%s\n", n, t,
+                        contacts, med, repeats, steps,
+                        t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str());
+            std::fflush(stdout);
+        }
+    }
+    return 0;
+}
