@@ -57,7 +57,8 @@ std::vector<std::string> timeseries_columns(const Simulation& sim) {
     std::vector<std::string> c = {"time_s", "step", "stage", "particles", "kinetic_energy_j", "translational_kinetic_energy_j", "max_speed_m_s", "pair_contacts",
                                   "wall_contacts"};
     for (const auto& g : sim.geometries)
-        for (const char* k : {"force_x_n", "force_y_n", "force_z_n", "position_x_m", "position_y_m", "position_z_m"})
+        for (const char* k : {"force_x_n", "force_y_n", "force_z_n", "torque_x_nm", "torque_y_nm", "torque_z_nm", "position_x_m",
+                              "position_y_m", "position_z_m"})
             c.push_back(g->name() + "_" + k);
     return c;
 }
@@ -73,8 +74,8 @@ std::vector<double> timeseries_row(const Simulation& sim, std::uint64_t stage) {
                              static_cast<double>(sim.pair_contacts()),
                              static_cast<double>(sim.wall_contact_count())};
     for (const auto& g : sim.geometries) {
-        const Vec3 f = g->force(), x = g->position();
-        for (double v : {f.x, f.y, f.z, x.x, x.y, x.z}) r.push_back(v);
+        const Vec3 f = g->force(), m = g->torque(), x = g->position();
+        for (double v : {f.x, f.y, f.z, m.x, m.y, m.z, x.x, x.y, x.z}) r.push_back(v);
     }
     return r;
 }
@@ -426,8 +427,8 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     fin["bed_top_z_m"] = sim.particles.size() ? zmax : 0.0;
     nlohmann::json geos = nlohmann::json::object();
     for (const auto& g : sim.geometries) {
-        const Vec3 f = g->force(), x = g->position();
-        geos[g->name()] = {{"force_n", {f.x, f.y, f.z}}, {"position_m", {x.x, x.y, x.z}}};
+        const Vec3 f = g->force(), m = g->torque(), x = g->position();
+        geos[g->name()] = {{"force_n", {f.x, f.y, f.z}}, {"torque_nm", {m.x, m.y, m.z}}, {"position_m", {x.x, x.y, x.z}}};
     }
     fin["geometries"] = geos;
     j["final"] = fin;

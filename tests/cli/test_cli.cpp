@@ -1,0 +1,126 @@
+// The `tabor` program as a user runs it: contact curves, version, and SIGINT with a checkpoint.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "tabor/dem/contact_laws.hpp"
+
+namespace {
+
+std::string run_capture(const std::string& cmd, int& rc) {
+    std::string out;
+    FILE* p = popen(cmd.c_str(), "r");
+    char buf[4096];
+    while (p && fgets(buf, sizeof buf, p)) out += buf;
+    const int status = p ? pclose(p) : -1;
+    rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return out;
+}
+
+std::string fmt_double(double v) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    return os.str();
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+    auto p = std::filesystem::temp_directory_path() / ("tabor_test_cli_" + name + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p;
+}
+
+}  // namespace
+
+TEST(Cli, Version) {
+    int rc = 0;
+    const std::string out = run_capture(std::string(TABOR_CLI) + " --version", rc);
+    EXPECT_EQ(rc, 0);
+    EXPECT_NE(out.find("tabor "), std::string::npos);
+}
+
+// `tabor contact` prints the law the force loop uses. Hysteretic JKR, PA6 pair, w = 4e-3 J/m²:
+// the retraction branch's minimum is the pull-off −1.5πwR* (Johnson 1971), the approach branch just
+// after first touch is −(8/9)·1.5πwR*, and it ends at δ_c (PHYSICS_NOTES.md).
+TEST(Cli, ContactCurveJkrHysteretic) {
+    const double w = 4e-3, r = 27.5e-6, rs = 0.5 * r;
+    const double es = tabor::contact::effective_modulus(3.4e9, 0.35, 3.4e9, 0.35);
+    const double fc = 1.5 * M_PI * w * rs;
+    const double dc = tabor::contact::jkr_critical_overlap(w, es, rs);
+    int rc = 0;
+    const std::string cmd = std::string(TABOR_CLI) + " contact --law jkr_hysteretic --work-of-adhesion 4e-3 --radius 27.5e-6 " +
+                            "--overlap-range " + fmt_double(dc) + " 2e-8 4001 --format json";
+    const auto j = nlohmann::json::parse(run_capture(cmd, rc));
+    ASSERT_EQ(rc, 0);
+    EXPECT_NEAR(j["jkr_pull_off_force_n"].get<double>() / fc, 1.0, 1e-12);
+    double fmin = 0, f_touch = NAN;
+    for (const auto& row : j["curve"]) {
+        fmin = std::min(fmin, row["retract_force_n"].get<double>());
+        if (std::isnan(f_touch) && row["overlap_m"].get<double>() >= 0.0) f_touch = row["force_n"].get<double>();
+        if (row["overlap_m"].get<double>() < 0.0) EXPECT_EQ(row["force_n"].get<double>(), 0.0) << "no force before first touch";
+    }
+    // a 4001-point sweep samples the minimum to ~1e-6 relative (the curve is quadratic there)
+    EXPECT_NEAR(fmin / -fc, 1.0, 1e-5);
+    EXPECT_NEAR(f_touch / (-8.0 / 9.0 * fc), 1.0, 1e-2);  // first sample at δ ≥ 0, within one step of the touch
+}
+
+// EDEM convention: --edem-interfacial-energy Γ gives the same curve as --work-of-adhesion 2Γ.
+TEST(Cli, ContactEdemConventionFactorTwo) {
+    int rc1 = 0, rc2 = 0;
+    const std::string base = std::string(TABOR_CLI) + " contact --law jkr_edem_v1 --overlap-range -1e-9 1e-8 11 ";
+    const std::string a = run_capture(base + "--edem-interfacial-energy 2e-3", rc1);
+    const std::string b = run_capture(base + "--work-of-adhesion 4e-3", rc2);
+    EXPECT_EQ(rc1, 0);
+    EXPECT_EQ(rc2, 0);
+    EXPECT_EQ(a, b);
+    int rc3 = 0;
+    run_capture(base + "--edem-interfacial-energy 2e-3 --work-of-adhesion 4e-3 2>/dev/null", rc3);
+    EXPECT_EQ(rc3, 2) << "both conventions at once must be refused";
+}
+
+// SIGINT: the run stops at the end of the current step with a checkpoint and exit code 3; the
+// restart finishes with exit code 0.
+TEST(Cli, SigintWritesCheckpointAndRestartFinishes) {
+    const auto dir = temp_dir("sigint");
+    const std::string scenario = std::string(TABOR_SOURCE_DIR) + "/examples/demo/settle_pa6.toml";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const std::string out = (dir / "out").string();
+        std::freopen("/dev/null", "w", stderr);
+        execl(TABOR_CLI, TABOR_CLI, "run", scenario.c_str(), "--out", out.c_str(), "--threads", "1", "--set",
+              "output.checkpoint_interval_s=0", "--set", "stages.0.max_duration_s=1.5e-3", static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    // wait until the run has started writing, then interrupt
+    for (int k = 0; k < 200 && !std::filesystem::exists(dir / "out" / "timeseries.csv"); ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 3);
+    ASSERT_TRUE(std::filesystem::exists(dir / "out" / "checkpoint.tabor"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / "summary.json"));
+    int rc = 0;
+    run_capture(std::string(TABOR_CLI) + " run " + scenario + " --quiet --threads 2 --set output.checkpoint_interval_s=0 --set stages.0.max_duration_s=1.5e-3 --out " +
+                    (dir / "out").string() + " --restart " + (dir / "out" / "checkpoint.tabor").string() + " 2>&1",
+                rc);
+    EXPECT_EQ(rc, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+    std::filesystem::remove_all(dir);
+}
