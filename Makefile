@@ -31,7 +31,7 @@ test: build
 
 bench: build
 	@scripts/install_deps.sh core bench
-	$(BUILD)/bench/bench_settle
+	cd $(BUILD) && ./bench/bench_settle --cache bench_cache
 
 clean:
 	rm -rf $(BUILD)

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -199,6 +200,18 @@ void write_snapshot(const std::filesystem::path& out, const Simulation& sim, Run
     write_particles_vtu(out / rel, p.x, pd);
     st.vtk_entries.push_back({sim.time, rel});
     PvdSeries(out / "particles.pvd", st.vtk_entries).write();
+    if (!sim.geometries.empty()) {
+        // walls in their current pose; an infinite plane is drawn as a square of the domain's size
+        const double extent = std::max({sim.domain.length(0), sim.domain.length(1), sim.domain.length(2)});
+        std::vector<std::array<Vec3, 3>> tris;
+        for (const auto& g : sim.geometries)
+            for (const Triangle& t : g->surface_triangles(48, extent)) tris.push_back({t.a, t.b, t.c});
+        const std::string grel = fmt::format("vtk/geometry_{:06d}.vtu", st.vtk_index - 1);
+        write_surface_vtu(out / grel, tris);
+        std::vector<PvdSeries::Entry> gentries;
+        for (const auto& e : st.vtk_entries) gentries.push_back({e.time, fmt::format("vtk/geometry_{}", e.file.substr(e.file.find('_') + 1))});
+        PvdSeries(out / "geometry.pvd", gentries).write();
+    }
 }
 
 nlohmann::json toml_to_json(const std::string& toml_text) {
@@ -435,7 +448,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     nlohmann::json factories = nlohmann::json::object();
     for (const Factory& f : sc.factories) factories[f.name] = {{"created", f.created}, {"created_mass_kg", f.created_mass_kg}};
     j["factories"] = factories;
-    j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"checkpoint", "checkpoint.tabor"}};
+    j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"paraview_geometry", "geometry.pvd"}, {"checkpoint", "checkpoint.tabor"}};
     write_text_file_atomic(out / "summary.json", j.dump(2) + "\n");
     result.status = RunStatus::finished;
     result.message = fmt::format("finished: {} stages, {} steps, t = {:.6g} s, {:.3g} particle-steps/s, wall {:.1f} s", st.records.size(), sim.step, sim.time,

@@ -59,6 +59,10 @@ public:
     /// Axis-aligned bounding box of the surface (world frame, current pose). Unbounded directions
     /// (Plane) are reported as -/+infinity: callers that bin geometries into a grid must clamp.
     virtual void bounding_box(Vec3& lo, Vec3& hi) const = 0;
+    /// The surface as triangles in the world frame, current pose, for ParaView output. Curved
+    /// surfaces use `segments` facets around the circumference; an infinite plane is drawn as a
+    /// square of side `extent_m` centred on its reference point.
+    virtual std::vector<Triangle> surface_triangles(int segments, double extent_m) const = 0;
 
     // --- motion ---------------------------------------------------------------------------------
     /// Velocity of the surface material point at world position p: v + w x (p - c).
@@ -146,6 +150,7 @@ public:
     Plane(const Vec3& point_m, const Vec3& normal, std::string name = "plane", int material = 0);
     void contacts(const Vec3& centre, double cutoff, std::vector<SurfaceContact>& out) const override;
     void bounding_box(Vec3& lo, Vec3& hi) const override;
+    std::vector<Triangle> surface_triangles(int segments, double extent_m) const override;
     Vec3 normal() const { return world_direction(normal_); }  ///< current world normal
 
 private:
@@ -160,6 +165,7 @@ public:
          int material = 0);
     void contacts(const Vec3& centre, double cutoff, std::vector<SurfaceContact>& out) const override;
     void bounding_box(Vec3& lo, Vec3& hi) const override;
+    std::vector<Triangle> surface_triangles(int segments, double extent_m) const override;
     Vec3 centre() const { return position(); }
     Vec3 normal() const { return world_direction(normal_); }
     double radius() const { return radius_; }
@@ -177,6 +183,7 @@ class RevolvedShell : public Geometry {
 public:
     void contacts(const Vec3& centre, double cutoff, std::vector<SurfaceContact>& out) const override;
     void bounding_box(Vec3& lo, Vec3& hi) const override;
+    std::vector<Triangle> surface_triangles(int segments, double extent_m) const override;
     Vec3 axis() const { return world_direction(axis_); }
     Vec3 axis_point() const { return position(); }
     double z0() const { return z0_; }
@@ -225,6 +232,7 @@ public:
                  const Vec3& outward, std::string name = "half_cylinder", int material = 0);
     void contacts(const Vec3& centre, double cutoff, std::vector<SurfaceContact>& out) const override;
     void bounding_box(Vec3& lo, Vec3& hi) const override;
+    std::vector<Triangle> surface_triangles(int segments, double extent_m) const override;
     Vec3 axis() const { return world_direction(axis_); }
     Vec3 outward() const { return world_direction(out_); }
     double radius() const { return radius_; }
@@ -247,6 +255,7 @@ public:
     Box(const Vec3& min_corner_m, const Vec3& max_corner_m, std::string name = "box", int material = 0);
     void contacts(const Vec3& centre, double cutoff, std::vector<SurfaceContact>& out) const override;
     void bounding_box(Vec3& lo, Vec3& hi) const override;
+    std::vector<Triangle> surface_triangles(int segments, double extent_m) const override;
     const Vec3& local_min() const { return lo_; }
     const Vec3& local_max() const { return hi_; }
 
@@ -288,6 +297,7 @@ public:
 
     void contacts(const Vec3& centre, double cutoff, std::vector<SurfaceContact>& out) const override;
     void bounding_box(Vec3& lo, Vec3& hi) const override;
+    std::vector<Triangle> surface_triangles(int segments, double extent_m) const override;
 
     std::size_t num_triangles() const { return tris_.size(); }
     std::size_t num_vertices() const { return verts_.size(); }
