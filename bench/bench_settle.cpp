@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -30,6 +32,16 @@
 using namespace tabor::dem;
 
 namespace {
+
+/// Resident memory of this process (bytes), from /proc/self/statm.
+double resident_bytes() {
+    long pages = 0, resident = 0;
+    if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+        std::fclose(f);
+    }
+    return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
 
 std::vector<long> parse_list(const std::string& s) {
     std::vector<long> out;
@@ -50,7 +62,7 @@ std::unique_ptr<Simulation> make_bed(std::size_t n) {
     const double solid = n * vp;
     const double depth = 12 * 55e-6;
     const double side = std::max(std::sqrt(solid / 0.55 / depth), 6 * 95e-6);
-    const double fill_h = solid / (0.22 * side * side);
+    const double fill_h = solid / (0.18 * side * side);
     sim->domain.lo = {0, 0, -0.1e-3};
     sim->domain.hi = {side, side, fill_h + 0.3e-3};
     sim->domain.periodic[0] = sim->domain.periodic[1] = true;
@@ -78,6 +90,7 @@ std::unique_ptr<Simulation> make_bed(std::size_t n) {
     f.region.hi = {side, side, fill_h};
     f.region.wraps[0] = f.region.wraps[1] = true;
     f.target_count = n;
+    f.max_attempts = 20000;
     std::mt19937_64 rng(2024);
     run_static_factory(*sim, f, rng);
     sim->initialize();
@@ -171,8 +184,9 @@ int main(int argc, char** argv) {
             omp_set_num_threads(static_cast<int>(t));
 #endif
             std::vector<double> rates;
-            double contacts = 0.0;
+            double contacts = 0.0, bytes_per_particle = 0.0;
             for (long r = 0; r < repeats; ++r) {
+                const double rss0 = resident_bytes();
                 auto s = make_bed(static_cast<std::size_t>(n));
                 BinaryReader rd = BinaryReader::from_image(image, "bed", "tabor-bench-bed", 1);
                 s->load_state(rd);
@@ -181,12 +195,13 @@ int main(int argc, char** argv) {
                 const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 rates.push_back(static_cast<double>(n) * steps / wall);
                 contacts = 2.0 * s->pair_contacts() / n;
+                bytes_per_particle = std::max(bytes_per_particle, (resident_bytes() - rss0) / n);  // growth of the resident set (upper bound: allocator slack)
             }
             std::sort(rates.begin(), rates.end());
             const double med = rates[rates.size() / 2];
             if (t == threads.front()) base_rate = med;
-            std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f particle-steps/s=%.4g (median of %ld x %ld steps)%s\n", n, t,
-                        contacts, med, repeats, steps,
+            std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f particle-steps/s=%.4g memory<=%.0fB/particle (median of %ld x %ld steps)%s\n",
+                        n, t, contacts, med, bytes_per_particle, repeats, steps,
                         t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str());
             std::fflush(stdout);
         }

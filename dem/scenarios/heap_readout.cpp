@@ -1,5 +1,5 @@
 // Tabor DEM — heap angle-of-repose readout (see readouts.hpp for the algorithm).
-#include "readouts.hpp"
+#include "tabor/dem/scenarios/readouts.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -100,23 +100,36 @@ HeapReadout measure_heap(const std::vector<Vec3>& positions, const std::vector<d
     out.radial_bin_m = w;
     out.apex_z_m = apex;
 
-    // 2. Surface points: highest top per (sector, bin).
+    // 2. Surface points: highest top per surface cell (sector, radial bin, azimuthal sub-cell).
     const int S = opt.sectors;
     const int nb = static_cast<int>(std::floor(rho_max / w)) + 1;
     const double dphi = 2.0 * std::numbers::pi / S;
-    std::vector<int> best(static_cast<std::size_t>(S) * nb, -1);
+    const double arc = opt.surface_cell_arc_m == 0.0 ? 3.0 * w : opt.surface_cell_arc_m;
+    std::vector<int> nsub(static_cast<std::size_t>(nb), 1);
+    std::vector<std::size_t> offset(static_cast<std::size_t>(nb) + 1, 0);
+    for (int b = 0; b < nb; ++b) {
+        if (arc > 0.0)
+            nsub[static_cast<std::size_t>(b)] =
+                std::max(1, static_cast<int>(std::lround(dphi * (b + 0.5) * w / arc)));
+        offset[static_cast<std::size_t>(b) + 1] = offset[static_cast<std::size_t>(b)] +
+                                                  static_cast<std::size_t>(nsub[static_cast<std::size_t>(b)]);
+    }
+    const std::size_t per_sector = offset[static_cast<std::size_t>(nb)];
+    std::vector<int> best(static_cast<std::size_t>(S) * per_sector, -1);
     for (std::size_t k = 0; k < pp.size(); ++k) {
-        int s = static_cast<int>(pp[k].phi / dphi);
-        s = std::clamp(s, 0, S - 1);
+        const int s = std::clamp(static_cast<int>(pp[k].phi / dphi), 0, S - 1);
         const int b = std::min(nb - 1, static_cast<int>(pp[k].rho / w));
-        int& slot = best[static_cast<std::size_t>(s) * nb + b];
+        const int ns = nsub[static_cast<std::size_t>(b)];
+        const int sub = std::clamp(static_cast<int>((pp[k].phi - s * dphi) / dphi * ns), 0, ns - 1);
+        int& slot = best[static_cast<std::size_t>(s) * per_sector + offset[static_cast<std::size_t>(b)] +
+                         static_cast<std::size_t>(sub)];
         if (slot < 0 || pp[k].top > pp[static_cast<std::size_t>(slot)].top) slot = static_cast<int>(k);
     }
     std::vector<std::vector<SurfacePoint>> surf(static_cast<std::size_t>(S));
     std::vector<double> outer;
     for (int s = 0; s < S; ++s)
-        for (int b = 0; b < nb; ++b) {
-            const int k = best[static_cast<std::size_t>(s) * nb + b];
+        for (std::size_t q = 0; q < per_sector; ++q) {
+            const int k = best[static_cast<std::size_t>(s) * per_sector + q];
             if (k < 0) continue;
             const SurfacePoint sp{pp[static_cast<std::size_t>(k)].rho, pp[static_cast<std::size_t>(k)].top};
             surf[static_cast<std::size_t>(s)].push_back(sp);

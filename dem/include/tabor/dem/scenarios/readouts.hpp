@@ -26,6 +26,15 @@ struct HeapOptions {
     double sector_offset_rad = 0.0;
     /// Radial bin width (m); <= 0 means one mean particle diameter (2 * mean radius).
     double radial_bin_m = 0.0;
+    /// Surface cells: each (sector, radial bin) is split in azimuth into
+    /// n = max(1, round(sector_angle * rho_bin_centre / arc)) equal sub-cells, arc = this value
+    /// (0: three radial bin widths, cells of about 3 w^2; < 0: no split, one cell per sector and
+    /// bin — the plain "max per radial bin per sector"). Near-equal-area cells matter: the
+    /// maximum over a cell whose area grows with rho sits closer to the true surface at large
+    /// rho, which flattens the fit. Measured on the tests' rough synthetic cones (fill 0.55,
+    /// 6 seeds each, 20/37/45 deg): mean error -0.3 deg without the split, -0.1 to +0.05 deg with
+    /// arc = w (worst 0.4), -0.03 to +0.02 deg with arc = 3w (worst 0.27).
+    double surface_cell_arc_m = 0.0;
     /// Flank fit range, as fractions of the heap height H above the base level.
     double fit_low_fraction = 0.2;
     double fit_high_fraction = 0.8;
@@ -80,9 +89,11 @@ struct HeapReadout {
 /// Algorithm:
 ///  1. Keep particles with centre z <= max_centre_z_m and centre radius <= max_radius_m.
 ///     rho = hypot(x - axis_x, y - axis_y); sector from the azimuth (HeapOptions::sectors);
-///     radial bin b = floor(rho / w), w = radial_bin_m (default: mean diameter).
-///  2. Top surface: in every (sector, bin) the particle with the largest top z + r gives one
-///     surface point (rho_p, z_p + r_p) — the exact position of that sphere's highest point.
+///     radial bin b = floor(rho / w), w = radial_bin_m (default: mean diameter); azimuthal
+///     sub-cell within the sector (HeapOptions::surface_cell_arc_m).
+///  2. Top surface: in every surface cell (sector, bin, sub-cell) the particle with the largest
+///     top z + r gives one surface point (rho_p, z_p + r_p) — the exact position of that
+///     sphere's highest point. A sector's points are those of its cells.
 ///  3. Base level: given, or estimated (HeapOptions::base_level_m). apex = max(z + r) over the
 ///     particles used; H = apex - base.
 ///  4. Per sector, fit z = a + b rho by least squares. First pass: the sector's surface points
@@ -109,10 +120,12 @@ struct UniaxialOptions {
     /// Minimum plateau length as a fraction of the displacement range x_max - x_min.
     double min_length_fraction = 0.10;
     /// Maximum relative slope |dF/dx| * (x_max - x_min) / F_mean of the least-squares line
-    /// through the raw data over the plateau (a linear rise from zero has >= 1).
+    /// through the raw data over the plateau and over each of its two halves (a linear rise
+    /// from zero has >= 1; the halves reject a rounded peak).
     double max_relative_slope = 0.30;
     /// A peak is reported if the smoothed force before the plateau exceeds the plateau mean by
-    /// more than this fraction (without a plateau: if it is followed by a drop of this fraction).
+    /// more than this fraction (without a plateau: the global maximum of the smoothed force, if
+    /// it is followed by a drop to max / (1 + this)).
     double peak_margin_rel = 0.15;
 };
 
@@ -126,7 +139,7 @@ struct UniaxialReadout {
     double plateau_start_m = 0.0;        ///< displacement at the plateau start / end
     double plateau_end_m = 0.0;
     std::size_t plateau_first_index = 0, plateau_last_index = 0;  ///< inclusive
-    double plateau_relative_slope = 0.0; ///< |slope| * x_range / mean over the plateau
+    double plateau_relative_slope = 0.0; ///< max over the plateau and its halves (step 3)
     /// What ends the plateau: "rise" (late rise), "drop" or "end_of_data"; empty without plateau.
     std::string plateau_end_cause;
     std::optional<double> peak_force_n;        ///< smoothed peak, if one exists
@@ -147,16 +160,21 @@ struct UniaxialReadout {
 ///     max(Fs) <= (1 + band_rel) * min(Fs) and min(Fs) > 0 (two pointers, monotone deques).
 ///  3. Keep candidates with x_j - x_i >= min_length_fraction * x_range and relative slope
 ///     |s| * x_range / mean(F) <= max_relative_slope, s the least-squares slope of the raw F
-///     on [i, j]; the plateau is the longest kept one (ties: the first).
+///     on [i, j], and the same on [i, m] and [m, j], m = i + (j - i)/2; the plateau is the
+///     longest kept one (ties: the first).
 ///  4. Plateau mean and standard deviation of the raw force on [i, j]; end cause from Fs[j+1].
 ///  5. Peak: max of Fs before the plateau start, reported if > (1 + peak_margin_rel) * mean.
-///     Without a plateau: the first maximum of Fs followed later by Fs <= max/(1 + margin).
+///     Without a plateau: the global maximum of Fs, if followed later by Fs <= max/(1 + margin).
+///     The median flattens a sharp peak: a triangular peak 0.15 of the range wide reads ~4 % low
+///     with the default window.
 ///  Strengths are forces divided by area_m2.
 UniaxialReadout measure_uniaxial(const std::vector<double>& displacement_m,
                                  const std::vector<double>& force_n, double area_m2,
                                  const UniaxialOptions& options = {});
 
-/// The centred moving median used above (window made odd, truncated at the ends). Exposed for
+/// The centred moving median used above (window made odd, truncated at the ends: point i uses
+/// [max(0, i - w/2), min(n - 1, i + w/2)], the mean of the two middle values for an even count).
+/// Finite values only. O(n w) worst case with a small constant (sorted window). Exposed for
 /// plotting the smoothed curve.
 std::vector<double> moving_median(const std::vector<double>& values, int window);
 
@@ -185,7 +203,7 @@ struct SpreadingOptions {
     /// A cell is covered when its packing fraction is >= this.
     double coverage_min_packing = 0.05;
     /// Gauss-Legendre points per smooth sub-interval of the height integration (1..16).
-    int quadrature_points = 8;
+    int quadrature_points = 12;
 };
 
 struct SpreadingReadout {
@@ -224,10 +242,12 @@ struct SpreadingReadout {
 /// [z_plate, z_plate + thickness]) = integral over z of the area of (disc of radius
 /// sqrt(r^2 - (z - zc)^2)) ∩ rectangle. The area is computed in closed form (chord integrals);
 /// the z integral is split at the heights where the disc radius equals the distance from the
-/// centre to a rectangle edge line or corner (where the area is not smooth) and each piece is
-/// integrated with Gauss-Legendre (quadrature_points), which is exact to rounding for spheres
-/// whose disc stays inside the cell and accurate to ~1e-12 relative otherwise. Spheres whose
-/// disc lies inside one cell use the analytic slab formula.
+/// centre to a rectangle edge line or corner (where the area is not smooth), each piece is
+/// mapped by z = a + (b - a)(3t^2 - 2t^3) (removes the (z - z_k)^(3/2) end behaviour) and
+/// integrated with Gauss-Legendre in t (quadrature_points). Spheres whose disc lies inside one
+/// cell use the closed-form slab formula (exact). Measured worst relative error of the sum over
+/// a 16 x 16 partition (cell 0.37 r, 200 random spheres): 3e-8 (8 points), 2e-10 (12),
+/// 2e-11 (16); with cells larger than the spheres the sums agree to ~1e-15.
 /// Packing fraction = solid volume / (cell area * thickness). Coverage, roughness (over covered
 /// cells), empty patches (4-connectivity, periodic where the region is) and masses as in the
 /// field comments.
@@ -244,7 +264,7 @@ double disc_rectangle_area(double cx, double cy, double rho, double x0, double x
 /// Volume of the sphere (centre c, radius r) inside the box [x0,x1] x [y0,y1] x [z0,z1] (m^3),
 /// by the method described at measure_spreading().
 double sphere_box_volume(const Vec3& c, double r, double x0, double x1, double y0, double y1,
-                         double z0, double z1, int quadrature_points = 8);
+                         double z0, double z1, int quadrature_points = 12);
 
 /// Volume of the sphere between the planes z0 < z1 (spherical segment, closed form).
 double sphere_slab_volume(double zc, double r, double z0, double z1);

@@ -1,0 +1,67 @@
+// Tabor verification — single contacts run through the REAL DEM engine (Simulation: neighbour
+// list, force loop, velocity Verlet), so that the harness can compare them with the independent
+// ODE references. Nothing here computes a contact force itself.
+#pragma once
+
+#include <vector>
+
+#include "tabor/dem/interaction.hpp"
+#include "tabor/dem/vec3.hpp"
+
+namespace tabor::verification {
+
+/// Two bodies: sphere a, and sphere b (radius_b_m finite) or a rigid flat wall (radius_b_m = +inf;
+/// then material b is the wall's, and E = +inf makes it rigid).
+struct ProbeBodies {
+    dem::Material a{"a", 0, 0, 0};
+    dem::Material b{"b", 0, 0, 0};
+    double radius_a_m = 0.0;
+    double radius_b_m = 0.0;
+};
+
+/// An impact: relative normal approach speed, tangential speed of a's centre relative to b, and a's
+/// initial spin (b starts without spin), at a time step that is `timestep_fraction` of the
+/// Rayleigh step of the smaller sphere.
+struct ImpactCase {
+    ProbeBodies bodies;
+    dem::Interaction law;
+    double normal_speed_m_s = 1.0;
+    double tangential_speed_m_s = 0.0;
+    dem::Vec3 spin_a_rad_s{};  ///< about the axis perpendicular to the normal (y), for oblique cases
+    double timestep_fraction = 0.1;
+    double max_time_s = 0.0;   ///< 0: 200 Hertz contact durations
+};
+
+struct ImpactOutcome {
+    bool separated = false;           ///< false: captured (stuck) within max_time_s
+    double peak_overlap_m = 0.0;
+    double peak_force_n = 0.0;        ///< largest repulsive normal force
+    double contact_duration_s = 0.0;  ///< from first interaction to separation (zero crossings interpolated)
+    double normal_restitution = 0.0;  ///< −v_n'/v_n of the relative velocity
+    double tangential_velocity_after_m_s = 0.0;  ///< of the contact point, relative
+    double spin_a_after_rad_s = 0.0;  ///< y component
+    double centre_tangential_velocity_after_m_s = 0.0;  ///< of a's centre relative to b
+    double dissipated_energy_j = 0.0;
+    double time_step_s = 0.0;
+    std::vector<double> overlap_m, force_n;  ///< one sample per step while interacting
+};
+
+/// Run an impact through the engine. For a wall the sphere falls onto a plane z = 0 along −z; for a
+/// pair the spheres approach along x.
+ImpactOutcome dem_impact(const ImpactCase& c);
+
+/// Quasi-static pull-off under displacement control through the engine: sphere a is made very
+/// heavy (its mass and inertia × 1e12, so it does not move) and a flat wall (or, for a pair, a
+/// second equally heavy sphere moved by... — here: a wall) approaches at `speed_m_s` to
+/// `max_overlap_m`, then withdraws until the contact breaks. The wall's force is recorded.
+struct PullOffOutcome {
+    std::vector<double> overlap_m, force_n;  ///< force on the sphere along the outward normal (repulsive > 0)
+    double pull_off_force_n = 0.0;            ///< largest tension (positive number)
+    double separation_overlap_m = 0.0;        ///< overlap at which the force vanished on withdrawal
+    double dissipated_energy_j = 0.0;         ///< ∮ F dδ over the cycle
+    double time_step_s = 0.0;
+};
+PullOffOutcome dem_pull_off(const ProbeBodies& bodies, const dem::Interaction& law, double max_overlap_m, double speed_m_s,
+                            double timestep_fraction);
+
+}  // namespace tabor::verification
