@@ -30,12 +30,6 @@ constexpr std::uint64_t kCheckpointVersion = 1;
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-struct StageRecord {
-    std::string name, end_reason;
-    double start_time_s = 0.0, end_time_s = 0.0;
-    std::uint64_t start_step = 0, end_step = 0;
-};
-
 /// Everything of the run besides the simulation itself that a checkpoint must carry.
 struct RunnerState {
     std::uint64_t stage = 0;
@@ -448,6 +442,18 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     nlohmann::json factories = nlohmann::json::object();
     for (const Factory& f : sc.factories) factories[f.name] = {{"created", f.created}, {"created_mass_kg", f.created_mass_kg}};
     j["factories"] = factories;
+    if (sc.driver) {
+        const std::vector<std::string> columns = timeseries_columns(sim);
+        const RunData data{sc, columns, st.rows, st.records, out};
+        j["scenario_kind"] = sc.driver->kind();
+        try {
+            for (const auto& [k, v] : sc.driver->readout(data).items()) j[k] = v;
+        } catch (const std::exception& e) {
+            // the run itself is kept: its summary, series and checkpoint are still written
+            j["readout_error"] = e.what();
+            if (!opt.quiet) fmt::print(stderr, "tabor: readout of the '{}' scenario failed: {}\n", sc.driver->kind(), e.what());
+        }
+    }
     j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"paraview_geometry", "geometry.pvd"}, {"checkpoint", "checkpoint.tabor"}};
     write_text_file_atomic(out / "summary.json", j.dump(2) + "\n");
     result.status = RunStatus::finished;

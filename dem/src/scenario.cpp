@@ -494,9 +494,15 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         sc->stages.push_back(std::move(s));
     }
     if (sc->stages.empty()) root.fail("stages", "at least one [[stages]] entry", "none");
+    // 10. the scenario driver (heap, uniaxial, spreading, ...) reads its own options
+    if (auto d = root.optional_table("scenario")) sc->driver = make_scenario_driver(*d, *sc);
+    else {
+        toml::table empty;
+        sc->driver = make_scenario_driver(TableReader(empty, path, "scenario", 0), *sc);
+    }
     root.finish();
 
-    // 10. physical consistency that needs everything above
+    // 11. physical consistency that needs everything above
     if (sim.dt <= 0.0) sim.dt = sim.timestep_fraction * sim.rayleigh_time_step();
     const double rmax = sim.max_radius();
     for (int k = 0; k < 3; ++k)

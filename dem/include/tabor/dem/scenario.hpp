@@ -12,6 +12,7 @@
 
 #include "tabor/dem/factory.hpp"
 #include "tabor/dem/protocol.hpp"
+#include "tabor/dem/scenarios/driver.hpp"
 #include "tabor/dem/simulation.hpp"
 
 namespace tabor::dem {
@@ -35,6 +36,7 @@ struct Scenario {
     std::vector<Factory> factories;
     std::vector<Stage> stages;
     OutputSettings output;
+    std::unique_ptr<ScenarioDriver> driver;  ///< from `[scenario]`; generic when absent
 };
 
 /// Read and validate a scenario. Throws ConfigError (file, line, key, expected, got) for bad input;

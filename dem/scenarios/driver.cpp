@@ -1,0 +1,30 @@
+#include "tabor/dem/scenarios/driver.hpp"
+
+#include <stdexcept>
+
+#include "tabor/dem/config.hpp"
+#include "tabor/dem/scenario.hpp"
+
+namespace tabor::dem {
+
+std::size_t RunData::column(const std::string& name) const {
+    for (std::size_t k = 0; k < columns.size(); ++k)
+        if (columns[k] == name) return k;
+    throw std::out_of_range("timeseries has no column '" + name + "'");
+}
+
+namespace {
+class GenericDriver final : public ScenarioDriver {
+public:
+    std::string kind() const override { return "generic"; }
+    nlohmann::json readout(const RunData&) const override { return nlohmann::json::object(); }
+};
+}  // namespace
+
+std::unique_ptr<ScenarioDriver> make_scenario_driver(const TableReader& t, const Scenario&) {
+    const std::string kind = t.choice("kind", {"generic"}, std::string("generic"));
+    t.finish();
+    return std::make_unique<GenericDriver>();
+}
+
+}  // namespace tabor::dem
