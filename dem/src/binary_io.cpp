@@ -21,10 +21,15 @@ constexpr char kMagic[8] = {'T', 'A', 'B', 'O', 'R', 'C', 'K', 'P'};
 constexpr std::uint32_t kSectionMarker = 0x54434553u;  // "SECT" in little-endian byte order
 constexpr std::uint64_t kMaxFormatName = 256;
 
-void put_u64(std::vector<std::byte>& out, std::uint64_t v) {
-    const auto* p = reinterpret_cast<const std::byte*>(&v);
-    out.insert(out.end(), p, p + sizeof v);
+/// Append raw bytes (resize + memcpy: vector::insert from a pointer range trips a GCC 12
+/// -Wstringop-overflow false positive here).
+void put_bytes(std::vector<std::byte>& out, const void* p, std::size_t n) {
+    const std::size_t at = out.size();
+    out.resize(at + n);
+    if (n) std::memcpy(out.data() + at, p, n);
 }
+
+void put_u64(std::vector<std::byte>& out, std::uint64_t v) { put_bytes(out, &v, sizeof v); }
 
 std::uint64_t get_u64(const std::byte* p) {
     std::uint64_t v;
@@ -129,14 +134,12 @@ std::vector<std::byte> BinaryWriter::file_image(std::string_view format_name, st
         throw std::invalid_argument("BinaryWriter: format name longer than 256 bytes");
     std::vector<std::byte> out;
     out.reserve(buf_.size() + 64 + format_name.size());
-    const auto* m = reinterpret_cast<const std::byte*>(kMagic);
-    out.insert(out.end(), m, m + sizeof kMagic);
+    put_bytes(out, kMagic, sizeof kMagic);
     put_u64(out, format_name.size());
-    const auto* f = reinterpret_cast<const std::byte*>(format_name.data());
-    out.insert(out.end(), f, f + format_name.size());
+    put_bytes(out, format_name.data(), format_name.size());
     put_u64(out, version);
     put_u64(out, buf_.size());
-    out.insert(out.end(), buf_.begin(), buf_.end());
+    put_bytes(out, buf_.data(), buf_.size());
     const std::uint64_t h = fnv1a64(std::span<const std::byte>(out).subspan(sizeof kMagic));
     put_u64(out, h);
     return out;
