@@ -3,6 +3,7 @@
 //   tabor run FILE [--set k=v]... [--out DIR] [--threads N] [--restart FILE] [--max-steps N]
 //   tabor contact --law NAME [material and adhesion options] --overlap-range LO HI N [--format csv|json]
 //   tabor report DIR
+//   tabor verify [--case NAME]... [--quick] [--out DIR] [--list]
 //
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
@@ -22,6 +23,9 @@
 #include "tabor/dem/contact_force.hpp"
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/scenario.hpp"
+#ifdef TABOR_HAVE_VERIFY
+#include "tabor/verification/harness.hpp"
+#endif
 
 using namespace tabor::dem;
 
@@ -230,6 +234,18 @@ int main(int argc, char** argv) {
     auto* report = app.add_subcommand("report", "Render OUT/report.html (figures with matplotlib) from the JSON/CSV a run wrote.");
     report->add_option("dir", report_dir, "output directory of a run")->required()->check(CLI::ExistingDirectory);
 
+#ifdef TABOR_HAVE_VERIFY
+    std::vector<std::string> verify_cases;
+    bool verify_quick = false, verify_list = false;
+    std::string verify_out = "out/verify";
+    auto* verify = app.add_subcommand("verify", "Verify the contact laws: single contacts through the DEM engine against CVODE "
+                                                "single-contact ODEs and closed forms. Writes OUT/verification.json and "
+                                                "OUT/verification.html; exit code 1 if any check fails.");
+    verify->add_option("--case", verify_cases, "run only this case (repeatable; --list shows them)");
+    verify->add_flag("--quick", verify_quick, "the quick subset, fewer time-step fractions (a few minutes)");
+    verify->add_option("--out", verify_out, "output directory (default out/verify)");
+    verify->add_flag("--list", verify_list, "list the cases and exit");
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -239,5 +255,24 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet);
     if (*contact) return cmd_contact(co);
     if (*report) return cmd_report(report_dir);
+#ifdef TABOR_HAVE_VERIFY
+    if (*verify) {
+        if (verify_list) {
+            for (const auto& c : tabor::verification::all_cases())
+                fmt::print("{:32s} {}{}\n", c.name, c.description, c.in_quick ? "" : "  [not in --quick]");
+            return 0;
+        }
+        tabor::verification::VerifyOptions vo;
+        vo.cases = verify_cases;
+        vo.quick = verify_quick;
+        vo.out_dir = verify_out;
+        try {
+            return tabor::verification::run_verification(vo) == 0 ? 0 : 1;
+        } catch (const std::invalid_argument& e) {
+            fmt::print(stderr, "tabor verify: {}\n", e.what());
+            return 2;
+        }
+    }
+#endif
     return 2;
 }

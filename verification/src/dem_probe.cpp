@@ -63,6 +63,7 @@ ImpactOutcome dem_impact(const ImpactCase& c) {
         sim->add_particle(1, rb, {rb + 0.5 * gap, 0, 0}, {-0.5 * c.normal_speed_m_s, 0, -0.5 * c.tangential_speed_m_s});
     }
     sim->particles.omega[0] = c.spin_a_rad_s;
+    if (!wall) sim->particles.omega[1] = c.spin_b_rad_s;
     sim->initialize();
 
     ImpactOutcome out;
@@ -81,31 +82,38 @@ ImpactOutcome dem_impact(const ImpactCase& c) {
         return wall ? p.force[0].z : -p.force[0].x;
     };
     bool interacting = false;
-    double t_first = 0.0, prev_t = sim->time;
+    double prev_t = sim->time, prev_d = overlap();
+    double t_start = NAN;
     while (sim->time < tmax) {
         sim->advance();
+        const double d = overlap();
         const bool now = sim->pair_contacts() + sim->wall_contact_count() > 0;
-        if (now && !interacting && out.overlap_m.empty()) t_first = prev_t;
+        if (std::isnan(t_start) && d >= c.start_overlap_m && prev_d < c.start_overlap_m)
+            t_start = prev_t + (sim->time - prev_t) * (c.start_overlap_m - prev_d) / (d - prev_d);
         if (now) {
-            const double d = overlap(), f = normal_force();
+            const double f = normal_force();
             out.overlap_m.push_back(d);
             out.force_n.push_back(f);
             out.peak_overlap_m = std::max(out.peak_overlap_m, d);
             out.peak_force_n = std::max(out.peak_force_n, f);
+            out.peak_tension_n = std::max(out.peak_tension_n, -f);
         }
         if (interacting && !now) {
             out.separated = true;
-            out.contact_duration_s = sim->time - t_first;
+            // the law stopped acting between the previous step and this one, at end_overlap_m
+            const double t_end = d < prev_d ? prev_t + (sim->time - prev_t) * (prev_d - c.end_overlap_m) / (prev_d - d) : sim->time;
+            out.contact_duration_s = t_end - t_start;
             break;
         }
         interacting = now;
         prev_t = sim->time;
+        prev_d = d;
     }
     const auto& p = sim->particles;
     if (wall) {
         out.normal_restitution = p.v[0].z / c.normal_speed_m_s;
         out.centre_tangential_velocity_after_m_s = p.v[0].x;
-        out.tangential_velocity_after_m_s = p.v[0].x + p.omega[0].y * ra;  // contact point at −R e_z: v + ω × (−R e_z)
+        out.tangential_velocity_after_m_s = p.v[0].x - p.omega[0].y * ra;  // contact point at −R e_z: v + ω × (−R e_z)
     } else {
         const Vec3 rel = p.v[1] - p.v[0];
         out.normal_restitution = rel.x / c.normal_speed_m_s;
@@ -113,6 +121,7 @@ ImpactOutcome dem_impact(const ImpactCase& c) {
         out.tangential_velocity_after_m_s = (p.v[0].z - p.omega[0].y * ra) - (p.v[1].z + p.omega[1].y * rb);
     }
     out.spin_a_after_rad_s = p.omega[0].y;
+    out.spin_b_after_rad_s = wall ? 0.0 : p.omega[1].y;
     out.dissipated_energy_j = e0 - sim->kinetic_energy();
     return out;
 }

@@ -408,7 +408,10 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
             sigma = sgn(k.Fstick);
             next = TMode::slip;
         } else if ((mode == TMode::slip && found[1]) || (mode == TMode::layer && found[1])) {
-            y[XI] = (k.St > 0.0) ? -(sigma * mu * k.N + k.ctt * k.vt) / k.St : 0.0;
+            // Enter stick with the spring a hair (1e-9 of the cap) inside the Coulomb cone: exactly on
+            // it, the stick root function starts at 0 and a rounding dip re-triggers slip at once
+            // (seen at rtol 1e-12 for Chung–Ooi test 4, Al alloy at 15°: a spurious slip reversal).
+            y[XI] = (k.St > 0.0) ? -(sigma * mu * k.N * (1.0 - 1e-9) + k.ctt * k.vt) / k.St : 0.0;
             next = TMode::stick;
         } else if (mode == TMode::layer && found[2]) {
             next = TMode::slip;

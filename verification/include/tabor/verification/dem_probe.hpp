@@ -27,19 +27,29 @@ struct ImpactCase {
     dem::Interaction law;
     double normal_speed_m_s = 1.0;
     double tangential_speed_m_s = 0.0;
-    dem::Vec3 spin_a_rad_s{};  ///< about the axis perpendicular to the normal (y), for oblique cases
+    /// Spins about y, the axis perpendicular to the normal and the tangential motion. Sign
+    /// convention of verification/single_contact_ode: the contact-point slip is
+    /// v_t = (u_a − u_b) − (l_a ω_a + l_b ω_b), u the tangential centre velocities.
+    dem::Vec3 spin_a_rad_s{};
+    dem::Vec3 spin_b_rad_s{};
     double timestep_fraction = 0.1;
     double max_time_s = 0.0;   ///< 0: 200 Hertz contact durations
+    double start_overlap_m = 0.0;  ///< where the law starts to act on approach (for the duration)
+    double end_overlap_m = 0.0;    ///< where it stops acting on separation
 };
 
 struct ImpactOutcome {
     bool separated = false;           ///< false: captured (stuck) within max_time_s
     double peak_overlap_m = 0.0;
     double peak_force_n = 0.0;        ///< largest repulsive normal force
-    double contact_duration_s = 0.0;  ///< from first interaction to separation (zero crossings interpolated)
+    double peak_tension_n = 0.0;      ///< largest attractive normal force (positive number; adhesive laws)
+    /// From the overlap where the law starts to act (0, or δ_c for EDEM's V1) to the overlap where
+    /// it stops (0 for Hertz/DMT, δ_c for JKR), both crossings linearly interpolated between steps.
+    double contact_duration_s = 0.0;
     double normal_restitution = 0.0;  ///< −v_n'/v_n of the relative velocity
     double tangential_velocity_after_m_s = 0.0;  ///< of the contact point, relative
     double spin_a_after_rad_s = 0.0;  ///< y component
+    double spin_b_after_rad_s = 0.0;
     double centre_tangential_velocity_after_m_s = 0.0;  ///< of a's centre relative to b
     double dissipated_energy_j = 0.0;
     double time_step_s = 0.0;

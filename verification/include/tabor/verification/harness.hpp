@@ -1,0 +1,71 @@
+// Tabor verification — the comparison harness behind `tabor verify`: cases run the DEM engine
+// (dem_probe.hpp) and an independent reference (analytic.hpp, single_contact_ode.hpp), and record
+// one Check per compared quantity with the tolerance stated once, as a physical statement.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tabor::verification {
+
+/// One compared quantity.
+struct Check {
+    std::string case_name;
+    std::string quantity;          ///< e.g. "peak_force_n"
+    double value = 0.0;            ///< the DEM's
+    double reference = 0.0;
+    std::string reference_source;  ///< "formula: ...", "paper: ...", "solver: CVODE BDF rtol 1e-10"
+    double rel_error = 0.0;        ///< |value − reference| / |reference| (absolute if reference = 0, see abs_reference)
+    double tolerance = 0.0;        ///< on rel_error
+    bool passed = false;
+    double timestep_fraction = 0.0;  ///< of the Rayleigh step, where the DEM ran at one
+    std::string note;
+};
+
+/// A curve for the report (e.g. force–overlap, DEM vs reference, or error vs Δt).
+struct Curve {
+    std::string case_name, name, x_label, y_label;
+    std::vector<std::string> series;                 ///< one label per y column
+    std::vector<double> x;
+    std::vector<std::vector<double>> y;              ///< y[series][point]
+    bool log_x = false, log_y = false;
+};
+
+/// What one case produces.
+struct CaseResult {
+    std::vector<Check> checks;
+    std::vector<Curve> curves;
+    nlohmann::json extra = nlohmann::json::object();  ///< case-specific findings (e.g. observed orders)
+};
+
+struct Case {
+    std::string name;
+    std::string description;
+    bool in_quick = true;   ///< part of `tabor verify --quick`
+    std::function<CaseResult(bool quick)> run;
+};
+
+/// All registered cases, in report order.
+const std::vector<Case>& all_cases();
+
+/// Build a Check: rel_error = |v − ref| / |ref|, passed = rel_error ≤ tol.
+Check make_check(const std::string& case_name, const std::string& quantity, double value, double reference, double tolerance,
+                 const std::string& source, double timestep_fraction = 0.0, const std::string& note = "");
+
+struct VerifyOptions {
+    std::vector<std::string> cases;  ///< empty: all (or the quick set)
+    bool quick = false;
+    std::filesystem::path out_dir = "out/verify";
+    bool render_html = true;
+};
+
+/// Run the selected cases, write OUT/verification.json, OUT/curves/*.csv and (with render_html)
+/// OUT/verification.html. Returns the number of failed checks. Throws std::invalid_argument for an
+/// unknown case name (listing the known ones).
+int run_verification(const VerifyOptions& opt);
+
+}  // namespace tabor::verification

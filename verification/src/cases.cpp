@@ -1,0 +1,404 @@
+// The verification cases of `tabor verify`: each runs single contacts through the real DEM
+// engine (dem_probe) and compares them with an independent reference (CVODE single-contact ODEs,
+// closed forms). Tolerances are physical statements, stated once in kTol below, at the time-step
+// fraction users actually pick (20 % of the Rayleigh step); the sweep over fractions is reported
+// as errors and observed orders, not as pass/fail.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "tabor/dem/contact_laws.hpp"
+#include "tabor/verification/analytic.hpp"
+#include "tabor/verification/benchmarks.hpp"
+#include "tabor/verification/dem_probe.hpp"
+#include "tabor/verification/harness.hpp"
+#include "tabor/verification/single_contact_ode.hpp"
+
+namespace tabor::verification {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const char* kOde = "solver: SUNDIALS CVODE (Adams, rtol 1e-12) single-contact ODE, verification/src/single_contact_ode.cpp";
+
+/// The accuracy Tabor promises at 20 % of the Rayleigh step (the fraction of the checks) for the
+/// laws whose force is continuous in time (Hertz, EDEM damping, Mindlin), and at 10 % for the
+/// adhesive laws: their force jumps when a contact forms or breaks (hysteretic JKR: to −8/9 F_c at
+/// δ = 0 and from −5/9 F_c at δ_c; DMT: ±2πwR* at δ = 0), or turns steeply near δ_c (EDEM V1),
+/// so the moment of the jump is resolved only to one step and they converge at first order. Their
+/// errors at 20 % are reported in the findings (errors_by_fraction, largest_fraction_within_1_percent).
+struct Tolerances {
+    double fraction = 0.2;
+    double fraction_adhesive = 0.1;
+    double fraction_jkr_impact = 0.05;  ///< Thornton–Ning curve (undamped hysteretic JKR near v_s)
+    double restitution = 0.005;       ///< 0.5 %: normal restitution
+    double peak_force = 0.01;         ///< 1 %
+    double peak_overlap = 0.01;       ///< 1 %
+    double duration = 0.01;           ///< 1 %: contact duration (crossings interpolated)
+    double adhesive_energy = 0.01;    ///< 1 %: energy lost in an adhesive impact
+    double pull_off = 0.01;           ///< 1 %: largest tension in an impact
+    double quasi_static = 0.002;      ///< 0.2 %: displacement-controlled pull-off force and cycle energy
+    double oblique = 0.02;            ///< 2 % of the impulse scale μ(1+e)v_n: rebound slip and spin
+};
+constexpr Tolerances kTol{};
+
+const std::vector<double> kFractions = {0.05, 0.1, 0.2, 0.4, 1.0};
+const std::vector<double> kQuickFractions = {0.1, 0.2, 0.4};
+
+dem::Interaction interaction_of(const NormalModelSpec& s, double friction = 0.0) {
+    dem::Interaction in;
+    in.normal = s.law;
+    in.work_of_adhesion_j_m2 = s.work_of_adhesion;
+    in.restitution = s.damping ? s.restitution : 1.0;
+    in.sliding_friction = friction;
+    in.rolling_friction = 0.0;
+    return in;
+}
+
+ProbeBodies probe_bodies(const BenchmarkCase& c) {
+    ProbeBodies b;
+    b.a = {c.material_i.name, c.material_i.E, c.material_i.nu, c.material_i.rho};
+    b.b = {c.material_j.name, c.material_j.E, c.material_j.nu, c.material_j.rho};
+    b.radius_a_m = c.radius_i;
+    b.radius_b_m = c.j_is_wall ? kInf : c.radius_j;
+    return b;
+}
+
+/// Least-squares slope of log(err) against log(fraction), over the points with err > 0.
+double observed_order(const std::vector<double>& f, const std::vector<double>& err) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+        if (!(err[k] > 0.0)) continue;
+        const double x = std::log(f[k]), y = std::log(err[k]);
+        sx += x; sy += y; sxx += x * x; sxy += x * y;
+        ++n;
+    }
+    if (n < 2) return NAN;
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+double rel(double v, double ref) { return ref != 0.0 ? std::abs(v - ref) / std::abs(ref) : std::abs(v); }
+
+/// A normal impact, DEM against CVODE, swept over time-step fractions.
+CaseResult normal_impact_case(const std::string& name, const ProbeBodies& bodies, const ContactPair& pair, const NormalModelSpec& spec,
+                              double speed, bool quick, bool adhesive_quantities) {
+    CaseResult r;
+    const double check_fraction = adhesive_quantities ? kTol.fraction_adhesive : kTol.fraction;
+    const double impact_energy = 0.5 * pair.m_star * speed * speed;
+    OdeSettings o;
+    o.record_steps = adhesive_quantities;
+    const NormalImpactResult ref = normal_impact(pair, spec, speed, o);
+    double ref_tension = 0.0;
+    for (const Sample& s : ref.samples) ref_tension = std::max(ref_tension, -s.force);
+    const auto& fr = quick ? kQuickFractions : kFractions;
+    std::vector<double> e_res, e_force, e_overlap, e_dur, e_energy, e_tension;
+    for (double f : fr) {
+        ImpactCase c;
+        c.bodies = bodies;
+        c.law = interaction_of(spec);
+        c.normal_speed_m_s = speed;
+        c.timestep_fraction = f;
+        c.start_overlap_m = interaction_start_overlap(spec, pair);
+        c.end_overlap_m = interaction_end_overlap(spec, pair);
+        const ImpactOutcome d = dem_impact(c);
+        if (!ref.separated || !d.separated) {
+            r.checks.push_back(make_check(name, "separated", d.separated ? 1.0 : 0.0, ref.separated ? 1.0 : 0.0, 0.0, kOde, f,
+                                          "1 = the bodies separated"));
+            continue;
+        }
+        e_res.push_back(rel(d.normal_restitution, ref.restitution));
+        e_force.push_back(rel(d.peak_force_n, ref.peak_force));
+        e_overlap.push_back(rel(d.peak_overlap_m, ref.peak_overlap));
+        e_dur.push_back(rel(d.contact_duration_s, ref.contact_duration));
+        // energy lost: relative to the reference loss where there is one, else to the impact energy
+        e_energy.push_back(std::abs(d.dissipated_energy_j - ref.dissipated_energy) /
+                           (ref.dissipated_energy > 1e-3 * impact_energy ? ref.dissipated_energy : impact_energy));
+        e_tension.push_back(rel(d.peak_tension_n, ref_tension));
+        if (f == check_fraction) {
+            r.checks.push_back(make_check(name, "normal_restitution", d.normal_restitution, ref.restitution, kTol.restitution, kOde, f));
+            r.checks.push_back(make_check(name, "peak_force_n", d.peak_force_n, ref.peak_force, kTol.peak_force, kOde, f));
+            r.checks.push_back(make_check(name, "peak_overlap_m", d.peak_overlap_m, ref.peak_overlap, kTol.peak_overlap, kOde, f));
+            r.checks.push_back(make_check(name, "contact_duration_s", d.contact_duration_s, ref.contact_duration, kTol.duration, kOde, f));
+            if (adhesive_quantities) {
+                r.checks.push_back(make_check(name, "dissipated_energy_j", d.dissipated_energy_j, ref.dissipated_energy,
+                                              kTol.adhesive_energy, kOde, f));
+                r.checks.push_back(make_check(name, "peak_tension_n", d.peak_tension_n, ref_tension, kTol.pull_off, kOde, f));
+            }
+        }
+        if (f == fr.front()) {
+            Curve cv{name, "force_overlap", "overlap_m", "force_n", {"dem_force_n"}, d.overlap_m, {d.force_n}};
+            r.curves.push_back(cv);
+            std::vector<double> od, of;
+            for (const Sample& s : ref.samples) { od.push_back(s.overlap); of.push_back(s.force); }
+            if (!od.empty()) r.curves.push_back(Curve{name, "force_overlap_reference", "overlap_m", "force_n", {"ode_force_n"}, od, {of}});
+        }
+    }
+    if (e_res.size() == fr.size()) {
+        Curve conv{name, "error_vs_timestep", "timestep_fraction_of_rayleigh", "relative error",
+                   {"normal_restitution", "peak_force_n", "peak_overlap_m", "contact_duration_s"}, fr, {e_res, e_force, e_overlap, e_dur}};
+        conv.log_x = conv.log_y = true;
+        if (adhesive_quantities) {
+            conv.series.push_back("dissipated_energy_j");
+            conv.series.push_back("peak_tension_n");
+            conv.y.push_back(e_energy);
+            conv.y.push_back(e_tension);
+        }
+        r.curves.push_back(conv);
+        r.extra["observed_order"] = {{"normal_restitution", observed_order(fr, e_res)}, {"peak_force_n", observed_order(fr, e_force)},
+                                     {"peak_overlap_m", observed_order(fr, e_overlap)}, {"contact_duration_s", observed_order(fr, e_dur)}};
+        nlohmann::json errs = nlohmann::json::array();
+        for (std::size_t k = 0; k < fr.size(); ++k)
+            errs.push_back({{"fraction", fr[k]}, {"normal_restitution", e_res[k]}, {"peak_force_n", e_force[k]},
+                            {"peak_overlap_m", e_overlap[k]}, {"contact_duration_s", e_dur[k]}, {"dissipated_energy_j", e_energy[k]},
+                            {"peak_tension_n", e_tension[k]}});
+        r.extra["errors_by_fraction"] = errs;
+        if (adhesive_quantities) {
+            // the largest swept fraction up to which both the energy lost and the peak tension stay within 1 %
+            double ok_up_to = 0.0;
+            for (std::size_t k = 0; k < fr.size(); ++k) {
+                if (e_energy[k] > 0.01 || e_tension[k] > 0.01) break;
+                ok_up_to = fr[k];
+            }
+            r.extra["largest_fraction_within_1_percent"] = ok_up_to;
+        }
+    }
+    r.extra["reference"] = {{"restitution", ref.restitution}, {"peak_force_n", ref.peak_force}, {"peak_overlap_m", ref.peak_overlap},
+                            {"contact_duration_s", ref.contact_duration}, {"dissipated_energy_j", ref.dissipated_energy},
+                            {"peak_tension_n", ref_tension}};
+    return r;
+}
+
+/// The catalogue entry of a Chung & Ooi test for a sphere material (benchmarks.cpp).
+const BenchmarkCase& find_case(int test, const std::string& material) {
+    static const std::vector<BenchmarkCase> cases = chung_ooi_cases();
+    for (const BenchmarkCase& c : cases)
+        if (c.chung_ooi_test == test && c.material_i.name == material) return c;
+    throw std::invalid_argument(fmt::format("no Chung & Ooi test {} for '{}'", test, material));
+}
+
+CaseResult chung_ooi_normal(int test, const std::string& material, const std::string& case_name, bool quick) {
+    const BenchmarkCase& bc = find_case(test, material);
+    const std::string bench_name = case_name;
+    const ObliqueInitial& imp = bc.impacts.front();
+    CaseResult r = normal_impact_case(bench_name, probe_bodies(bc), benchmark_pair(bc), bc.model.normal, imp.normal_speed, quick, false);
+    // the closed form too, as a second reference at the finest fraction's reference values
+    const HertzImpact h = hertz_impact(imp.normal_speed, benchmark_pair(bc).e_star, benchmark_pair(bc).r_star, benchmark_pair(bc).m_star);
+    if (!bc.model.normal.damping) {
+        r.extra["closed_form"] = {{"peak_overlap_m", h.peak_overlap}, {"peak_force_n", h.peak_force}, {"contact_duration_s", h.duration}};
+    }
+    return r;
+}
+
+/// Chung & Ooi test 3: restitution produced by EDEM's damping over e ∈ {0.2 … 1.0}, DEM vs CVODE.
+CaseResult chung_ooi_restitution(const std::string& material, const std::string& case_name, bool quick) {
+    CaseResult r;
+    std::vector<double> e_in, e_dem, e_ode;
+    for (const BenchmarkCase& bc : chung_ooi_cases()) {
+        if (bc.chung_ooi_test != 3 || bc.material_i.name != material) continue;
+        if (quick && bc.model.normal.restitution != 0.2 && bc.model.normal.restitution != 0.6) continue;
+        const double v = bc.impacts.front().normal_speed;
+        const NormalImpactResult ref = normal_impact(benchmark_pair(bc), bc.model.normal, v);
+        ImpactCase c;
+        c.bodies = probe_bodies(bc);
+        c.law = interaction_of(bc.model.normal);
+        c.normal_speed_m_s = v;
+        c.timestep_fraction = kTol.fraction;
+        const ImpactOutcome d = dem_impact(c);
+        r.checks.push_back(make_check(case_name, fmt::format("normal_restitution_e{:.1f}", bc.model.normal.restitution),
+                                      d.normal_restitution, ref.restitution, kTol.restitution, kOde, kTol.fraction,
+                                      fmt::format("input e = {:g}", bc.model.normal.restitution)));
+        e_in.push_back(bc.model.normal.restitution);
+        e_dem.push_back(d.normal_restitution);
+        e_ode.push_back(ref.restitution);
+    }
+    r.curves.push_back(Curve{case_name, "restitution", "input_restitution", "rebound/impact speed", {"dem", "ode"}, e_in,
+                             {e_dem, e_ode}});
+    return r;
+}
+
+/// Chung & Ooi test 4: oblique impacts over incidence angles, DEM vs CVODE; errors on the scale
+/// μ(1+e)v_n of the tangential impulse (the gross-sliding value).
+CaseResult chung_ooi_oblique(const std::string& material, const std::string& name, bool quick) {
+    CaseResult r;
+    const BenchmarkCase& bc = find_case(4, material);
+    const ContactPair pair = benchmark_pair(bc);
+    std::vector<double> angle, vt_dem, vt_ode, w_dem, w_ode;
+    std::size_t k = 0;
+    for (const ObliqueInitial& imp : bc.impacts) {
+        if (quick && (k++ % 3) != 0) continue;
+        const ObliqueImpactResult ref = oblique_impact(pair, bc.model, imp);
+        ImpactCase c;
+        c.bodies = probe_bodies(bc);
+        c.law = interaction_of(bc.model.normal, bc.model.friction);
+        c.normal_speed_m_s = imp.normal_speed;
+        c.tangential_speed_m_s = imp.tangential_velocity;
+        c.timestep_fraction = kTol.fraction;
+        const ImpactOutcome d = dem_impact(c);
+        const double e = bc.model.normal.damping ? bc.model.normal.restitution : 1.0;
+        const double scale = bc.model.friction * (1.0 + e) * imp.normal_speed;
+        const double deg = std::atan2(imp.tangential_velocity, imp.normal_speed) * 180.0 / M_PI;
+        Check cv = make_check(name, fmt::format("centre_tangential_velocity_{:.0f}deg_m_s", deg), d.centre_tangential_velocity_after_m_s,
+                              ref.vt_out, kTol.oblique, kOde, kTol.fraction, "error relative to μ(1+e)v_n");
+        cv.rel_error = std::abs(d.centre_tangential_velocity_after_m_s - ref.vt_out) / scale;
+        cv.passed = cv.rel_error <= kTol.oblique;
+        r.checks.push_back(cv);
+        Check cw = make_check(name, fmt::format("rebound_spin_{:.0f}deg_rad_s", deg), d.spin_a_after_rad_s, ref.omega_i_out, kTol.oblique,
+                              kOde, kTol.fraction, "error relative to μ(1+e)v_n/R");
+        cw.rel_error = std::abs(d.spin_a_after_rad_s - ref.omega_i_out) * bc.radius_i / scale;
+        cw.passed = cw.rel_error <= kTol.oblique;
+        r.checks.push_back(cw);
+        angle.push_back(deg);
+        vt_dem.push_back(d.centre_tangential_velocity_after_m_s);
+        vt_ode.push_back(ref.vt_out);
+        w_dem.push_back(d.spin_a_after_rad_s);
+        w_ode.push_back(ref.omega_i_out);
+    }
+    r.curves.push_back(Curve{name, "rebound_spin", "incidence_deg", "rebound spin (rad/s)", {"dem", "ode"}, angle, {w_dem, w_ode}});
+    r.curves.push_back(Curve{name, "tangential_velocity", "incidence_deg", "tangential velocity after (m/s)", {"dem", "ode"}, angle,
+                             {vt_dem, vt_ode}});
+    return r;
+}
+
+/// Thornton–Ning hysteretic JKR impacts: sticking below v_s, e(v) above, against the closed form
+/// (CVODE reproduces it to 1e-9 for this undamped law). The compared quantity is the energy
+/// balance |e² − e_TN²| = |ΔE_lost|/(½m*v²): well conditioned at every speed (near v_s e itself is
+/// not: de/e = (v_s/v)²/(2e²)·dW/W). This case is the most demanding one: the hysteretic law's
+/// jumps at touch and break are resolved to one step, so it is checked at 5 % of the Rayleigh step
+/// (kTol.fraction_jkr_impact) and its errors at 10 % and 20 % are reported in the findings.
+CaseResult thornton_ning(bool quick) {
+    CaseResult r;
+    const BenchmarkCase bc = thornton_ning_case();
+    const ContactPair pair = benchmark_pair(bc);
+    const double w = bc.model.normal.work_of_adhesion;
+    const double vs = jkr_sticking_velocity(w, pair.e_star, pair.r_star, pair.m_star);
+    r.extra["sticking_velocity_m_s"] = vs;
+    std::vector<double> ratio, e_dem05, e_dem10, e_dem20, e_formula;
+    nlohmann::json sweep = nlohmann::json::array();
+    for (const ObliqueInitial& imp : bc.impacts) {
+        const double x = imp.normal_speed / vs;
+        if (x > 0.95 && x < 1.05) continue;  // the threshold itself is knife-edge: checked at 0.9 and 1.1
+        if (quick && x != 0.9 && x != 1.1 && x != 2.0 && x != 10.0) continue;
+        const double formula = x < 1.0 ? 0.0 : thornton_ning_restitution(imp.normal_speed, vs);
+        ratio.push_back(x);
+        e_formula.push_back(formula);
+        for (double f : {kTol.fraction_jkr_impact, kTol.fraction_adhesive, kTol.fraction}) {
+            ImpactCase c;
+            c.bodies = probe_bodies(bc);
+            c.law = interaction_of(bc.model.normal);
+            c.normal_speed_m_s = imp.normal_speed;
+            c.timestep_fraction = f;
+            c.start_overlap_m = interaction_start_overlap(bc.model.normal, pair);
+            c.end_overlap_m = interaction_end_overlap(bc.model.normal, pair);
+            c.max_time_s = 50.0 * 2.94 * hertz_impact(imp.normal_speed, pair.e_star, pair.r_star, pair.m_star).peak_overlap / imp.normal_speed;
+            const ImpactOutcome d = dem_impact(c);
+            const double e = d.separated ? d.normal_restitution : 0.0;
+            const double balance = std::abs(e * e - formula * formula);
+            sweep.push_back({{"speed_over_vs", x}, {"fraction", f}, {"restitution", e}, {"formula", formula}, {"energy_balance_error", balance}});
+            (f == kTol.fraction ? e_dem20 : f == kTol.fraction_adhesive ? e_dem10 : e_dem05).push_back(e);
+            if (f != kTol.fraction_jkr_impact) continue;
+            if (x < 1.0) {
+                r.checks.push_back(make_check("thornton_ning_jkr", fmt::format("captured_at_{:.2g}vs", x), d.separated ? 0.0 : 1.0, 1.0, 0.0,
+                                              "paper: Thornton & Ning (1998): sticking below v_s", f, "1 = captured"));
+            } else {
+                Check k = make_check("thornton_ning_jkr", fmt::format("restitution_at_{:.2g}vs", x), e, formula, kTol.adhesive_energy,
+                                     "formula: Thornton & Ning (1998) e = √(1 − (v_s/v)²), v_s from W = 7.09(w⁵R*⁴/E*²)^{1/3}", f,
+                                     "error = |e² − e_TN²|, the energy-balance error relative to the impact energy");
+                k.rel_error = balance;
+                k.passed = balance <= kTol.adhesive_energy;
+                r.checks.push_back(k);
+            }
+        }
+    }
+    r.extra["sweep"] = sweep;
+    Curve cv{"thornton_ning_jkr", "restitution_vs_speed", "impact speed / v_s", "restitution",
+             {"dem_5pct_rayleigh", "dem_10pct_rayleigh", "dem_20pct_rayleigh", "thornton_ning"}, ratio, {e_dem05, e_dem10, e_dem20, e_formula}};
+    cv.log_x = true;
+    r.curves.push_back(cv);
+    return r;
+}
+
+/// Adhesive impacts with damping, every adhesive law: DEM vs CVODE, energy lost and peak tension
+/// swept over the time-step fraction (answers: above which fraction are they off by > 1 %?).
+CaseResult adhesive_impact(dem::NormalModel law, bool quick) {
+    const std::string name = fmt::format("adhesive_impact_{}", dem::to_string(law));
+    // PA6 pair (data/pa6_sls_powder.toml), d = 55 µm, w = 2 × Γ_Rumpf = 4e-3 J/m², e = 0.5, at 3 v_s
+    const double r0 = 27.5e-6, rho = 1140.0, E = 3.4e9, nu = 0.35, w = 4e-3;
+    const ContactPair pair = make_pair(sphere(r0, rho), E, nu, sphere(r0, rho), E, nu);
+    NormalModelSpec spec{law, w, true, 0.5};
+    const double vs = jkr_sticking_velocity(w, pair.e_star, pair.r_star, pair.m_star);
+    ProbeBodies b{{"pa6", E, nu, rho}, {"pa6", E, nu, rho}, r0, r0};
+    CaseResult r = normal_impact_case(name, b, pair, spec, 20.0 * vs, quick, true);
+    r.extra["impact_speed_m_s"] = 20.0 * vs;
+    return r;
+}
+
+/// Quasi-static displacement-controlled pull-off of each adhesive law (sphere on a rigid flat),
+/// DEM (a heavy sphere and a slowly moving wall) vs the quadrature reference.
+CaseResult quasi_static_pull_off(bool quick) {
+    CaseResult r;
+    const double r0 = 27.5e-6, rho = 1140.0, E = 3.4e9, nu = 0.35, w = 4e-3;
+    const ContactPair pair = make_pair(sphere(r0, rho), E, nu, wall(), kInf, 0.0);
+    ProbeBodies b{{"pa6", E, nu, rho}, {"rigid", kInf, 0.0, 0.0}, r0, kInf};
+    const double dc = contact::jkr_critical_overlap(w, pair.e_star, pair.r_star);
+    const double dmax = 4.0 * std::abs(dc);
+    const double dt = kTol.fraction * contact::rayleigh_time_step(r0, rho, E, nu);
+    for (dem::NormalModel law : {dem::NormalModel::jkr_hysteretic, dem::NormalModel::jkr_edem_v1, dem::NormalModel::dmt}) {
+        NormalModelSpec spec{law, w, false, 1.0};
+        const PullOffResult ref = pull_off_displacement_control(pair, spec, dmax, quick ? 2000 : 8000);
+        dem::Interaction in = interaction_of(spec);
+        // 1e-3 |δ_c| per step: quasi-static to well below the tolerance
+        const PullOffOutcome d = dem_pull_off(b, in, dmax, 1e-3 * std::abs(dc) / dt, kTol.fraction);
+        const std::string cname = fmt::format("pull_off_{}", dem::to_string(law));
+        r.checks.push_back(make_check(cname, "pull_off_force_n", d.pull_off_force_n, ref.pull_off_force, kTol.quasi_static,
+                                      "solver: quadrature of the law along the displacement path (single_contact_ode.cpp)", kTol.fraction));
+        if (law == dem::NormalModel::jkr_hysteretic) {
+            r.checks.push_back(make_check(cname, "cycle_energy_j", d.dissipated_energy_j, ref.dissipated_energy, kTol.quasi_static * 2.5,
+                                          "formula: 7.09 (w⁵R*⁴/E*²)^{1/3} (Thornton & Ning 1998), by quadrature", kTol.fraction));
+        } else {
+            Check c = make_check(cname, "cycle_energy_j", d.dissipated_energy_j, 0.0, 1e-3,
+                                 "formula: no hysteresis (one curve both ways)", kTol.fraction, "relative to the loading work");
+            c.rel_error = std::abs(d.dissipated_energy_j) / std::max(std::abs(ref.loading_work), 1e-300);
+            c.passed = c.rel_error <= 1e-3;
+            r.checks.push_back(c);
+        }
+        std::vector<double> od = d.overlap_m, of = d.force_n;
+        r.curves.push_back(Curve{cname, "force_overlap", "overlap_m", "force_n", {"dem_force_n"}, od, {of}});
+    }
+    return r;
+}
+
+}  // namespace
+
+const std::vector<Case>& all_cases() {
+    static const std::vector<Case> cases = {
+        {"chung_ooi_1_glass", "Chung & Ooi test 1: elastic Hertz impact of two glass spheres (R = 10 mm, ±10 m/s)", true,
+         [](bool q) { return chung_ooi_normal(1, "glass", "chung_ooi_1_glass", q); }},
+        {"chung_ooi_1_limestone", "Chung & Ooi test 1: two limestone spheres", false,
+         [](bool q) { return chung_ooi_normal(1, "limestone", "chung_ooi_1_limestone", q); }},
+        {"chung_ooi_2_al_alloy", "Chung & Ooi test 2: Al-alloy sphere on a rigid plane (R = 0.1 m, 0.2 m/s)", true,
+         [](bool q) { return chung_ooi_normal(2, "aluminium alloy", "chung_ooi_2_al_alloy", q); }},
+        {"chung_ooi_2_mg_alloy", "Chung & Ooi test 2: Mg-alloy sphere on a rigid plane", false,
+         [](bool q) { return chung_ooi_normal(2, "magnesium alloy", "chung_ooi_2_mg_alloy", q); }},
+        {"chung_ooi_3_alumina", "Chung & Ooi test 3: EDEM damping, restitution e = 0.2 … 1.0 (alumina on a plane)", true,
+         [](bool q) { return chung_ooi_restitution("alumina", "chung_ooi_3_alumina", q); }},
+        {"chung_ooi_3_cast_iron", "Chung & Ooi test 3: cast iron", false, [](bool q) { return chung_ooi_restitution("cast iron", "chung_ooi_3_cast_iron", q); }},
+        {"chung_ooi_4_alumina", "Chung & Ooi test 4: oblique impact, incidence 5–85°, Mindlin spring and Coulomb limit", true,
+         [](bool q) { return chung_ooi_oblique("alumina", "chung_ooi_4_alumina", q); }},
+        {"chung_ooi_4_al_alloy", "Chung & Ooi test 4: Al alloy", false, [](bool q) { return chung_ooi_oblique("aluminium alloy", "chung_ooi_4_al_alloy", q); }},
+        {"thornton_ning_jkr", "Thornton & Ning (1998): hysteretic JKR sticking and e(v)", true, [](bool q) { return thornton_ning(q); }},
+        {"adhesive_impact_jkr_hysteretic", "Damped hysteretic-JKR impact of PA6 spheres at 20 v_s: time-step sweep", true,
+         [](bool q) { return adhesive_impact(dem::NormalModel::jkr_hysteretic, q); }},
+        {"adhesive_impact_jkr_edem_v1", "Damped EDEM-V1 JKR impact of PA6 spheres: time-step sweep", true,
+         [](bool q) { return adhesive_impact(dem::NormalModel::jkr_edem_v1, q); }},
+        {"adhesive_impact_dmt", "Damped DMT impact of PA6 spheres: time-step sweep", false,
+         [](bool q) { return adhesive_impact(dem::NormalModel::dmt, q); }},
+        {"quasi_static_pull_off", "Displacement-controlled pull-off and cycle energy of each adhesive law", true,
+         [](bool q) { return quasi_static_pull_off(q); }},
+    };
+    return cases;
+}
+
+}  // namespace tabor::verification
