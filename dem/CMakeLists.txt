@@ -16,3 +16,5 @@ if(TABOR_WITH_OPENMP)
 endif()
 install(TARGETS tabor_dem EXPORT TaborTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The scenario drivers render their figures with reports/scenario_figures.py (found here first).
+target_compile_definitions(tabor_dem PRIVATE TABOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

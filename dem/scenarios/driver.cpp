@@ -13,6 +13,11 @@ std::size_t RunData::column(const std::string& name) const {
     throw std::out_of_range("timeseries has no column '" + name + "'");
 }
 
+// registered drivers (dem/scenarios/*_driver.cpp); each reads and finishes its own table
+std::unique_ptr<ScenarioDriver> make_heap_driver(const TableReader& t, const Scenario& sc);
+std::unique_ptr<ScenarioDriver> make_uniaxial_driver(const TableReader& t, const Scenario& sc);
+std::unique_ptr<ScenarioDriver> make_spreading_driver(const TableReader& t, const Scenario& sc);
+
 namespace {
 class GenericDriver final : public ScenarioDriver {
 public:
@@ -21,8 +26,11 @@ public:
 };
 }  // namespace
 
-std::unique_ptr<ScenarioDriver> make_scenario_driver(const TableReader& t, const Scenario&) {
-    const std::string kind = t.choice("kind", {"generic"}, std::string("generic"));
+std::unique_ptr<ScenarioDriver> make_scenario_driver(const TableReader& t, const Scenario& sc) {
+    const std::string kind = t.choice("kind", {"generic", "heap", "uniaxial", "spreading"}, std::string("generic"));
+    if (kind == "heap") return make_heap_driver(t, sc);
+    if (kind == "uniaxial") return make_uniaxial_driver(t, sc);
+    if (kind == "spreading") return make_spreading_driver(t, sc);
     t.finish();
     return std::make_unique<GenericDriver>();
 }

@@ -226,6 +226,25 @@ std::string format_duration(double s) {
     return fmt::format("{:.1f} h", s / 3600);
 }
 
+/// force_rise_after_plateau: the lid travel and compressive force of the current stage's rows.
+bool history_rise(const Simulation& sim, const RunnerState& st, const StopCondition& c) {
+    const std::size_t base = 9 + 9 * static_cast<std::size_t>(c.geometry);
+    std::size_t first = st.rows.size();
+    while (first > 0 && st.rows[first - 1][2] == static_cast<double>(st.stage)) --first;
+    std::vector<double> travel, force;
+    travel.reserve(st.rows.size() - first);
+    force.reserve(st.rows.size() - first);
+    const auto& r0 = st.rows[first];
+    const Vec3 p0{r0[base + 6], r0[base + 7], r0[base + 8]};
+    for (std::size_t k = first; k < st.rows.size(); ++k) {
+        const auto& r = st.rows[k];
+        travel.push_back(dot(Vec3{r[base + 6], r[base + 7], r[base + 8]} - p0, c.direction));
+        force.push_back(-dot(Vec3{r[base], r[base + 1], r[base + 2]}, c.direction));
+    }
+    (void)sim;
+    return c.rise_after_plateau(travel, force);
+}
+
 }  // namespace
 
 void request_stop() { g_stop.store(true); }
@@ -351,10 +370,16 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
             }
             ++steps_this_run;
             const double elapsed = sim.time - st.stage_start_time;
-            if (sim.step % ts_every == 0) add_row();
+            const bool row_added = sim.step % ts_every == 0;
+            if (row_added) add_row();
             if (vtk_every && sim.step % vtk_every == 0) write_snapshot(out, sim, st);
             for (const StopCondition& c : S.stop) {
                 if (elapsed < c.after_s) continue;
+                if (c.kind == StopCondition::Kind::force_rise_after_plateau) {
+                    // judged on this stage's rows (checkpointed), only when a row was added
+                    if (row_added && history_rise(sim, st, c)) { reason = c.label; break; }
+                    continue;
+                }
                 const double q = c.kind == StopCondition::Kind::elapsed ? elapsed : c.measure(sim);
                 if (c.above ? q >= c.value : q <= c.value) { reason = c.label; break; }
             }
@@ -447,7 +472,10 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
         const RunData data{sc, columns, st.rows, st.records, out};
         j["scenario_kind"] = sc.driver->kind();
         try {
-            for (const auto& [k, v] : sc.driver->readout(data).items()) j[k] = v;
+            // keep the readout alive: a range-for over `readout(data).items()` would iterate a
+            // destroyed temporary
+            const nlohmann::json keys = sc.driver->readout(data);
+            for (const auto& [k, v] : keys.items()) j[k] = v;
         } catch (const std::exception& e) {
             // the run itself is kept: its summary, series and checkpoint are still written
             j["readout_error"] = e.what();

@@ -12,6 +12,7 @@
 
 #include "tabor/dem/config.hpp"
 #include "tabor/dem/contact_laws.hpp"
+#include "tabor/dem/scenarios/readouts.hpp"
 
 namespace tabor::dem {
 
@@ -206,7 +207,7 @@ Region read_region(const TableReader& t) {
 StopCondition read_stop(const TableReader& t, const Names& names) {
     StopCondition s;
     const std::string kind = t.choice("kind", {"elapsed", "geometry_stress", "geometry_force", "geometry_position", "kinetic_energy",
-                                               "max_speed", "particle_count"});
+                                               "max_speed", "particle_count", "force_rise_after_plateau"});
     s.after_s = t.non_negative("after_s", 0.0);
     auto threshold = [&](const std::string& unit) {
         const std::string which = t.one_of({"above_" + unit, "below_" + unit});
@@ -259,6 +260,17 @@ StopCondition read_stop(const TableReader& t, const Names& names) {
         s.kind = StopCondition::Kind::max_speed;
         threshold("m_s");
         label = fmt::format("max speed {} {:g} m/s", s.above ? ">=" : "<=", s.value);
+    } else if (kind == "force_rise_after_plateau") {
+        s.kind = StopCondition::Kind::force_rise_after_plateau;
+        const std::string g = geometry();
+        s.rise_rel = t.positive("rise_rel", 0.2);
+        s.min_plateau_m = t.positive("min_plateau_m");
+        s.band_rel = t.positive("band_rel", 0.10);
+        s.max_relative_slope = t.positive("max_relative_slope", 0.30);
+        const std::int64_t w = t.integer("median_window", 0);
+        if (w < 0 || w > 100001) t.fail("median_window", "an integer in [0, 100001] (0: automatic)", std::to_string(w));
+        s.median_window = static_cast<int>(w);
+        label = fmt::format("{} force rose {:g} % above its plateau", g, 100.0 * s.rise_rel);
     } else {
         s.kind = StopCondition::Kind::particle_count;
         s.above = true;
@@ -536,8 +548,25 @@ double StopCondition::measure(const Simulation& sim) const {
                                                               : sim.rotational_kinetic_energy();
         case Kind::max_speed: return sim.max_speed();
         case Kind::particle_count: return static_cast<double>(sim.particles.size());
+        case Kind::force_rise_after_plateau: return 0.0;  // judged on the history (rise_after_plateau)
     }
     return 0.0;
+}
+
+bool StopCondition::rise_after_plateau(const std::vector<double>& travel_m, const std::vector<double>& force_n) const {
+    const std::size_t n = travel_m.size();
+    if (n < 10 || force_n.size() != n) return false;
+    const double range = travel_m.back() - travel_m.front();
+    if (!(range > 0.0) || range < min_plateau_m) return false;
+    scenarios::UniaxialOptions o;
+    o.median_window = median_window;
+    o.band_rel = band_rel;
+    o.max_relative_slope = max_relative_slope;
+    o.min_length_fraction = std::min(1.0, min_plateau_m / range);
+    const scenarios::UniaxialReadout r = scenarios::measure_uniaxial(travel_m, force_n, 1.0, o);
+    if (!r.plateau_found || r.plateau_end_cause != "rise") return false;
+    const std::vector<double> fs = scenarios::moving_median(force_n, r.median_window);
+    return fs.back() >= (1.0 + rise_rel) * r.plateau_force_mean_n;
 }
 
 }  // namespace tabor::dem

@@ -22,6 +22,9 @@ struct StopCondition {
         kinetic_energy,      ///< total kinetic energy compared with value (J)
         max_speed,           ///< largest particle speed compared with value (m/s)
         particle_count,      ///< number of particles compared with value
+        /// The compressive force on `geometry` rose again after a plateau, judged on the stage's
+        /// history (timeseries rows): see rise_after_plateau().
+        force_rise_after_plateau,
     };
     Kind kind = Kind::elapsed;
     bool above = true;        ///< fire when the quantity is ≥ value (true) or ≤ value (false)
@@ -34,9 +37,22 @@ struct StopCondition {
     /// twisting resistance acts, so "at rest" is usually judged on the translational part)
     enum class EnergyPart { total, translational, rotational } energy_part = EnergyPart::total;
     std::string label;        ///< e.g. "lid stress >= 988 Pa", for logs and summary.json
+    /// force_rise_after_plateau parameters (see rise_after_plateau()).
+    double rise_rel = 0.2;        ///< the smoothed force must exceed (1 + rise_rel) × plateau mean
+    double min_plateau_m = 0.0;   ///< shortest plateau (lid travel, m) that counts
+    double band_rel = 0.10;       ///< plateau band (UniaxialOptions::band_rel)
+    double max_relative_slope = 0.30;  ///< UniaxialOptions::max_relative_slope
+    int median_window = 0;        ///< UniaxialOptions::median_window (0: automatic)
 
-    /// The measured quantity (compared with `value`).
+    /// The measured quantity (compared with `value`). Not used for force_rise_after_plateau.
     double measure(const Simulation& sim) const;
+    /// force_rise_after_plateau on the stage's history so far: travel_m = lid travel along
+    /// `direction` since the stage start, force_n = −F·direction at the same rows. Holds when
+    /// scenarios::measure_uniaxial (options from the fields above, min_length_fraction =
+    /// min_plateau_m / travel range) finds a plateau whose end cause is "rise" and the last
+    /// smoothed force is ≥ (1 + rise_rel) × the plateau mean. Fewer than 10 rows: false.
+    /// Pure function of the rows, so a restarted run (rows are checkpointed) decides identically.
+    bool rise_after_plateau(const std::vector<double>& travel_m, const std::vector<double>& force_n) const;
 };
 
 /// Prescribed motion of one geometry during a stage.

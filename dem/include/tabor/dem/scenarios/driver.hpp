@@ -44,7 +44,8 @@ public:
 
 /// Build the driver named by `[scenario] kind = ...` from its table (refusing unknown keys);
 /// `scenario` is the rest of the input, already read (names of geometries, species, stages).
-/// Kinds: "generic" (no readout). Other kinds are registered in dem/scenarios/.
+/// Kinds: "generic" (no readout), "heap", "uniaxial", "spreading" (dem/scenarios/*_driver.cpp;
+/// their options are listed in README.md, "Scenarios").
 std::unique_ptr<ScenarioDriver> make_scenario_driver(const TableReader& table, const Scenario& scenario);
 
 }  // namespace tabor::dem
