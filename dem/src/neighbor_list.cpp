@@ -69,7 +69,7 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
     // ---- candidate pairs, per thread over contiguous particle ranges ------------------------
     int nthreads = 1;
 #ifdef _OPENMP
-    nthreads = omp_get_max_threads();
+    if (np > 512) nthreads = omp_get_max_threads();  // small systems: one thread (region overhead)
 #endif
     std::vector<std::vector<std::uint32_t>> bi(nthreads), bj(nthreads);
 #pragma omp parallel num_threads(nthreads)
@@ -163,7 +163,7 @@ bool NeighborList::needs_rebuild(const Particles& p, const Domain& d) const {
     const double lim2 = 0.25 * skin_ * skin_;
     const std::size_t n = p.size();
     int flag = 0;
-#pragma omp parallel for schedule(static) reduction(| : flag)
+#pragma omp parallel for schedule(static) reduction(| : flag) if (n > 512)
     for (long i = 0; i < static_cast<long>(n); ++i)
         if (norm2(d.min_image(p.x[i] - x_ref[i])) > lim2) flag = 1;
     return flag != 0;

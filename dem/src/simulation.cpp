@@ -34,6 +34,9 @@ int thread_id() {
 #endif
 }
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Below this many particles (or pairs) the loops run on one thread: a parallel region costs
+/// microseconds, and on a loaded machine its barriers cost far more than a small loop.
+constexpr long kParallelMin = 512;
 }  // namespace
 
 double Simulation::rayleigh_time_step() const {
@@ -119,7 +122,7 @@ void Simulation::compute_forces_at(bool) {
     // gather pair forces in the fixed CSR order, add gravity
     const auto& off = neighbors.offsets;
     const auto& ent = neighbors.entries;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         Vec3 f = particles.mass_kg[i] * gravity;
@@ -149,7 +152,7 @@ void Simulation::compute_pair_forces() {
     const double range = range_pp_;
     const double h = dt;
     std::size_t active = 0;
-#pragma omp parallel for schedule(static) reduction(+ : active)
+#pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(np) > kParallelMin)
     for (long kk = 0; kk < static_cast<long>(np); ++kk) {
         const std::size_t k = static_cast<std::size_t>(kk);
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
@@ -219,12 +222,16 @@ void Simulation::compute_wall_forces() {
         }
         wall_offsets_[n] = static_cast<std::uint32_t>(o);
     }
-    const int nt = thread_count();
+    const int nt = static_cast<long>(n) > kParallelMin ? thread_count() : 1;
     wall_scratch_.resize(nt);
     geo_force_scratch_.resize(nt);
     geo_torque_scratch_.resize(nt);
-    std::vector<Vec3> lo(ng), hi(ng);
-    for (std::size_t g = 0; g < ng; ++g) geometries[g]->bounding_box(lo[g], hi[g]);
+    geo_lo_.resize(ng);
+    geo_hi_.resize(ng);
+    for (std::size_t g = 0; g < ng; ++g) geometries[g]->bounding_box(geo_lo_[g], geo_hi_[g]);
+    const std::vector<Vec3>& lo = geo_lo_;
+    const std::vector<Vec3>& hi = geo_hi_;
+    surface_scratch_.resize(nt);
     const double range = range_pw_;
     const double h = dt;
 #pragma omp parallel num_threads(nt)
@@ -236,8 +243,7 @@ void Simulation::compute_wall_forces() {
         out.clear();
         gf.assign(ng, Vec3{});
         gt.assign(ng, Vec3{});
-        std::vector<SurfaceContact> sc;
-        sc.reserve(8);
+        std::vector<SurfaceContact>& sc = surface_scratch_[t];
 #pragma omp for schedule(static)
         for (long ii = 0; ii < static_cast<long>(n); ++ii) {
             const std::size_t i = static_cast<std::size_t>(ii);
@@ -306,7 +312,7 @@ std::optional<Diagnosis> Simulation::advance() {
     Particles& p = particles;
     v_pred_.resize(n);
     omega_pred_.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         const Vec3 dv = (hh * p.inv_mass[i]) * p.force[i];
@@ -325,7 +331,7 @@ std::optional<Diagnosis> Simulation::advance() {
     ++step;
     compute_forces_at(true);
     int bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad)
+#pragma omp parallel for schedule(static) reduction(| : bad) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         p.v[i] += (hh * p.inv_mass[i]) * p.force[i];

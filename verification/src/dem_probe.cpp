@@ -175,4 +175,39 @@ PullOffOutcome dem_pull_off(const ProbeBodies& bodies, const dem::Interaction& l
     return out;
 }
 
+RollingOutcome dem_rolling(const RollingCase& c) {
+    ProbeBodies b = c.bodies;
+    b.radius_b_m = kInf;
+    auto sim = make_probe(b, c.law, c.timestep_fraction);
+    const double r = b.radius_a_m;
+    const double gn = c.g_m_s2 * std::cos(c.incline_rad);
+    sim->gravity = {c.g_m_s2 * std::sin(c.incline_rad), 0.0, -gn};
+    const double m = b.a.density_kg_m3 * 4.0 / 3.0 * M_PI * r * r * r;
+    const double es = contact::effective_modulus(b.a.youngs_modulus_pa, b.a.poisson_ratio, b.b.youngs_modulus_pa, b.b.poisson_ratio);
+    const double d0 = std::pow(3.0 * m * gn / (4.0 * es * std::sqrt(r)), 2.0 / 3.0);  // static Hertz overlap
+    // a long domain along x: the sphere may travel u·t
+    const double travel = std::abs(c.u0_m_s) * c.t_end_s + 0.5 * c.g_m_s2 * c.t_end_s * c.t_end_s + 10 * r;
+    sim->domain.lo = {-travel - 10 * r, -10 * r, -10 * r};
+    sim->domain.hi = {travel + 10 * r, 10 * r, 10 * r};
+    sim->add_particle(0, r, {0, 0, r - d0}, {c.u0_m_s, 0, 0});
+    sim->particles.omega[0] = {0, c.omega0_rad_s, 0};
+    sim->initialize();
+    RollingOutcome out;
+    out.time_step_s = sim->dt;
+    const long steps = static_cast<long>(std::ceil(c.t_end_s / sim->dt));
+    const long every = std::max<long>(1, steps / 100);
+    for (long k = 0; k < steps; ++k) {
+        sim->advance();
+        if (k % every == 0) {
+            out.t_s.push_back(sim->time);
+            out.u_m_s.push_back(sim->particles.v[0].x);
+            out.omega_rad_s.push_back(sim->particles.omega[0].y);
+        }
+    }
+    out.u_end_m_s = sim->particles.v[0].x;
+    out.omega_end_rad_s = sim->particles.omega[0].y;
+    out.displacement_m = sim->particles.x[0].x;
+    return out;
+}
+
 }  // namespace tabor::verification

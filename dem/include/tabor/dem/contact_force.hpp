@@ -71,7 +71,8 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
 /// with S_n = 2E*a, a the contact radius (√(R*δ) for Hertz/DMT, the JKR radius for JKR).
 /// Tangential slot (Mindlin no-slip, EDEM): F_t = −S_t ξ − 2√(5/6) β √(S_t m*) v_t, S_t = 8G*a,
 /// Coulomb cap μ N with N = max(F_n + F_offset, 0), F_offset = 2F_c = 3πwR* for JKR (Thornton 1991:
-/// μ|F_JKR + 2F_c|), 2πwR* for DMT, 0 for Hertz. On slip ξ is reset so the spring carries the cap.
+/// μ|F_JKR + 2F_c|), 2πwR* for DMT, 0 for Hertz. On slip the force is the cap along the trial
+/// force and ξ is reset so that the spring alone carries it (no tangential damping while sliding).
 /// Rolling slot: type A τ_i = −μ_r N R_i ω̂_i (and τ_j likewise with the particle's own ω_j),
 /// each capped so that it cannot reverse the spin within one step (|τ| ≤ I|ω|/Δt; removes the
 /// chatter of the sign function); type C (Ai et al. 2011): M_k += −k_r Δθ_r, k_r = 2.25 S_n μ_r² R*²,
@@ -158,8 +159,13 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
         const double ftn = norm(ft);
         h.sliding = 0;
         if (ftn > cap) {
+            // Slip: the force is the Coulomb cap along the trial force, carried by the spring alone
+            // (ξ = −F_t/S_t; no damping while sliding). Resetting the spring so that spring +
+            // damping equal the cap (the LAMMPS rule) makes ξ ∝ a^{-1/2} at first touch, where
+            // c_t|v_t| ≫ μN, and the trial force then flips from step to step: verified against
+            // CVODE, that rule lost 10–13 % of the sliding impulse of Chung & Ooi tests 6 and 8.
             ft = (ftn > 0.0 ? cap / ftn : 0.0) * ft;
-            xi = -(ft + ct * vt) / s_t;
+            xi = -ft / s_t;
             h.sliding = 1;
         }
         h.tangential_displacement_m = xi;

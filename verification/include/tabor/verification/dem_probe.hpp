@@ -74,4 +74,23 @@ struct PullOffOutcome {
 PullOffOutcome dem_pull_off(const ProbeBodies& bodies, const dem::Interaction& law, double max_overlap_m, double speed_m_s,
                             double timestep_fraction);
 
+/// A sphere on a rigid plane z = 0 under gravity g tilted by `incline_rad` about y (down-slope is
+/// +x), started at its static Hertz overlap with down-slope speed u0 and spin ω0 about y (positive
+/// rolls down-slope), run for t_end through the engine.
+struct RollingCase {
+    ProbeBodies bodies;              ///< radius_b_m is ignored: the partner is the plane
+    dem::Interaction law;            ///< normal law, friction, rolling model and μ_r
+    double incline_rad = 0.0, g_m_s2 = 9.81;
+    double u0_m_s = 0.0, omega0_rad_s = 0.0;
+    double t_end_s = 0.0;
+    double timestep_fraction = 0.2;
+};
+struct RollingOutcome {
+    double u_end_m_s = 0.0, omega_end_rad_s = 0.0;
+    double displacement_m = 0.0;     ///< down-slope travel of the centre
+    double time_step_s = 0.0;
+    std::vector<double> t_s, u_m_s, omega_rad_s;  ///< sampled every ~1 % of t_end
+};
+RollingOutcome dem_rolling(const RollingCase& c);
+
 }  // namespace tabor::verification

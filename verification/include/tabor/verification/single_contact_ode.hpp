@@ -121,6 +121,11 @@ double elastic_potential(const ContactPair& p, const NormalModelSpec& s, double 
 /// continuous limit of the DEM rule is singular (ξ_slaved ∝ a^{-1/2}); the reference then slides
 /// (F_t = σμN) until either c_t|v_t| falls to μN (where ξ_slaved = 0: stick starts from ξ = 0) or
 /// ordinary slip is consistent (the slip-rate function becomes positive).
+/// NOTE: the DEM's slip rule differs from this slaving: it lets the spring alone carry the cap
+/// (ξ = −F_t/S_t, contact_force.hpp), which has a clean Δt → 0 limit at a damped first touch. Both
+/// agree in gross sliding and wherever the start is regular; after a singular start followed by
+/// stick they define different models, and the harness does not compare those points (it reports
+/// them). Porting this reference to the DEM's rule is an open item.
 struct ObliqueSpec {
     NormalModelSpec normal;
     double friction = 0.0;          ///< μ
