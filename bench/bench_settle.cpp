@@ -179,12 +179,13 @@ int main(int argc, char** argv) {
         sim->save_state(w0);
         const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
         double base_rate = 0.0;
+        double bytes_per_particle = 0.0;  // growth of the resident set for one bed (first runs; later ones reuse freed memory)
         for (long t : threads) {
 #ifdef _OPENMP
             omp_set_num_threads(static_cast<int>(t));
 #endif
             std::vector<double> rates;
-            double contacts = 0.0, bytes_per_particle = 0.0;
+            double contacts = 0.0;
             for (long r = 0; r < repeats; ++r) {
                 const double rss0 = resident_bytes();
                 auto s = make_bed(static_cast<std::size_t>(n));

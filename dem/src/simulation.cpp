@@ -231,7 +231,6 @@ void Simulation::compute_wall_forces() {
     for (std::size_t g = 0; g < ng; ++g) geometries[g]->bounding_box(geo_lo_[g], geo_hi_[g]);
     const std::vector<Vec3>& lo = geo_lo_;
     const std::vector<Vec3>& hi = geo_hi_;
-    surface_scratch_.resize(nt);
     const double range = range_pw_;
     const double h = dt;
 #pragma omp parallel num_threads(nt)
@@ -243,7 +242,9 @@ void Simulation::compute_wall_forces() {
         out.clear();
         gf.assign(ng, Vec3{});
         gt.assign(ng, Vec3{});
-        std::vector<SurfaceContact>& sc = surface_scratch_[t];
+        // per-thread scratch that is neither reallocated each step nor shares a cache line with
+        // another thread's (a vector of vectors would put both headers on one line)
+        static thread_local std::vector<SurfaceContact> sc;
 #pragma omp for schedule(static)
         for (long ii = 0; ii < static_cast<long>(n); ++ii) {
             const std::size_t i = static_cast<std::size_t>(ii);

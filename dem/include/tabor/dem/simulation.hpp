@@ -120,7 +120,6 @@ private:
     std::vector<Vec3> v_pred_, omega_pred_;  ///< velocities predicted at the force time (damping)
     std::vector<std::vector<WallContact>> wall_scratch_;
     std::vector<std::vector<Vec3>> geo_force_scratch_, geo_torque_scratch_;
-    std::vector<std::vector<SurfaceContact>> surface_scratch_;
     std::vector<Vec3> geo_lo_, geo_hi_;
     std::vector<std::uint32_t> wall_offsets_;
     std::vector<WallContact> wall_old_;
