@@ -129,7 +129,11 @@ TEST(ScenarioDrivers, UniaxialQuickReadout) {
 // sphere layer lie in [0, 0.74] (0.74: densest packing); coverage in [0, 1]; roughness >= 0 and
 // below the layer thickness + a largest particle (heights are capped by the powder top, which a
 // 100 um gap keeps below ~0.1 mm + 95 um); deposited mass ratio in [0, 1/0.46 * 0.74].
-TEST(ScenarioDrivers, SpreadingQuickReadout) {
+// Plumbing only: the driver runs the preset, computes every key and writes its map, and the values
+// respect the bounds any layer must (Ra ≤ Sq, 0 ≤ coverage ≤ 1, ...). It does NOT check the layer
+// quality: with Γ = 4e-3 J/m² the quick preset's blade currently drags the whole supply off the
+// plate (coverage 0) — a physics finding for the spreading issue, not a passing result.
+TEST(ScenarioDrivers, SpreadingQuickPlumbingAndBounds) {
     const fs::path out = temp_dir("spreading");
     const auto s = run_preset("spreading/quick.toml",
                               {"factories.0.count=200", "scenario.x_max_m=1.6e-3", "stages.1.max_duration_s=0.04",

@@ -262,10 +262,7 @@ CaseResult chung_ooi_oblique(int test, const std::string& material, const std::s
         }
         auto scaled = [&](const std::string& q, double v, double ref_v, double sc, const std::string& note) {
             if (!comparable) return;
-            Check ck = make_check(name, q + "_" + tag, v, ref_v, kTol.oblique, kOde, kTol.fraction, note);
-            ck.rel_error = std::abs(v - ref_v) / sc;
-            ck.passed = ck.rel_error <= kTol.oblique;
-            r.checks.push_back(ck);
+            r.checks.push_back(make_check_on_scale(name, q + "_" + tag, v, ref_v, sc, kTol.oblique, kOde, kTol.fraction, note));
         };
         scaled("centre_tangential_velocity_m_s", d.centre_tangential_velocity_after_m_s, ref.vt_out, scale, "error relative to μ(1+e)v_n");
         scaled("spin_a_rad_s", d.spin_a_after_rad_s, ref.omega_i_out, scale / bc.radius_i, "error relative to μ(1+e)v_n/R_a");
@@ -316,15 +313,10 @@ CaseResult rolling_type_a_case(bool) {
         c.timestep_fraction = kTol.fraction;
         const RollingOutcome d = dem_rolling(c);
         const std::string src = "solver: hybrid slide/roll rigid-body ODE (CVODE), verification/src/single_contact_ode.cpp";
-        Check cu = make_check("rolling_type_a", "u_end_" + tag + "_m_s", d.u_end_m_s, ref.u_end, 0.01, src, kTol.fraction, "error relative to the speed scale");
-        cu.rel_error = std::abs(d.u_end_m_s - ref.u_end) / scale;
-        cu.passed = cu.rel_error <= 0.01;
-        Check cw = make_check("rolling_type_a", "omega_end_" + tag + "_rad_s", d.omega_end_rad_s, ref.omega_end, 0.01, src, kTol.fraction,
-                              "error relative to the speed scale / R");
-        cw.rel_error = std::abs(d.omega_end_rad_s - ref.omega_end) * R / scale;
-        cw.passed = cw.rel_error <= 0.01;
-        r.checks.push_back(cu);
-        r.checks.push_back(cw);
+        r.checks.push_back(make_check_on_scale("rolling_type_a", "u_end_" + tag + "_m_s", d.u_end_m_s, ref.u_end, scale, 0.01, src,
+                                               kTol.fraction, "error relative to the speed scale"));
+        r.checks.push_back(make_check_on_scale("rolling_type_a", "omega_end_" + tag + "_rad_s", d.omega_end_rad_s, ref.omega_end, scale / R,
+                                               0.01, src, kTol.fraction, "error relative to the speed scale / R"));
         r.curves.push_back(Curve{"rolling_type_a", tag, "t_s", "speed (m/s), R·ω (m/s)", {"u_dem", "R_omega_dem"}, d.t_s,
                                  {d.u_m_s, [&] { std::vector<double> v; for (double w : d.omega_rad_s) v.push_back(w * R); return v; }()}});
     };
@@ -487,11 +479,9 @@ CaseResult quasi_static_pull_off(bool quick) {
             r.checks.push_back(make_check(cname, "cycle_energy_j", d.dissipated_energy_j, ref.dissipated_energy, kTol.quasi_static * 2.5,
                                           "formula: 7.09 (w⁵R*⁴/E*²)^{1/3} (Thornton & Ning 1998), by quadrature", kTol.fraction));
         } else {
-            Check c = make_check(cname, "cycle_energy_j", d.dissipated_energy_j, 0.0, 1e-3,
-                                 "formula: no hysteresis (one curve both ways)", kTol.fraction, "relative to the loading work");
-            c.rel_error = std::abs(d.dissipated_energy_j) / std::max(std::abs(ref.loading_work), 1e-300);
-            c.passed = c.rel_error <= 1e-3;
-            r.checks.push_back(c);
+            r.checks.push_back(make_check_on_scale(cname, "cycle_energy_j", d.dissipated_energy_j, 0.0, std::max(std::abs(ref.loading_work), 1e-300),
+                                                   1e-3, "formula: no hysteresis (one curve both ways)", kTol.fraction,
+                                                   "relative to the loading work"));
         }
         std::vector<double> od = d.overlap_m, of = d.force_n;
         r.curves.push_back(Curve{cname, "force_overlap", "overlap_m", "force_n", {"dem_force_n"}, od, {of}});

@@ -29,6 +29,14 @@ Check make_check(const std::string& case_name, const std::string& quantity, doub
     return c;
 }
 
+Check make_check_on_scale(const std::string& case_name, const std::string& quantity, double value, double reference, double scale,
+                          double tolerance, const std::string& source, double timestep_fraction, const std::string& note) {
+    Check c = make_check(case_name, quantity, value, reference, tolerance, source, timestep_fraction, note);
+    c.rel_error = std::abs(value - reference) / scale;
+    c.passed = std::isfinite(c.rel_error) && c.rel_error <= tolerance;
+    return c;
+}
+
 namespace {
 
 nlohmann::json to_json(const Check& c) {

@@ -56,6 +56,11 @@ const std::vector<Case>& all_cases();
 Check make_check(const std::string& case_name, const std::string& quantity, double value, double reference, double tolerance,
                  const std::string& source, double timestep_fraction = 0.0, const std::string& note = "");
 
+/// Build a Check whose error is measured on a stated physical scale instead of the reference
+/// itself: rel_error = |v − ref| / scale (e.g. μ(1+e)v_n for a rebound velocity that may be ~0).
+Check make_check_on_scale(const std::string& case_name, const std::string& quantity, double value, double reference, double scale,
+                          double tolerance, const std::string& source, double timestep_fraction, const std::string& note);
+
 struct VerifyOptions {
     std::vector<std::string> cases;  ///< empty: all (or the quick set)
     bool quick = false;
