@@ -43,7 +43,10 @@ struct Tolerances {
     double duration = 0.01;           ///< 1 %: contact duration (crossings interpolated)
     double adhesive_energy = 0.01;    ///< 1 %: energy lost in an adhesive impact
     double pull_off = 0.01;           ///< 1 %: largest tension in an impact
-    double quasi_static = 0.002;      ///< 0.2 %: displacement-controlled pull-off force and cycle energy
+    double quasi_static = 0.002;      ///< 0.2 %: displacement-controlled pull-off force
+    /// 0.5 %: cycle energy of the displacement-controlled hysteretic JKR loop, from the DEM's force
+    /// samples by the trapezoid rule (the jumps at touch and break fall between samples)
+    double quasi_static_energy = 0.005;
     double oblique = 0.02;            ///< 2 % of the impulse scale μ(1+e)v_n: rebound slip and spin
 };
 constexpr Tolerances kTol{};
@@ -472,19 +475,20 @@ CaseResult quasi_static_pull_off(bool quick) {
         dem::Interaction in = interaction_of(spec);
         // 1e-3 |δ_c| per step: quasi-static to well below the tolerance
         const PullOffOutcome d = dem_pull_off(b, in, dmax, 1e-3 * std::abs(dc) / dt, kTol.fraction);
-        const std::string cname = fmt::format("pull_off_{}", dem::to_string(law));
-        r.checks.push_back(make_check(cname, "pull_off_force_n", d.pull_off_force_n, ref.pull_off_force, kTol.quasi_static,
+        const std::string cname = "quasi_static_pull_off";
+        const std::string lname(dem::to_string(law));
+        r.checks.push_back(make_check(cname, lname + "_pull_off_force_n", d.pull_off_force_n, ref.pull_off_force, kTol.quasi_static,
                                       "solver: quadrature of the law along the displacement path (single_contact_ode.cpp)", kTol.fraction));
         if (law == dem::NormalModel::jkr_hysteretic) {
-            r.checks.push_back(make_check(cname, "cycle_energy_j", d.dissipated_energy_j, ref.dissipated_energy, kTol.quasi_static * 2.5,
+            r.checks.push_back(make_check(cname, lname + "_cycle_energy_j", d.dissipated_energy_j, ref.dissipated_energy, kTol.quasi_static_energy,
                                           "formula: 7.09 (w⁵R*⁴/E*²)^{1/3} (Thornton & Ning 1998), by quadrature", kTol.fraction));
         } else {
-            r.checks.push_back(make_check_on_scale(cname, "cycle_energy_j", d.dissipated_energy_j, 0.0, std::max(std::abs(ref.loading_work), 1e-300),
+            r.checks.push_back(make_check_on_scale(cname, lname + "_cycle_energy_j", d.dissipated_energy_j, 0.0, std::max(std::abs(ref.loading_work), 1e-300),
                                                    1e-3, "formula: no hysteresis (one curve both ways)", kTol.fraction,
                                                    "relative to the loading work"));
         }
         std::vector<double> od = d.overlap_m, of = d.force_n;
-        r.curves.push_back(Curve{cname, "force_overlap", "overlap_m", "force_n", {"dem_force_n"}, od, {of}});
+        r.curves.push_back(Curve{cname, lname + "_force_overlap", "overlap_m", "force_n", {"dem_force_n"}, od, {of}});
     }
     return r;
 }
