@@ -338,6 +338,74 @@ CaseResult rolling_type_a_case(bool) {
     return r;
 }
 
+/// Type C (elastic–plastic spring–dashpot) rolling resistance of a sphere rolling without slip on a
+/// plane (μ = 1 keeps the contact stuck), DEM vs the CVODE oscillator of Ai et al. (2011):
+/// (I + mR²)θ̈ = M_k + M_d, k_r = 2.25 S_n μ_r²R², cap μ_r R N, damping η_r 2√(I_r k_r) off at the cap.
+/// An elastic start (ω0 at half the cap) and a plastic one (5× the cap); ω(t_end) within 2 % of ω0.
+CaseResult rolling_type_c_case(bool) {
+    CaseResult r;
+    const double R = 0.5e-3, rho = 1140.0, E = 3.4e9, nu = 0.35, mur = 0.1, eta = 0.3, g = 9.81;
+    const double m = rho * 4.0 / 3.0 * M_PI * R * R * R;
+    ProbeBodies b{{"pa6", E, nu, rho}, {"rigid", kInf, 0.0, 0.0}, R, kInf};
+    RollingCInput in;
+    in.radius = R;
+    in.density = rho;
+    in.E_star = contact::effective_modulus(E, nu, kInf, 0.0);
+    in.normal_load = m * g;
+    in.rolling_friction = mur;
+    in.damping_ratio = eta;
+    in.omega0 = 1.0;  // any spin: the probe run only reports k_r, ω_n and the cap
+    const RollingCResult probe = rolling_type_c(in);
+    const double omega_cap = probe.moment_cap * probe.omega_n / probe.k_r;  // spin whose elastic amplitude reaches the cap
+    const double period = 2.0 * M_PI / probe.omega_n;
+    r.extra["rolling_stiffness_nm_rad"] = probe.k_r;
+    r.extra["natural_period_s"] = period;
+    for (const auto& [tag, factor] : {std::pair<const char*, double>{"elastic", 0.5}, {"plastic", 5.0}}) {
+        in.omega0 = factor * omega_cap;
+        in.t_end = 3.3 * period;
+        OdeSettings os;
+        os.sample_dt = period / 400.0;
+        const RollingCResult ref = rolling_type_c(in, os);
+        RollingCase c;
+        c.bodies = b;
+        c.law.normal = dem::NormalModel::hertz;
+        c.law.restitution = 0.5;
+        c.law.sliding_friction = 1.0;
+        c.law.rolling_friction = mur;
+        c.law.rolling = dem::RollingModel::type_c;
+        c.law.rolling_damping_ratio = eta;
+        c.u0_m_s = in.omega0 * R;  // rolling: contact point at rest
+        c.omega0_rad_s = in.omega0;
+        c.t_end_s = in.t_end;
+        c.timestep_fraction = kTol.fraction;
+        const RollingOutcome d = dem_rolling(c);
+        // the largest deviation of ω(t) over the run (the reference interpolated at the DEM's samples)
+        double worst = 0.0, at_t = 0.0, dem_w = 0.0, ref_w = 0.0;
+        std::vector<double> ode_w;
+        for (std::size_t k = 0; k < d.t_s.size(); ++k) {
+            const double t = d.t_s[k];
+            std::size_t j = 1;
+            while (j + 1 < ref.samples.size() && ref.samples[j].t < t) ++j;
+            const Sample& s0 = ref.samples[j - 1];
+            const Sample& s1 = ref.samples[j];
+            const double w = s0.overlap_rate + (s1.overlap_rate - s0.overlap_rate) * (t - s0.t) / (s1.t - s0.t);
+            ode_w.push_back(w);
+            if (std::abs(d.omega_rad_s[k] - w) > worst) {
+                worst = std::abs(d.omega_rad_s[k] - w);
+                at_t = t;
+                dem_w = d.omega_rad_s[k];
+                ref_w = w;
+            }
+        }
+        r.checks.push_back(make_check_on_scale("rolling_type_c", std::string("omega_history_") + tag + "_rad_s", dem_w, ref_w, in.omega0, 0.02,
+                                               "solver: CVODE oscillator of Ai et al. (2011) model C, verification/src/single_contact_ode.cpp",
+                                               kTol.fraction,
+                                               fmt::format("largest deviation over 3.3 periods (at t = {:.3g} s), relative to ω0; rolling without slip (μ = 1)", at_t)));
+        r.curves.push_back(Curve{"rolling_type_c", tag, "t_s", "spin (rad/s)", {"omega_dem", "omega_ode"}, d.t_s, {d.omega_rad_s, ode_w}});
+    }
+    return r;
+}
+
 /// Every normal law × {undamped, EDEM damping e = 0.5} × {sphere–sphere, sphere–wall}: restitution,
 /// peak force and contact duration of the DEM against CVODE (PA6, 55 µm, w = 4e-3 J/m², at 5 v_s for
 /// the adhesive laws so that the bodies separate).
@@ -522,6 +590,9 @@ const std::vector<Case>& all_cases() {
          [](bool q) { return chung_ooi_oblique(8, "aluminium alloy", "chung_ooi_8", q); }},
         {"rolling_type_a", "Type A rolling resistance: spin decay, slide-to-roll, incline rest/roll threshold", true,
          [](bool q) { return rolling_type_a_case(q); }},
+        {"rolling_type_c", "Type C rolling resistance: elastic and plastic rolling of a sphere on a plane (open: fails by 2.6 % / 4.6 % "
+                           "of ω0 early in the run; the reference is rigid in the tangential direction, the DEM has the Mindlin spring)", false,
+         [](bool q) { return rolling_type_c_case(q); }},
         {"normal_law_matrix", "Every normal law × damping × {sphere–sphere, sphere–wall} against CVODE", true,
          [](bool q) { return normal_law_matrix(q); }},
         {"thornton_ning_jkr", "Thornton & Ning (1998): hysteretic JKR sticking and e(v)", true, [](bool q) { return thornton_ning(q); }},
