@@ -22,8 +22,10 @@ build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
+	$(TABOR) verify --quick --out $(DEMO_OUT)/verify
 	$(TABOR) run examples/demo/settle_pa6.toml --out $(DEMO_OUT) --threads $(JOBS)
 	$(TABOR) report $(DEMO_OUT)
+	@echo "Verification report: $(abspath $(DEMO_OUT))/verify/verification.html"
 	@echo "Report: $(abspath $(DEMO_OUT))/report.html"
 
 test: build

@@ -52,7 +52,8 @@ std::string render_cmd(const fs::path& dir, const fs::path& log) {
 class ReportRender : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!have_python_stack()) GTEST_SKIP() << "/usr/bin/python3 with numpy and matplotlib not available";
+        // scripts/install_deps.sh installs python3-numpy and python3-matplotlib: their absence is a set-up error
+        ASSERT_TRUE(have_python_stack()) << "/usr/bin/python3 with numpy and matplotlib not available (run scripts/install_deps.sh)";
         dir_ = fs::temp_directory_path() /
                ("tabor_report_test_" + std::to_string(::getpid()) + "_" +
                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
