@@ -96,7 +96,7 @@ CaseResult normal_impact_case(const std::string& name, const ProbeBodies& bodies
     const double check_fraction = adhesive_quantities ? kTol.fraction_adhesive : kTol.fraction;
     const double impact_energy = 0.5 * pair.m_star * speed * speed;
     OdeSettings o;
-    o.record_steps = adhesive_quantities;
+    o.record_steps = true;  // the reference force–overlap curve for the report (and the peak tension)
     const NormalImpactResult ref = normal_impact(pair, spec, speed, o);
     double ref_tension = 0.0;
     for (const Sample& s : ref.samples) ref_tension = std::max(ref_tension, -s.force);
