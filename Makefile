@@ -34,6 +34,8 @@ test: build
 bench: build
 	@scripts/install_deps.sh core bench
 	cd $(BUILD) && ./bench/bench_settle --cache bench_cache
+	/usr/bin/python3 bench/peers/run_peers.py --n 2000 --steps 2000 --repeats 3 --bench $(BUILD)/bench/bench_settle \
+	    --cache $(BUILD)/bench_cache --workdir $(BUILD)/bench_peers
 
 clean:
 	rm -rf $(BUILD)

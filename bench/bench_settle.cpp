@@ -3,6 +3,11 @@
 // and type A rolling resistance on, 40 % of the Rayleigh step), for N particles and 1..T threads.
 //
 //   bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]
+//                [--export DIR]
+//
+// --export DIR additionally writes, for each N after the bed is loaded or prepared, DIR/bed_N.data
+// (LAMMPS data file, atom_style sphere, with a Velocities section) and DIR/bed_N.json (time step,
+// material, floor, gravity) so bench/peers/run_peers.py can run the same bed in LAMMPS/LIGGGHTS.
 //
 // The bed is prepared once per N (RSA fill of a periodic box, settled under a temporarily raised
 // gravity, then relaxed at 9.81 m/s²) and cached as a state file; preparation is not timed. Each
@@ -16,6 +21,7 @@
 #include <filesystem>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -97,6 +103,61 @@ std::unique_ptr<Simulation> make_bed(std::size_t n) {
     return sim;
 }
 
+/// Write the bed as a LAMMPS data file (atom_style sphere: id type diameter density x y z, then
+/// Velocities: id vx vy vz wx wy wz) plus a JSON side file with the run parameters.
+void export_bed(const Simulation& sim, const std::filesystem::path& dir, long n) {
+    std::filesystem::create_directories(dir);
+    const auto& p = sim.particles;
+    const auto& d = sim.domain;
+    const auto data = dir / ("bed_" + std::to_string(n) + ".data");
+    FILE* f = std::fopen(data.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + data.string());
+    std::fprintf(f, "Tabor bench_settle bed N=%zu (PA6, settled), SI units\n\n", p.size());
+    std::fprintf(f, "%zu atoms\n1 atom types\n\n", p.size());
+    std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", d.lo.x, d.hi.x, d.lo.y,
+                 d.hi.y, d.lo.z, d.hi.z);
+    std::fprintf(f, "Atoms # sphere\n\n");
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        Vec3 x = p.x[i];
+        // wrap periodic coordinates into [lo, hi) so read_data accepts every atom
+        double* c[3] = {&x.x, &x.y, &x.z};
+        for (int k = 0; k < 3; ++k)
+            if (d.periodic[k]) {
+                const double L = d.length(k);
+                *c[k] -= L * std::floor((*c[k] - d.lo[k]) / L);
+                if (*c[k] >= d.hi[k]) *c[k] = d.lo[k];
+            }
+        const double r = p.radius_m[i];
+        const double rho = p.mass_kg[i] / (4.0 / 3.0 * M_PI * r * r * r);
+        std::fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2.0 * r, rho, x.x, x.y, x.z);
+    }
+    std::fprintf(f, "\nVelocities\n\n");
+    for (std::size_t i = 0; i < p.size(); ++i)
+        std::fprintf(f, "%zu %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, p.v[i].x, p.v[i].y, p.v[i].z, p.omega[i].x,
+                     p.omega[i].y, p.omega[i].z);
+    std::fclose(f);
+
+    double rmin = 1e300, rmax = 0.0;
+    for (double r : p.radius_m) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
+    const auto js = dir / ("bed_" + std::to_string(n) + ".json");
+    FILE* g = std::fopen(js.c_str(), "w");
+    if (!g) throw std::runtime_error("cannot write " + js.string());
+    std::fprintf(g,
+                 "{\n  \"n\": %zu,\n  \"data_file\": \"%s\",\n  \"dt\": %.17g,\n"
+                 "  \"radius_min\": %.17g,\n  \"radius_max\": %.17g,\n"
+                 "  \"box\": {\"lo\": [%.17g, %.17g, %.17g], \"hi\": [%.17g, %.17g, %.17g], \"periodic\": [%s, %s, %s]},\n"
+                 "  \"material\": {\"E\": 3.4e9, \"nu\": 0.35, \"rho\": 1140.0, \"restitution\": 0.5, \"mu\": 0.57,\n"
+                 "               \"rolling_friction\": 0.1, \"work_of_adhesion\": 4e-3, \"edem_gamma\": 2e-3},\n"
+                 "  \"wall\": {\"E\": 69e9, \"nu\": 0.33, \"mu\": 0.33, \"restitution\": 0.5, \"work_of_adhesion\": 0.0},\n"
+                 "  \"floor\": {\"point\": [0, 0, 0], \"normal\": [0, 0, 1]},\n"
+                 "  \"gravity\": [%.17g, %.17g, %.17g]\n}\n",
+                 p.size(), data.filename().c_str(), sim.dt, rmin, rmax, d.lo.x, d.lo.y, d.lo.z, d.hi.x, d.hi.y, d.hi.z,
+                 d.periodic[0] ? "true" : "false", d.periodic[1] ? "true" : "false", d.periodic[2] ? "true" : "false",
+                 sim.gravity.x, sim.gravity.y, sim.gravity.z);
+    std::fclose(g);
+    std::fprintf(stderr, "bench_settle: exported %s and %s (dt %.4g s)\n", data.c_str(), js.c_str(), sim.dt);
+}
+
 void prepare(Simulation& sim) {
     // Pack frictionless (μ = μ_r = 0, e = 0.1, no adhesion) under 1000 g: frictionless spheres jam
     // dense with ~6 contacts each; then switch the benchmark's friction, rolling resistance and
@@ -142,6 +203,7 @@ int main(int argc, char** argv) {
     std::vector<long> ns = {2000, 20000}, threads = {1, 2};
     long steps = 2000, repeats = 3;
     std::filesystem::path cache = "bench_cache";
+    std::filesystem::path export_dir;
     for (int a = 1; a < argc; ++a) {
         const std::string k = argv[a];
         const std::string v = a + 1 < argc ? argv[a + 1] : "";
@@ -150,8 +212,9 @@ int main(int argc, char** argv) {
         else if (k == "--steps") steps = std::stol(v), ++a;
         else if (k == "--repeats") repeats = std::stol(v), ++a;
         else if (k == "--cache") cache = v, ++a;
+        else if (k == "--export") export_dir = v, ++a;
         else {
-            std::fprintf(stderr, "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]\n");
+            std::fprintf(stderr, "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR] [--export DIR]\n");
             return 2;
         }
     }
@@ -175,6 +238,7 @@ int main(int argc, char** argv) {
             sim->save_state(w);
             w.save(file, "tabor-bench-bed", 1);
         }
+        if (!export_dir.empty()) export_bed(*sim, export_dir, n);
         BinaryWriter w0;
         sim->save_state(w0);
         const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);

@@ -1,0 +1,270 @@
+#!/usr/bin/python3
+"""Side-by-side speed of Tabor, LAMMPS and LIGGGHTS on the SAME settled PA6 bed.
+
+    /usr/bin/python3 bench/peers/run_peers.py [--n 2000[,20000]] [--steps 1000] [--repeats 3]
+        [--timeout 600] [--bench build/bench/bench_settle] [--cache build/bench_cache]
+        [--workdir build/bench_peers] [--lmp lmp] [--liggghts liggghts]
+
+For each N: `bench_settle --export` writes workdir/bed_N.data (LAMMPS data file, atom_style
+sphere, with velocities) and workdir/bed_N.json (dt, material, floor, gravity); the script writes
+an LAMMPS and a LIGGGHTS input that read that file, runs each `repeats` times single-threaded
+(OMP_NUM_THREADS=1, no MPI) with a timeout, parses "Loop time of X on 1 procs for S steps with N
+atoms" → particle-steps/s = N·S/X (median), runs `bench_settle --threads 1` on the same bed, and
+prints a table and the lines `ratio tabor/lammps N=... threads=1: R`. A peer that fails prints
+its error tail; the others go on.
+
+Where the physics differ (a speed figure compares laws of different cost):
+- Tabor: JKR after EDEM V1 between particles (w = 4e-3 J/m², EDEM Γ = 2e-3), Hertz–Mindlin
+  with the floor (PA6 against aluminium, E = 69 GPa, ν = 0.33, μ = 0.33, no adhesion), EDEM-style
+  damping (e = 0.5), Mindlin tangential spring with Coulomb limit μ = 0.57, type A rolling
+  resistance μ_r = 0.1 (constant torque, EDEM style).
+- LAMMPS (29 Sep 2021) `pair_style granular`: `jkr E e ν γ` with γ = w/2 = 2e-3 J/m²; this
+  version computes the JKR contact radius from the overlap with its own closed-form algebra
+  (not EDEM V1's linearised form) and keeps a contact until the JKR pull-off distance, so the
+  force law and the contact lifetime differ from Tabor's; `damping tsuji` (the η_n0 slot is the
+  restitution coefficient; Tsuji's form is the closest to EDEM's, but LAMMPS scales it with its
+  own contact stiffness and mass, so the damping force is not identical);
+  `tangential mindlin NULL 1.0 0.57` (k_t = 8G*a from E, ν; tangential damping = normal); `rolling sds`
+  (a spring-dashpot-slider with an ad-hoc stiffness k_roll, unlike EDEM's type A constant
+  torque) with μ_roll = 0.1. Floor: `fix wall/gran granular hertz/material` at z = 0; LAMMPS
+  uses one (E, ν) for the wall contact, so E_wall is chosen to give the same effective modulus
+  E* as PA6–aluminium (ν = 0.35), μ = 0.33, damping tsuji e = 0.5, no rolling on the wall.
+  Contacts per particle (both peers) from `compute contact/atom` (geometric overlaps only: JKR
+  necks with negative overlap are not counted, so it can under-report against Tabor's count).
+- LIGGGHTS (Debian 3.x) `pair_style gran model hertz tangential history cohesion sjkr
+  rolling_friction cdt`: plain Hertz with restitution-based damping, history tangential spring,
+  and the "simplified JKR" cohesion F = k·A_overlap (k = cohesionEnergyDensity, J/m³), which is
+  a much cheaper law than JKR (no pull-off hysteresis, no neck beyond contact); k is chosen so
+  k·π·a0² equals the JKR pull-off force 1.5·π·w·R at the JKR zero-load contact radius a0 for the
+  mean pair (a heuristic; there is no exact map). `rolling_friction cdt` is a constant
+  directional torque μ_r·R·F_n (close to EDEM type A). Floor: `fix wall/gran model hertz
+  tangential history primitive type 1 zplane 0.0` — the wall has the particles' material (type
+  1), i.e. PA6 on PA6 with μ = 0.57, not aluminium. Debian's build has no optimised template for
+  this model combination ("not located in any whitelist" warning: up to 20 % slower, says
+  LIGGGHTS), which is the stock binary a user gets.
+Every code starts from the same positions and velocities but not the same contact history
+(spring states are reset), so the first steps differ; over 1000 steps at ~1.6e-8 s the bed
+stays settled in all three.
+"""
+import json
+import math
+import os
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+
+LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+TABOR_RE = re.compile(r"tabor settle N=(\d+) threads=(\d+) contacts/particle=([0-9.eE+-]+) particle-steps/s=([0-9.eE+-]+)")
+
+
+def parse_args(argv):
+    a = {"n": "2000", "steps": "1000", "repeats": "3", "timeout": "600",
+         "bench": os.path.join(ROOT, "build", "bench", "bench_settle"),
+         "cache": os.path.join(ROOT, "build", "bench_cache"),
+         "workdir": os.path.join(ROOT, "build", "bench_peers"),
+         "lmp": "lmp", "liggghts": "liggghts"}
+    i = 1
+    while i < len(argv):
+        k = argv[i]
+        if k.startswith("--") and k[2:] in a and i + 1 < len(argv):
+            a[k[2:]] = argv[i + 1]
+            i += 2
+        else:
+            sys.stderr.write(__doc__)
+            sys.exit(2)
+    a["n"] = [int(x) for x in a["n"].split(",") if x]
+    for k in ("steps", "repeats", "timeout"):
+        a[k] = int(a[k])
+    return a
+
+
+def run(cmd, cwd, timeout):
+    """Run cmd single-threaded; return (rc, output). Never raises."""
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    try:
+        p = subprocess.run(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           timeout=timeout, universal_newlines=True)
+        return p.returncode, p.stdout
+    except subprocess.TimeoutExpired as e:
+        out = e.stdout if isinstance(e.stdout, str) else (e.stdout or b"").decode("utf-8", "replace")
+        return 124, (out or "") + "\n[timed out after %d s]" % timeout
+    except OSError as e:
+        return 127, "[cannot run %s: %s]" % (cmd[0], e)
+
+
+def tail(text, lines=15):
+    return "\n".join(("    " + l) for l in text.strip().splitlines()[-lines:])
+
+
+def effective_modulus(e1, nu1, e2, nu2):
+    return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2)
+
+
+def lammps_input(cfg, steps):
+    m, w = cfg["material"], cfg["wall"]
+    gamma = m["work_of_adhesion"] / 2.0  # LAMMPS jkr surface energy γ = w/2
+    rmax = cfg["radius_max"]
+    # one (E, ν) per wall contact in LAMMPS: pick E so that E/(2(1-ν²)) = E*(PA6, Al)
+    estar_w = effective_modulus(m["E"], m["nu"], w["E"], w["nu"])
+    e_wall = 2.0 * (1 - m["nu"] ** 2) * estar_w
+    k_roll = 1.0e3  # N/m, of the order of the Hertz normal stiffness 2E*a at these overlaps
+    g = cfg["gravity"]
+    gmag = math.sqrt(sum(x * x for x in g))
+    return f"""# generated by bench/peers/run_peers.py from {cfg['data_file']}
+units si
+atom_style sphere
+atom_modify map array
+dimension 3
+boundary p p f
+newton off
+comm_modify vel yes
+read_data {cfg['data_file']}
+pair_style granular
+pair_coeff * * jkr {m['E']:.10g} {m['restitution']} {m['nu']} {gamma:.10g} damping tsuji tangential mindlin NULL 1.0 {m['mu']} rolling sds {k_roll:.6g} 0.0 {m['rolling_friction']}
+neighbor {0.2 * rmax:.10g} bin
+neigh_modify delay 0 every 1 check yes
+fix floor all wall/gran granular hertz/material {e_wall:.10g} {w['restitution']} {m['nu']} tangential mindlin NULL 1.0 {w['mu']} damping tsuji zplane 0.0 NULL
+fix grav all gravity {gmag:.10g} vector {g[0]/gmag:.6g} {g[1]/gmag:.6g} {g[2]/gmag:.6g}
+fix integ all nve/sphere
+compute cn all contact/atom
+compute cns all reduce sum c_cn
+timestep {cfg['dt']:.17g}
+thermo_style custom step atoms ke c_cns
+thermo_modify norm no
+thermo {steps}
+run {steps}
+"""
+
+
+def liggghts_input(cfg, steps):
+    m = cfg["material"]
+    w_adh = m["work_of_adhesion"]
+    r = 0.5 * (cfg["radius_min"] + cfg["radius_max"])  # mean particle radius
+    reff = r / 2.0
+    estar = m["E"] / (2.0 * (1 - m["nu"] ** 2))
+    a0 = (9.0 * math.pi * w_adh * reff * reff / (2.0 * estar)) ** (1.0 / 3.0)  # JKR zero-load radius
+    ced = 1.5 * w_adh * reff / (a0 * a0)  # J/m³: k·π·a0² = 1.5·π·w·R
+    rmax = cfg["radius_max"]
+    g = cfg["gravity"]
+    gmag = math.sqrt(sum(x * x for x in g))
+    return f"""# generated by bench/peers/run_peers.py from {cfg['data_file']}
+units si
+atom_style granular
+atom_modify map array
+boundary p p f
+newton off
+communicate single vel yes
+read_data {cfg['data_file']}
+neighbor {0.2 * rmax:.10g} bin
+neigh_modify delay 0 every 1 check yes
+hard_particles yes
+fix m1 all property/global youngsModulus peratomtype {m['E']:.10g}
+fix m2 all property/global poissonsRatio peratomtype {m['nu']}
+fix m3 all property/global coefficientRestitution peratomtypepair 1 {m['restitution']}
+fix m4 all property/global coefficientFriction peratomtypepair 1 {m['mu']}
+fix m5 all property/global coefficientRollingFriction peratomtypepair 1 {m['rolling_friction']}
+fix m6 all property/global cohesionEnergyDensity peratomtypepair 1 {ced:.10g}
+pair_style gran model hertz tangential history cohesion sjkr rolling_friction cdt
+pair_coeff * *
+fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0
+fix grav all gravity {gmag:.10g} vector {g[0]/gmag:.6g} {g[1]/gmag:.6g} {g[2]/gmag:.6g}
+fix integ all nve/sphere
+compute cn all contact/atom
+compute cns all reduce sum c_cn
+timestep {cfg['dt']:.17g}
+thermo_style custom step atoms ke c_cns
+thermo_modify norm no
+thermo {steps}
+run {steps}
+"""
+
+
+def last_contacts(out, n):
+    """contacts per particle from the last thermo line of the LAMMPS run (c_cns = Σ contacts)."""
+    val = None
+    lines = out.splitlines()
+    for i, l in enumerate(lines):
+        if l.split()[:4] in (["Step", "Atoms", "KinEng", "c_cns"], ["Step", "Atoms", "KinEng", "cns"]):
+            j = i + 1
+            while j < len(lines) and re.match(r"^\s*\d+\s", lines[j]):
+                try:
+                    val = float(lines[j].split()[3]) / n
+                except (IndexError, ValueError):
+                    pass
+                j += 1
+    return val
+
+
+def time_peer(name, exe, infile, workdir, repeats, timeout):
+    rates, contacts, err = [], None, None
+    for k in range(repeats):
+        rc, out = run([exe, "-in", infile, "-log", "none", "-echo", "none"], workdir, timeout)
+        m = LOOP_RE.search(out)
+        if rc != 0 or not m:
+            err = "%s failed (rc %d):\n%s" % (name, rc, tail(out))
+            break
+        x, procs, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
+        rates.append(atoms * steps / x)
+        c = last_contacts(out, atoms)
+        if c is not None:
+            contacts = c
+        if atoms == 0:
+            err = "%s ran with 0 atoms" % name
+            break
+    return (statistics.median(rates) if rates and not err else None), contacts, err
+
+
+def main():
+    a = parse_args(sys.argv)
+    os.makedirs(a["workdir"], exist_ok=True)
+    rows, ratios = [], []
+    for n in a["n"]:
+        rc, out = run([a["bench"], "--n", str(n), "--threads", "1", "--steps", "1", "--repeats", "1",
+                       "--cache", a["cache"], "--export", a["workdir"]], ROOT, 3 * 3600)
+        cfg_path = os.path.join(a["workdir"], "bed_%d.json" % n)
+        if rc != 0 or not os.path.exists(cfg_path):
+            print("export N=%d failed (rc %d):\n%s" % (n, rc, tail(out)))
+            continue
+        with open(cfg_path) as f:
+            cfg = json.load(f)
+        results = {}
+        # Tabor on the same bed
+        rc, out = run([a["bench"], "--n", str(n), "--threads", "1", "--steps", str(a["steps"]),
+                       "--repeats", str(a["repeats"]), "--cache", a["cache"]], ROOT, a["timeout"] * a["repeats"])
+        m = TABOR_RE.search(out)
+        if rc == 0 and m:
+            results["tabor"] = (float(m.group(4)), float(m.group(3)))
+        else:
+            print("tabor failed (rc %d):\n%s" % (rc, tail(out)))
+        for name, exe, make in (("lammps", a["lmp"], lammps_input), ("liggghts", a["liggghts"], liggghts_input)):
+            infile = os.path.join(a["workdir"], "in.%s_%d" % (name, n))
+            with open(infile, "w") as f:
+                f.write(make(cfg, a["steps"]))
+            t0 = time.time()
+            rate, contacts, err = time_peer(name, exe, os.path.basename(infile), a["workdir"], a["repeats"], a["timeout"])
+            if err:
+                print(err)
+            else:
+                results[name] = (rate, contacts)
+            sys.stderr.write("run_peers: %s N=%d done in %.1f s\n" % (name, n, time.time() - t0))
+        for code, (rate, contacts) in results.items():
+            rows.append((code, n, rate, contacts))
+        if "tabor" in results:
+            for peer in ("lammps", "liggghts"):
+                if peer in results:
+                    ratios.append("ratio tabor/%s N=%d threads=1: %.2f" % (peer, n, results["tabor"][0] / results[peer][0]))
+    print("%-9s %7s %8s %18s %20s" % ("code", "N", "threads", "particle-steps/s", "contacts/particle"))
+    for code, n, rate, contacts in rows:
+        print("%-9s %7d %8d %18.4g %20s" % (code, n, 1, rate, "%.2f" % contacts if contacts is not None else "n/a"))
+    for r in ratios:
+        print(r)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
