@@ -159,19 +159,23 @@ double jkr_contact_radius_in(double overlap, const JkrScales<L>& k) {
 }
 }  // namespace
 
-double jkr_contact_radius(double overlap, double w, double Estar, double Rstar) {
+JkrState jkr_state(double overlap, double w, double Estar, double Rstar) {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    if (std::isnan(overlap) || std::isnan(w) || std::isnan(Estar) || std::isnan(Rstar)) return nan;
-    if (w == 0.0) return hertz_contact_radius(overlap, Rstar);
+    if (std::isnan(overlap) || std::isnan(w) || std::isnan(Estar) || std::isnan(Rstar)) return {nan, nan};
+    if (w == 0.0) return {0.0, hertz_contact_radius(overlap, Rstar)};
     // the domain test uses the very same scales as jkr_critical_overlap, so both agree exactly
     const JkrScales<double> kd = jkr_scales<double>(w, Estar, Rstar);
     if (jkr_double_scales_ok(kd)) {
-        if (overlap < critical_overlap_from(kd)) return nan;
-        return jkr_contact_radius_in(overlap, kd);
+        const double dc = critical_overlap_from(kd);
+        return {dc, overlap < dc ? nan : jkr_contact_radius_in(overlap, kd)};
     }
     const JkrScales<long double> kl = jkr_scales<long double>(w, Estar, Rstar);
-    if (overlap < critical_overlap_from(kl)) return nan;
-    return jkr_contact_radius_in(overlap, kl);
+    const double dc = critical_overlap_from(kl);
+    return {dc, overlap < dc ? nan : jkr_contact_radius_in(overlap, kl)};
+}
+
+double jkr_contact_radius(double overlap, double w, double Estar, double Rstar) {
+    return jkr_state(overlap, w, Estar, Rstar).contact_radius;
 }
 
 double jkr_hysteresis_constant() {

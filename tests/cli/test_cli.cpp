@@ -70,7 +70,9 @@ TEST(Cli, ContactCurveJkrHysteretic) {
     for (const auto& row : j["curve"]) {
         fmin = std::min(fmin, row["retract_force_n"].get<double>());
         if (std::isnan(f_touch) && row["overlap_m"].get<double>() >= 0.0) f_touch = row["force_n"].get<double>();
-        if (row["overlap_m"].get<double>() < 0.0) EXPECT_EQ(row["force_n"].get<double>(), 0.0) << "no force before first touch";
+        if (row["overlap_m"].get<double>() < 0.0) {
+            EXPECT_EQ(row["force_n"].get<double>(), 0.0) << "no force before first touch";
+        }
     }
     // a 4001-point sweep samples the minimum to ~1e-6 relative (the curve is quadratic there)
     EXPECT_NEAR(fmin / -fc, 1.0, 1e-5);

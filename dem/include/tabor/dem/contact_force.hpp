@@ -114,15 +114,11 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
                 f_el = (4.0 / 3.0) * es * a * d;
                 break;
             }
-            const double dc = contact::jkr_critical_overlap(w, es, rs);
-            if (in.normal == NormalModel::jkr_hysteretic) {
-                if (!h.touching && d < 0.0) return r;  // approaching: no force until first touch
-                if (d < dc) return r;                  // separated (history dropped by the caller)
-                h.touching = 1;
-            } else if (d < dc) {
-                return r;
-            }
-            a = contact::jkr_contact_radius(d, w, es, rs);
+            if (in.normal == NormalModel::jkr_hysteretic && !h.touching && d < 0.0) return r;  // approaching: no force until first touch
+            const contact::JkrState js = contact::jkr_state(d, w, es, rs);  // δ_c and a(δ) from one set of scales
+            if (d < js.critical_overlap) return r;                           // separated (history dropped by the caller)
+            if (in.normal == NormalModel::jkr_hysteretic) h.touching = 1;
+            a = js.contact_radius;
             f_el = contact::jkr_force(a, w, es, rs);
             f_offset = 2.0 * contact::jkr_pull_off_force(w, rs);
             break;

@@ -144,6 +144,15 @@ inline double jkr_force(double a, double w, double Estar, double Rstar) {
 /// that the scales underflow in double).
 double jkr_contact_radius(double overlap, double w, double Estar, double Rstar);
 
+/// δ_c (jkr_critical_overlap) and, for overlap ≥ δ_c, a(δ) (jkr_contact_radius; NaN below δ_c),
+/// from one evaluation of the scales (R* c)^{1/3}: what the force loop needs per JKR contact.
+/// w = 0: δ_c = 0 and the Hertz radius.
+struct JkrState {
+    double critical_overlap;
+    double contact_radius;
+};
+JkrState jkr_state(double overlap, double w, double Estar, double Rstar);
+
 /// Energy dissipated in one displacement-controlled JKR cycle (contact made at delta = 0 with the
 /// jump to -(8/9) F_c, separation at delta_c with the jump from -(5/9) F_c to 0):
 ///   W = int_{delta_c}^{0} (-F) d delta = pi^{5/3} (6 2^{2/3} + 1)/10 (w^5 R*^4/E*^2)^{1/3}
