@@ -12,6 +12,30 @@ using namespace tabor;
 namespace {
 const dem::Material kPa6{"pa6", 3.4e9, 0.35, 1140.0};
 const dem::Material kRigid{"rigid", INFINITY, 0.0, 0.0};
+
+/// A PA6 sphere (R = 27.5 µm, w = 4e-3 J/m², undamped, frictionless) pulled off a rigid flat under
+/// displacement control to 4|δ_c| and back, at 1e-3 |δ_c| per step (quasi-static), through the engine.
+struct PullOff {
+    verification::PullOffOutcome out;
+    double fc, dc, cycle_energy;  ///< 1.5πwR*, δ_c, 7.09 (w⁵R*⁴/E*²)^{1/3}
+};
+PullOff pa6_wall_pull_off(dem::NormalModel law_kind) {
+    verification::ProbeBodies b{kPa6, kRigid, 27.5e-6, INFINITY};
+    dem::Interaction law;
+    law.normal = law_kind;
+    law.work_of_adhesion_j_m2 = 4e-3;
+    law.restitution = 1.0;
+    law.sliding_friction = 0.0;
+    law.rolling_friction = 0.0;
+    const double es = contact::effective_modulus(3.4e9, 0.35, INFINITY, 0.0);
+    PullOff p;
+    p.dc = contact::jkr_critical_overlap(4e-3, es, 27.5e-6);
+    p.fc = contact::jkr_pull_off_force(4e-3, 27.5e-6);
+    p.cycle_energy = contact::jkr_hysteresis_energy(4e-3, es, 27.5e-6);
+    const double dt_probe = 0.1 * contact::rayleigh_time_step(27.5e-6, 1140.0, 3.4e9, 0.35);
+    p.out = verification::dem_pull_off(b, law, 4.0 * std::abs(p.dc), 1e-3 * std::abs(p.dc) / dt_probe, 0.1);
+    return p;
+}
 }  // namespace
 
 // Displacement-controlled JKR cycle, sphere against a rigid flat (R* = R, E* = E/(1 − ν²)): the
@@ -19,40 +43,18 @@ const dem::Material kRigid{"rigid", INFINITY, 0.0, 0.0};
 // (Thornton & Ning 1998; the constant π^{5/3}(6·2^{2/3}+1)/10 = 7.0922 is derived in contact_laws.cpp).
 // The pull-off point lies on the stable branch at δ < 0, so displacement control passes through it.
 TEST(DemProbe, JkrHystereticPullOffAndCycleEnergy) {
-    verification::ProbeBodies b{kPa6, kRigid, 27.5e-6, INFINITY};
-    dem::Interaction law;
-    law.normal = dem::NormalModel::jkr_hysteretic;
-    law.work_of_adhesion_j_m2 = 4e-3;
-    law.restitution = 1.0;
-    law.sliding_friction = 0.0;
-    law.rolling_friction = 0.0;
-    const double es = contact::effective_modulus(3.4e9, 0.35, INFINITY, 0.0);
-    const double dc = contact::jkr_critical_overlap(4e-3, es, 27.5e-6);
-    // 1e-4 |δ_c| per step: quasi-static
-    const double dt_probe = 0.1 * contact::rayleigh_time_step(27.5e-6, 1140.0, 3.4e9, 0.35);
-    const auto out = verification::dem_pull_off(b, law, 4.0 * std::abs(dc), 1e-3 * std::abs(dc) / dt_probe, 0.1);
-    const double fc = contact::jkr_pull_off_force(4e-3, 27.5e-6);
-    EXPECT_NEAR(out.pull_off_force_n / fc, 1.0, 1e-3);
-    EXPECT_NEAR(out.separation_overlap_m / dc, 1.0, 2e-3);
-    EXPECT_NEAR(out.dissipated_energy_j / contact::jkr_hysteresis_energy(4e-3, es, 27.5e-6), 1.0, 5e-3);
+    const PullOff p = pa6_wall_pull_off(dem::NormalModel::jkr_hysteretic);
+    EXPECT_NEAR(p.out.pull_off_force_n / p.fc, 1.0, 1e-3);
+    EXPECT_NEAR(p.out.separation_overlap_m / p.dc, 1.0, 2e-3);
+    EXPECT_NEAR(p.out.dissipated_energy_j / p.cycle_energy, 1.0, 5e-3);
 }
 
 // EDEM's V1 law has no hysteresis: the same curve on approach and withdrawal, so the cycle
 // dissipates nothing (to the quadrature error), while the pull-off is still 1.5πwR*.
 TEST(DemProbe, JkrEdemV1NoHysteresis) {
-    verification::ProbeBodies b{kPa6, kRigid, 27.5e-6, INFINITY};
-    dem::Interaction law;
-    law.normal = dem::NormalModel::jkr_edem_v1;
-    law.work_of_adhesion_j_m2 = 4e-3;
-    law.restitution = 1.0;
-    law.sliding_friction = 0.0;
-    law.rolling_friction = 0.0;
-    const double es = contact::effective_modulus(3.4e9, 0.35, INFINITY, 0.0);
-    const double dc = contact::jkr_critical_overlap(4e-3, es, 27.5e-6);
-    const double dt_probe = 0.1 * contact::rayleigh_time_step(27.5e-6, 1140.0, 3.4e9, 0.35);
-    const auto out = verification::dem_pull_off(b, law, 4.0 * std::abs(dc), 1e-3 * std::abs(dc) / dt_probe, 0.1);
-    EXPECT_NEAR(out.pull_off_force_n / contact::jkr_pull_off_force(4e-3, 27.5e-6), 1.0, 1e-3);
-    EXPECT_LT(std::abs(out.dissipated_energy_j), 1e-3 * contact::jkr_hysteresis_energy(4e-3, es, 27.5e-6));
+    const PullOff p = pa6_wall_pull_off(dem::NormalModel::jkr_edem_v1);
+    EXPECT_NEAR(p.out.pull_off_force_n / p.fc, 1.0, 1e-3);
+    EXPECT_LT(std::abs(p.out.dissipated_energy_j), 1e-3 * p.cycle_energy);
 }
 
 // Elastic Hertz impact of two PA6 spheres through the probe: rebound with e = 1 (0.1 %), and the
