@@ -262,6 +262,18 @@ CaseResult chung_ooi_oblique(int test, const std::string& material, const std::s
                                 {"ode_centre_tangential_velocity_m_s", ref.vt_out}, {"dem_spin_a_rad_s", d.spin_a_after_rad_s},
                                 {"ode_spin_a_rad_s", ref.omega_i_out}};
             r.extra["not_compared_singular_start_then_stick"].push_back(u);
+            // What can be checked without an independent reference: convergence of the DEM itself.
+            // The same impact at 1 % of the Rayleigh step is the comparison value (self-convergence).
+            ImpactCase fine = c;
+            fine.timestep_fraction = 0.01;
+            const ImpactOutcome df = dem_impact(fine);
+            const char* self = "self-convergence: the same DEM impact at 1 % of the Rayleigh step (no independent reference for "
+                               "a stick phase after a damped first touch yet)";
+            r.checks.push_back(make_check_on_scale(name, "self_convergence_centre_tangential_velocity_m_s_" + tag,
+                                                   d.centre_tangential_velocity_after_m_s, df.centre_tangential_velocity_after_m_s, scale,
+                                                   kTol.oblique, self, kTol.fraction, "error relative to μ(1+e)v_n"));
+            r.checks.push_back(make_check_on_scale(name, "self_convergence_spin_a_rad_s_" + tag, d.spin_a_after_rad_s, df.spin_a_after_rad_s,
+                                                   scale / bc.radius_i, kTol.oblique, self, kTol.fraction, "error relative to μ(1+e)v_n/R_a"));
         }
         auto scaled = [&](const std::string& q, double v, double ref_v, double sc, const std::string& note) {
             if (!comparable) return;
