@@ -22,6 +22,7 @@
 #include "tabor/dem/config.hpp"
 #include "tabor/dem/contact_force.hpp"
 #include "tabor/dem/contact_laws.hpp"
+#include "tabor/dem/report_scripts.hpp"
 #include "tabor/dem/scenario.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
@@ -168,25 +169,12 @@ int cmd_contact(const ContactOptions& o) {
     return 0;
 }
 
-std::string find_report_script() {
-    namespace fs = std::filesystem;
-    for (const fs::path& p : {fs::path(TABOR_SOURCE_DIR) / "reports" / "render_report.py",
-                              fs::path("/usr/local/share/tabor/reports/render_report.py")})
-        if (fs::exists(p)) return p.string();
-    return {};
-}
-
 int cmd_report(const std::string& dir) {
-    const std::string script = find_report_script();
-    if (script.empty()) {
+    if (find_report_script("render_report.py").empty()) {
         fmt::print(stderr, "tabor report: reports/render_report.py not found\n");
         return 2;
     }
-    const char* py = std::getenv("TABOR_PYTHON");
-    const std::string python = py ? py : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-    const std::string cmd = fmt::format("'{}' '{}' '{}'", python, script, dir);
-    const int rc = std::system(cmd.c_str());
-    return rc == 0 ? 0 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 1);
+    return run_report_script("render_report.py", {dir});
 }
 
 }  // namespace

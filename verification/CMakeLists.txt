@@ -12,7 +12,6 @@ target_include_directories(tabor_verification PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(tabor_verification PRIVATE ${TABOR_WARNINGS})
-target_compile_definitions(tabor_verification PRIVATE TABOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tabor_verification PUBLIC tabor::dem SUNDIALS::cvode)
 install(TARGETS tabor_verification EXPORT TaborTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

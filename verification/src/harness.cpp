@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "tabor/dem/report_scripts.hpp"
 #include "tabor/dem/vtk_output.hpp"
 
 namespace tabor::verification {
@@ -118,10 +119,8 @@ int run_verification(const VerifyOptions& opt) {
     j["summary"] = {{"checks", total}, {"failed", failed}, {"passed", total - failed}};
     dem::write_text_file_atomic(opt.out_dir / "verification.json", j.dump(2) + "\n");
     if (opt.render_html) {
-        const char* py = std::getenv("TABOR_PYTHON");
-        const std::string python = py ? py : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-        const std::string cmd = fmt::format("'{}' '{}/reports/render_verification.py' '{}'", python, TABOR_SOURCE_DIR, opt.out_dir.string());
-        if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "tabor verify: rendering verification.html failed (the JSON is written)\n");
+        if (dem::run_report_script("render_verification.py", {opt.out_dir.string()}) != 0)
+            fmt::print(stderr, "tabor verify: rendering verification.html failed (the JSON is written)\n");
     }
     fmt::print(stderr, "tabor verify: {} checks, {} passed, {} failed; {}\n", total, total - failed, failed,
                (opt.out_dir / "verification.json").string());
