@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "tabor/dem/contact_laws.hpp"
+#include "tabor/verification/benchmarks.hpp"
 #include "tabor/verification/dem_probe.hpp"
+#include "tabor/verification/single_contact_ode.hpp"
 
 using namespace tabor;
 
@@ -76,4 +79,63 @@ TEST(DemProbe, HertzPairImpact) {
     const double alpha = std::pow(15.0 * ms / (16.0 * es * std::sqrt(rs)), 0.4);
     EXPECT_NEAR(out.peak_overlap_m / alpha, 1.0, 1e-2);
     EXPECT_NEAR(out.dissipated_energy_j, 0.0, 1e-4 * 0.5 * ms);
+}
+
+// The oblique CVODE reference models the Δt → 0 limit of the DEM's slip rule (the spring alone
+// carries the cap), including gross slip from a damped first touch and cap-limited stick after
+// v_t reverses (single_contact_ode.hpp). Check it: at 0.1 % of the Rayleigh step the DEM lies within
+// 0.2 % of μ(1+e)v_n of it (at 20 % the errors are 1–1.3 %), while the reference with the LAMMPS-type
+// rule (spring + damper carry the cap) is 1.1 % and 3 % away — more than 0.5 % is required, so the
+// check tells the two rules apart.
+namespace {
+struct ObliquePoint {
+    int test;
+    const char* material;
+    std::size_t impact;
+};
+void expect_dem_converges_to_reference(const ObliquePoint& pt, bool expect_resets) {
+    using namespace verification;
+    std::optional<BenchmarkCase> bc;
+    for (const BenchmarkCase& c : chung_ooi_cases())
+        if (c.chung_ooi_test == pt.test && c.material_i.name == pt.material) bc = c;
+    ASSERT_TRUE(bc.has_value());
+    const ContactPair pair = benchmark_pair(*bc);
+    const ObliqueInitial& imp = bc->impacts.at(pt.impact);
+    const ObliqueImpactResult ref = oblique_impact(pair, bc->model, imp);
+    ObliqueSpec lammps = bc->model;
+    lammps.slip_rule = SlipRule::spring_and_damper_carry_cap;
+    const ObliqueImpactResult other = oblique_impact(pair, lammps, imp);
+    ASSERT_TRUE(ref.separated);
+    EXPECT_TRUE(ref.singular_start);  // a damped first touch in gross slip
+    if (expect_resets) {
+        EXPECT_GT(ref.spring_resets, 0);
+    }
+
+    ImpactCase c;
+    c.bodies = {{"i", bc->material_i.E, bc->material_i.nu, bc->material_i.rho},
+                {"j", bc->material_j.E, bc->material_j.nu, bc->material_j.rho},
+                bc->radius_i,
+                bc->j_is_wall ? INFINITY : bc->radius_j};
+    c.law.normal = bc->model.normal.law;
+    c.law.restitution = bc->model.normal.restitution;
+    c.law.sliding_friction = bc->model.friction;
+    c.law.rolling_friction = 0.0;
+    c.normal_speed_m_s = imp.normal_speed;
+    c.tangential_speed_m_s = imp.tangential_velocity;
+    c.spin_a_rad_s = {0, imp.omega_i, 0};
+    c.spin_b_rad_s = {0, imp.omega_j, 0};
+    c.timestep_fraction = 0.001;
+    const ImpactOutcome d = dem_impact(c);
+    const double scale = bc->model.friction * (1.0 + bc->model.normal.restitution) * imp.normal_speed;
+    EXPECT_LT(std::abs(d.centre_tangential_velocity_after_m_s - ref.vt_out) / scale, 2e-3);
+    EXPECT_LT(std::abs(d.spin_a_after_rad_s - ref.omega_i_out) * bc->radius_i / scale, 2e-3);
+    EXPECT_GT(std::abs(d.spin_a_after_rad_s - other.omega_i_out) * bc->radius_i / scale, 5e-3);
+}
+}  // namespace
+
+TEST(DemProbe, ObliqueDemConvergesToTheSpringCarriesCapReference) {
+    // Chung & Ooi test 4 (alumina, 10° incidence): gross slip → stick → gross slip
+    expect_dem_converges_to_reference({4, "alumina", 1}, false);
+    // Chung & Ooi test 6 (Al alloy, ω = −1 rad/s): gross slip, stick, gross slip, cap-limited stick
+    expect_dem_converges_to_reference({6, "aluminium alloy", 2}, true);
 }

@@ -234,6 +234,9 @@ CaseResult chung_ooi_oblique(int test, const std::string& material, const std::s
     const BenchmarkCase& bc = find_case(test, material);
     const ContactPair pair = benchmark_pair(bc);
     std::vector<double> xs, vt_dem, vt_ode, w_dem, w_ode;
+    const std::vector<double> kSweep = {0.2, 0.05, 0.0125};  // fractions of the Rayleigh step
+    std::vector<double> worst(kSweep.size(), 0.0);
+    r.extra["convergence_fractions"] = kSweep;
     std::size_t k = 0;
     for (const ObliqueInitial& imp : bc.impacts) {
         if (quick && (k++ % 3) != 0) continue;
@@ -254,29 +257,23 @@ CaseResult chung_ooi_oblique(int test, const std::string& material, const std::s
                          : test == 5 ? imp.tangential_velocity / (bc.model.friction * imp.normal_speed)
                                      : imp.omega_i;
         const std::string tag = test == 4 ? fmt::format("{:.0f}deg", x) : test == 5 ? fmt::format("vt{:.2g}", x) : fmt::format("w{:.2g}", x);
-        // After a singular (damped) first touch followed by stick, the reference's slip rule and the
-        // DEM's differ by definition (single_contact_ode.hpp, NOTE): reported, not checked.
-        const bool comparable = !ref.singular_start || ref.stick_slip_transitions == 0;
-        if (!comparable) {
-            nlohmann::json u = {{"point", tag}, {"dem_centre_tangential_velocity_m_s", d.centre_tangential_velocity_after_m_s},
-                                {"ode_centre_tangential_velocity_m_s", ref.vt_out}, {"dem_spin_a_rad_s", d.spin_a_after_rad_s},
-                                {"ode_spin_a_rad_s", ref.omega_i_out}};
-            r.extra["not_compared_singular_start_then_stick"].push_back(u);
-            // What can be checked without an independent reference: convergence of the DEM itself.
-            // The same impact at 1 % of the Rayleigh step is the comparison value (self-convergence).
-            ImpactCase fine = c;
-            fine.timestep_fraction = 0.01;
-            const ImpactOutcome df = dem_impact(fine);
-            const char* self = "self-convergence: the same DEM impact at 1 % of the Rayleigh step (no independent reference for "
-                               "a stick phase after a damped first touch yet)";
-            r.checks.push_back(make_check_on_scale(name, "self_convergence_centre_tangential_velocity_m_s_" + tag,
-                                                   d.centre_tangential_velocity_after_m_s, df.centre_tangential_velocity_after_m_s, scale,
-                                                   kTol.oblique, self, kTol.fraction, "error relative to μ(1+e)v_n"));
-            r.checks.push_back(make_check_on_scale(name, "self_convergence_spin_a_rad_s_" + tag, d.spin_a_after_rad_s, df.spin_a_after_rad_s,
-                                                   scale / bc.radius_i, kTol.oblique, self, kTol.fraction, "error relative to μ(1+e)v_n/R_a"));
+        if (ref.singular_start) r.extra["damped_first_touch_in_slip"].push_back(tag);
+        {
+            // convergence of the DEM to the reference: worst scaled error of the point at each fraction
+            nlohmann::json conv = {{"point", tag}, {"stick_slip_transitions", ref.stick_slip_transitions},
+                                   {"cap_limited_spring_resets", ref.spring_resets}};
+            for (std::size_t m = 0; m < kSweep.size(); ++m) {
+                ImpactCase cf = c;
+                cf.timestep_fraction = kSweep[m];
+                const ImpactOutcome o = dem_impact(cf);
+                const double err = std::max(std::abs(o.centre_tangential_velocity_after_m_s - ref.vt_out) / scale,
+                                            std::abs(o.spin_a_after_rad_s - ref.omega_i_out) * bc.radius_i / scale);
+                conv["error"].push_back(err);
+                worst[m] = std::max(worst[m], err);
+            }
+            r.extra["convergence"].push_back(conv);
         }
         auto scaled = [&](const std::string& q, double v, double ref_v, double sc, const std::string& note) {
-            if (!comparable) return;
             r.checks.push_back(make_check_on_scale(name, q + "_" + tag, v, ref_v, sc, kTol.oblique, kOde, kTol.fraction, note));
         };
         scaled("centre_tangential_velocity_m_s", d.centre_tangential_velocity_after_m_s, ref.vt_out, scale, "error relative to μ(1+e)v_n");
@@ -292,6 +289,9 @@ CaseResult chung_ooi_oblique(int test, const std::string& material, const std::s
     const std::string xl = test == 4 ? "incidence_deg" : test == 5 ? "vt_over_mu_vn" : "initial_spin_rad_s";
     r.curves.push_back(Curve{name, "rebound_spin", xl, "rebound spin of sphere a (rad/s)", {"dem", "ode"}, xs, {w_dem, w_ode}});
     r.curves.push_back(Curve{name, "tangential_velocity", xl, "tangential centre velocity after (m/s)", {"dem", "ode"}, xs, {vt_dem, vt_ode}});
+    Curve conv{name, "error_vs_timestep", "timestep_fraction", "largest error over the points / μ(1+e)v_n", {"dem vs CVODE"}, kSweep, {worst}};
+    conv.log_x = conv.log_y = true;
+    if (*std::max_element(worst.begin(), worst.end()) > 0.0) r.curves.push_back(conv);  // test 7 is exact by symmetry
     return r;
 }
 

@@ -243,7 +243,7 @@ NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s,
 // (b) oblique impact
 // =============================================================================================
 namespace {
-enum class TMode { stick, slip, layer, none };
+enum class TMode { stick, slip, gross, layer, none };
 }
 
 ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, const ObliqueInitial& init, const OdeSettings& o) {
@@ -272,6 +272,9 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
     enum { D = 0, DD, UI, UJ, WI, WJ, XI, WN, WT, NS };
     TMode mode = TMode::stick;
     double sigma = 0.0;
+    // The DEM's rule with tangential damping has a gross-slip mode of its own (spring at the cap,
+    // sliding against the force, until v_t = 0); without damping both rules are the same slip mode.
+    const bool dem_rule = s.slip_rule == SlipRule::spring_carries_cap && Ct > 0.0;
 
     struct Kin { LawEval e; double cn, Fn, N, li, lj, vt, St, ctt, Ft, Fstick; };
     auto kin = [&](const double* y) {
@@ -325,6 +328,7 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
         const Kin k = kin(y);
         if (mode == TMode::stick) g[1] = (mu * k.N - std::abs(k.St * y[XI] + k.ctt * k.vt)) / Fs;
         else if (mode == TMode::slip) g[1] = slip_rate(y);
+        else if (mode == TMode::gross) g[1] = -sigma * k.vt / vs;  // sliding against the force stops
         else {  // layer
             g[1] = (mu * k.N - k.ctt * std::abs(k.vt)) / Fs;
             g[2] = slip_rate(y);
@@ -373,12 +377,15 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
             else slip = 6.0 * p.g_star * std::abs(vt) > mu * L.E * vn;            // both ∝ a δ as a → 0
             if (slip) {
                 sigma = -sgn(vt);
-                mode = TMode::slip;
+                mode = dem_rule ? TMode::gross : TMode::slip;
                 const bool damped_start = (k.e.a > 0.0) ? (k.ctt > 0.0) : (Ct > 0.0);
                 if (damped_start) {
                     // sign of the slip rate at the start: leading term (δ̇/2)(μc_nδ̇ − c_t|v_t|) at a → 0
                     const double sr = (k.e.a > 0.0) ? slip_rate(y.data()) : (mu * L.C * vn - Ct * std::abs(vt));
-                    if (sr < 0.0) { mode = TMode::layer; res.singular_start = true; }
+                    if (sr < 0.0) {
+                        res.singular_start = true;
+                        if (!dem_rule) mode = TMode::layer;  // the DEM's rule has no singular start
+                    }
                 }
             }
         }
@@ -392,7 +399,13 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
     cv.set_directions(directions());
     cv.start(0.0, y.data());
     auto mode_name = [](TMode m) {
-        switch (m) { case TMode::stick: return "stick"; case TMode::slip: return "slip"; case TMode::layer: return "slip (singular start)"; default: return "frictionless"; }
+        switch (m) {
+            case TMode::stick: return "stick";
+            case TMode::slip: return "slip";
+            case TMode::gross: return "gross slip";
+            case TMode::layer: return "slip (singular start)";
+            default: return "frictionless";
+        }
     };
     res.events.push_back({0.0, mode_name(mode)});
 
@@ -404,17 +417,40 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
         if (found[0] && y[DD] < 0.0) { res.separated = true; break; }
         TMode next = mode;
         const Kin k = kin(y.data());
-        if (mode == TMode::stick && found[1]) {
-            sigma = sgn(k.Fstick);
-            next = TMode::slip;
-        } else if ((mode == TMode::slip && found[1]) || (mode == TMode::layer && found[1])) {
-            // Enter stick with the spring a hair (1e-9 of the cap) inside the Coulomb cone: exactly on
-            // it, the stick root function starts at 0 and a rounding dip re-triggers slip at once
-            // (seen at rtol 1e-12 for Chung–Ooi test 4, Al alloy at 15°: a spurious slip reversal).
+        // Enter stick with the spring a hair (1e-9 of the cap) inside the Coulomb cone: exactly on
+        // it, the stick root function starts at 0 and a rounding dip re-triggers slip at once
+        // (seen at rtol 1e-12 for Chung–Ooi test 4, Al alloy at 15°: a spurious slip reversal).
+        auto enter_stick = [&] {
             y[XI] = (k.St > 0.0) ? -(sigma * mu * k.N * (1.0 - 1e-9) + k.ctt * k.vt) / k.St : 0.0;
             next = TMode::stick;
+        };
+        bool reset = false;
+        if (mode == TMode::stick && found[1]) {
+            sigma = sgn(k.Fstick);
+            if (!dem_rule) next = TMode::slip;
+            else if (sigma * k.vt < 0.0) next = TMode::gross;
+            else if (k.ctt * std::abs(k.vt) >= 2.0 * mu * k.N) {
+                // the reset spring's stick force σ(μN − c_t|v_t|) would exceed the cap the other way:
+                // the DEM's next trial force is beyond −σμN, and it slides against v_t
+                sigma = -sigma;
+                next = TMode::gross;
+            } else {
+                // cap-limited stick: the spring is set back to carry the cap alone and stick goes on
+                // (its margin is then c_t|v_t| ≤ 2μN − c_t|v_t|); 1e-9 inside the cone as above
+                y[XI] = (k.St > 0.0) ? -sigma * mu * k.N * (1.0 - 1e-9) / k.St : 0.0;
+                reset = true;
+            }
+        } else if ((mode == TMode::slip && found[1]) || (mode == TMode::layer && found[1])) {
+            enter_stick();
+        } else if (mode == TMode::gross && found[1]) {
+            enter_stick();  // v_t = 0: the spring carries the cap, F_t is continuous
         } else if (mode == TMode::layer && found[2]) {
             next = TMode::slip;
+        }
+        if (reset) {
+            ++res.spring_resets;
+            if (res.spring_resets > 1000000) throw std::runtime_error("oblique_impact: too many cap-limited spring resets");
+            cv.start(t, y.data());
         }
         if (next != mode) {
             if (mode != TMode::layer || next != TMode::slip) ++res.stick_slip_transitions;

@@ -113,24 +113,40 @@ double elastic_potential(const ContactPair& p, const NormalModelSpec& s, double 
 /// Tangential model: S_t = 8G*a, F_t = −S_t ξ − c_t v_t in stick (ξ̇ = v_t), c_t = −2√(5/6)β√(S_t m*)
 /// [EDEM; Mindlin 1949]; Coulomb cap |F_t| ≤ μN, N = max(F_n + F_offset, 0), F_offset = 3πwR* (JKR,
 /// Thornton 1991), 2πwR* (DMT), 0 (Hertz) — as documented in dem/contact_force.hpp. In slip
-/// F_t = σμN and the spring is slaved, ξ = −(F_t + c_t v_t)/S_t.
-/// Events (root functions): stick → slip when |S_tξ + c_t v_t| reaches μN; slip → stick when the
-/// plastic slip rate σ(ξ̇_slaved − v_t) reaches 0 (regularised by a·dδ/da > 0); separation.
-/// Documented treatment of the contact start with damping: at δ → 0 both the damping force c_t v_t
-/// and the cap's damping part μc_nδ̇ vanish like a^{1/2}; when c_t|v_t| > μN at first contact the
-/// continuous limit of the DEM rule is singular (ξ_slaved ∝ a^{-1/2}); the reference then slides
+/// F_t = σμN; what the spring stores while slipping is the slip rule (`SlipRule`).
+///
+/// `SlipRule::spring_carries_cap` is the Δt → 0 limit of the DEM's rule (contact_force.hpp: on
+/// slip ξ = −F_t/S_t, no damping). With c_t > 0 it has three modes, with P = −S_tξ the spring force:
+///  * stick: ξ̇ = v_t, F_t = P − c_t v_t, while |P − c_t v_t| ≤ μN;
+///  * gross slip (σv_t < 0, sliding against the force): P = σμN, F_t = σμN. A step's trial force
+///    is then μN + c_t|v_t| + O(Δt) > μN, so it lasts until v_t = 0 — no root of a slip rate, and
+///    no singular start at a damped first touch (ξ = −σμN/S_t stays finite as a → 0);
+///  * cap-limited stick (σv_t > 0: after v_t has reversed, the spring unloads while the cap μN
+///    shrinks faster than the stuck spring force; the DEM alternates stick and slip steps): in the
+///    limit F_t = σμN and |P| = μN + c_t|v_t|, which is the slaved slip mode ξ = −(F_t + c_t v_t)/S_t.
+///    It ends in stick when its plastic slip rate σ(ξ̇_slaved − v_t) reaches 0, or in gross slip
+///    when v_t changes sign again.
+/// Events: stick → gross slip or cap-limited stick when |P − c_t v_t| reaches μN (by the sign of
+/// σv_t); gross slip → stick or cap-limited stick at v_t = 0 (by the sign of the slip rate there:
+/// stick iff d/dt(μN − |P − c_t v_t|) ≥ 0 with ξ̇ = 0); separation. Without damping, gross slip and
+/// cap-limited stick are one mode, and both rules coincide.
+///
+/// `SlipRule::spring_and_damper_carry_cap` (the LAMMPS-type rule: on slip the spring is reset so
+/// that spring + damper equal the cap): one slaved slip mode ξ = −(F_t + c_t v_t)/S_t, leaving slip
+/// when the plastic slip rate reaches 0 (regularised by a·dδ/da > 0). At a damped first touch with
+/// c_t|v_t| > μN its continuous limit is singular (ξ_slaved ∝ a^{-1/2}); the reference then slides
 /// (F_t = σμN) until either c_t|v_t| falls to μN (where ξ_slaved = 0: stick starts from ξ = 0) or
-/// ordinary slip is consistent (the slip-rate function becomes positive).
-/// NOTE: the DEM's slip rule differs from this slaving: it lets the spring alone carry the cap
-/// (ξ = −F_t/S_t, contact_force.hpp), which has a clean Δt → 0 limit at a damped first touch. Both
-/// agree in gross sliding and wherever the start is regular; after a singular start followed by
-/// stick they define different models, and the harness does not compare those points (it reports
-/// them). Porting this reference to the DEM's rule is an open item.
+/// ordinary slip is consistent (the slip-rate function becomes positive). Kept to show what the
+/// choice of rule does (a DEM step with that rule lost 10–13 % of the sliding impulse of Chung & Ooi
+/// tests 6 and 8: contact_force.hpp).
+enum class SlipRule { spring_carries_cap, spring_and_damper_carry_cap };
+
 struct ObliqueSpec {
     NormalModelSpec normal;
     double friction = 0.0;          ///< μ
     bool tangential_damping = true; ///< with the same β as the normal damping (if normal.damping)
     bool lever_from_overlap = true; ///< lever l = R − δ/2 (pair) or R − δ (wall) as the DEM; false: l = R
+    SlipRule slip_rule = SlipRule::spring_carries_cap;  ///< the DEM's (see above)
 };
 struct ObliqueInitial {
     double normal_speed = 0.0;       ///< approach speed v_n > 0
@@ -150,8 +166,9 @@ struct ObliqueImpactResult {
     double contact_duration = 0.0;
     double tangential_dissipated_energy = 0.0; ///< kinetic-energy loss minus the normal loss ½m*(v_n² − v_n'²)
     double tangential_damping_work = 0.0;      ///< ∫ c_t v_t² dt over the stick phases
-    bool singular_start = false;
+    bool singular_start = false;   ///< damped first touch with c_t|v_t| > μN (singular only for the LAMMPS-type rule)
     int stick_slip_transitions = 0;
+    long spring_resets = 0;        ///< cap-limited stick events (SlipRule::spring_carries_cap with damping)
     std::vector<ObliqueEvent> events;
     long steps = 0;
 };
