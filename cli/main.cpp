@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 
@@ -24,6 +25,7 @@
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/report_scripts.hpp"
 #include "tabor/dem/scenario.hpp"
+#include "tabor/dem/vtk_output.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
 #endif
@@ -32,24 +34,11 @@ using namespace tabor::dem;
 
 namespace {
 
-int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int threads,
-            const std::string& restart, std::uint64_t max_steps, bool quiet) {
-    std::unique_ptr<Scenario> sc;
-    try {
-        sc = load_scenario(file, sets);
-    } catch (const ConfigError& e) {
-        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
-        return 2;
-    }
-    RunOptions opt;
-    opt.out_dir = out.empty() ? std::filesystem::path("out") / sc->name : std::filesystem::path(out);
-    opt.threads = threads;
-    opt.restart_file = restart;
-    opt.max_steps = max_steps;
-    opt.quiet = quiet;
+/// One `tabor run` of a loaded scenario; returns the exit code (0 finished, 1 failed, 2 bad input, 3 stopped).
+int run_one(Scenario& sc, const RunOptions& opt) {
     RunResult r;
     try {
-        r = run_scenario(*sc, opt);
+        r = run_scenario(sc, opt);
     } catch (const CheckpointError& e) {
         fmt::print(stderr, "tabor: cannot restart: {}\n", e.what());
         return 2;
@@ -74,6 +63,71 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
             return 3;
     }
     return 1;
+}
+
+int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int threads,
+            const std::string& restart, std::uint64_t max_steps, bool quiet, bool strict, int seeds) {
+    std::unique_ptr<Scenario> sc;
+    try {
+        sc = load_scenario(file, sets);
+    } catch (const ConfigError& e) {
+        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+        return 2;
+    }
+    RunOptions opt;
+    opt.out_dir = out.empty() ? std::filesystem::path("out") / sc->name : std::filesystem::path(out);
+    opt.threads = threads;
+    opt.restart_file = restart;
+    opt.max_steps = max_steps;
+    opt.quiet = quiet;
+    opt.strict = strict;
+    if (seeds <= 1) return run_one(*sc, opt);
+
+    // ---- --seeds K: the same input with seeds s0, s0+1, …, each in OUT/seed_<s>/ ----------------
+    if (!restart.empty() || max_steps > 0) {
+        fmt::print(stderr, "tabor: bad input: --seeds cannot be combined with --restart or --max-steps (restart one seed's run instead)\n");
+        return 2;
+    }
+    const std::uint64_t seed0 = sc->seed;
+    std::vector<nlohmann::json> summaries;
+    nlohmann::json runs = nlohmann::json::array();
+    for (int k = 0; k < seeds; ++k) {
+        const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(k);
+        std::vector<std::string> sk = sets;
+        sk.push_back(fmt::format("run.seed={}", seed));
+        std::unique_ptr<Scenario> one;
+        try {
+            one = load_scenario(file, sk);
+        } catch (const ConfigError& e) {
+            fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+            return 2;
+        }
+        RunOptions o = opt;
+        o.out_dir = opt.out_dir / fmt::format("seed_{}", seed);
+        fmt::print(stderr, "tabor: seed {} ({} of {}) -> {}\n", seed, k + 1, seeds, o.out_dir.string());
+        const int rc = run_one(*one, o);
+        if (rc != 0) {
+            fmt::print(stderr, "tabor: the run with seed {} did not finish (exit {}); the runs before it are kept in {}\n", seed, rc,
+                       opt.out_dir.string());
+            return rc;
+        }
+        std::ifstream in(o.out_dir / "summary.json");
+        summaries.push_back(nlohmann::json::parse(in));
+        runs.push_back(fmt::format("seed_{}/summary.json", seed));
+    }
+    nlohmann::json j = aggregate_seed_summaries(summaries);
+    j["tabor_version"] = TABOR_VERSION;
+    j["scenario"] = sc->name;
+    j["input_file"] = file;
+    j["overrides"] = sets;
+    j["runs"] = runs;
+    j["verification"] = summaries.front().value("verification", nlohmann::json::object());
+    write_text_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
+    fmt::print(stderr, "tabor: {} seeds, mean ± standard deviation:\n", seeds);
+    for (const auto& [k, v] : j["observables"].items())
+        fmt::print(stderr, "  {:40s} {:.6g} ± {:.3g}\n", k, v["mean"].get<double>(), v["std"].get<double>());
+    fmt::print(stderr, "tabor: summary in {}\n", (opt.out_dir / "summary.json").string());
+    return 0;
 }
 
 struct ContactOptions {
@@ -201,6 +255,12 @@ int main(int argc, char** argv) {
     run->add_option("--restart", restart, "continue from a checkpoint written by the same input")->check(CLI::ExistingFile);
     run->add_option("--max-steps", max_steps, "stop after N steps of this invocation, with a checkpoint (exit code 3)");
     run->add_flag("--quiet", quiet, "no progress lines on stderr");
+    bool strict = false;
+    int seeds = 1;
+    run->add_flag("--strict", strict, "refuse to run (exit 2) outside the time-step range in which the contact laws are verified");
+    run->add_option("--seeds", seeds, "repeat with K seeds (run.seed, run.seed+1, ...) into OUT/seed_<s>/ and write mean ± std of "
+                                      "every observable to OUT/summary.json")
+        ->check(CLI::PositiveNumber);
 
     ContactOptions co;
     auto* contact = app.add_subcommand("contact", "Print a contact law's force–overlap curve (and contact radius) as CSV or JSON. "
@@ -240,7 +300,7 @@ int main(int argc, char** argv) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
     }
-    if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet);
+    if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet, strict, seeds);
     if (*contact) return cmd_contact(co);
     if (*report) return cmd_report(report_dir);
 #ifdef TABOR_HAVE_VERIFY

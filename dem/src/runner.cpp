@@ -1,10 +1,13 @@
 // Executing a scenario: stages, outputs, checkpoints, restart, signals.
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <algorithm>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -18,6 +21,7 @@
 #include "tabor/dem/binary_io.hpp"
 #include "tabor/dem/config.hpp"
 #include "tabor/dem/scenario.hpp"
+#include "tabor/dem/verified_range.hpp"
 #include "tabor/dem/vtk_output.hpp"
 
 namespace tabor::dem {
@@ -255,6 +259,74 @@ std::vector<std::byte> state_bytes(const Scenario& sc) {
     return {w.bytes().begin(), w.bytes().end()};
 }
 
+nlohmann::json scenario_verification(const Scenario& sc, std::vector<std::string>& warnings) {
+    const Simulation& sim = sc.sim;
+    const InteractionTable& t = sim.table;
+    // every interaction the run can use: the table, then each stage's switches applied in order
+    std::vector<Interaction> pp, pw;
+    for (std::size_t a = 0; a < t.species_count(); ++a) {
+        for (std::size_t b = 0; b < t.species_count(); ++b) pp.push_back(t.pair_interaction(a, b));
+        for (std::size_t g = 0; g < t.geometry_count(); ++g) pw.push_back(t.wall_interaction(a, g));
+    }
+    std::vector<Interaction> used = pp;
+    used.insert(used.end(), pw.begin(), pw.end());
+    for (const Stage& stage : sc.stages)
+        for (const InteractionChange& c : stage.interactions) {
+            std::vector<Interaction>& v = c.wall ? pw : pp;
+            const std::size_t stride = c.wall ? t.geometry_count() : t.species_count();
+            const std::size_t k = static_cast<std::size_t>(c.a) * stride + static_cast<std::size_t>(c.b);
+            if (k >= v.size()) continue;
+            v[k] = c.apply(v[k]);
+            used.push_back(v[k]);
+            if (!c.wall) {  // symmetric
+                const std::size_t k2 = static_cast<std::size_t>(c.b) * stride + static_cast<std::size_t>(c.a);
+                if (k2 < v.size()) v[k2] = v[k];
+            }
+        }
+    const double rayleigh = sim.rayleigh_time_step();
+    const double fraction = sim.dt > 0.0 ? sim.dt / rayleigh : sim.timestep_fraction;
+    return verification_block(used, fraction, warnings);
+}
+
+nlohmann::json aggregate_seed_summaries(const std::vector<nlohmann::json>& summaries) {
+    static const std::set<std::string> bookkeeping = {"seed", "threads", "steps", "steps_this_invocation", "wall_time_s",
+                                                      "particle_steps_per_second", "neighbour_list_builds", "neighbour_skin_m",
+                                                      "time_step_s", "rayleigh_time_step_s", "time_step_fraction_of_rayleigh"};
+    std::map<std::string, std::vector<double>> values;
+    std::vector<std::string> order;
+    auto add = [&](const std::string& key, const nlohmann::json& v) {
+        if (!v.is_number() || v.is_boolean()) return;
+        const double x = v.get<double>();
+        if (!std::isfinite(x)) return;
+        if (!values.count(key)) order.push_back(key);
+        values[key].push_back(x);
+    };
+    for (const nlohmann::json& s : summaries) {
+        for (const auto& [k, v] : s.items()) {
+            if (bookkeeping.count(k)) continue;
+            add(k, v);
+        }
+        if (s.contains("final"))
+            for (const auto& [k, v] : s["final"].items()) add("final." + k, v);
+    }
+    nlohmann::json obs = nlohmann::json::object();
+    for (const std::string& k : order) {
+        const std::vector<double>& x = values[k];
+        double mean = 0.0;
+        for (double v : x) mean += v;
+        mean /= static_cast<double>(x.size());
+        double ss = 0.0;
+        for (double v : x) ss += (v - mean) * (v - mean);
+        const double sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : 0.0;
+        obs[k] = {{"mean", mean}, {"std", sd}, {"count", x.size()}, {"values", x}};
+    }
+    nlohmann::json j;
+    j["seeds"] = nlohmann::json::array();
+    for (const nlohmann::json& s : summaries) j["seeds"].push_back(s.value("seed", 0));
+    j["observables"] = obs;
+    return j;
+}
+
 RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
 #ifdef _OPENMP
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
@@ -282,6 +354,15 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     } else {
         sim.initialize(false);
     }
+    // ---- verified parameters: before anything is written ----------------------------------------
+    std::vector<std::string> verification_warnings;
+    const nlohmann::json verification = scenario_verification(sc, verification_warnings);
+    for (const std::string& w : verification_warnings)
+        fmt::print(stderr, "tabor: WARNING: outside the verified range: {}\n", w);
+    if (opt.strict && !verification_warnings.empty())
+        throw ConfigError(fmt::format("{}: --strict: the run is outside the verified range ({}); lower run.timestep_fraction_of_rayleigh "
+                                      "or run without --strict",
+                                      sc.file, verification_warnings.front()));
     const std::uint64_t ts_every = every_steps(sc.output.timeseries_interval_s, sim.dt, 1000);
     const std::uint64_t vtk_every = sc.output.vtk ? every_steps(sc.output.vtk_interval_s, sim.dt, 0) : 0;
     const std::uint64_t ckp_every = every_steps(sc.output.checkpoint_interval_s, sim.dt, 0);
@@ -434,6 +515,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     j["time_step_s"] = sim.dt;
     j["rayleigh_time_step_s"] = sim.rayleigh_time_step();
     j["time_step_fraction_of_rayleigh"] = sim.dt / sim.rayleigh_time_step();
+    j["verification"] = verification;
     j["neighbour_skin_m"] = sim.skin_m;
     j["neighbour_list_builds"] = sim.neighbors.build_count();
     j["steps"] = sim.step;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -124,5 +125,59 @@ TEST(Cli, SigintWritesCheckpointAndRestartFinishes) {
                 rc);
     EXPECT_EQ(rc, 0);
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+    std::filesystem::remove_all(dir);
+}
+
+// Verified parameters: the demo runs hysteresis-free JKR V1 (verified within 1 % up to 20 % of the
+// Rayleigh step, dem/verified_range.hpp). At 40 % `--strict` refuses it before anything is written;
+// without `--strict` the run warns on stderr and records it in summary.json.
+TEST(Cli, StrictRefusesARunOutsideTheVerifiedRange) {
+    const auto dir = temp_dir("strict");
+    const std::string demo = std::string(TABOR_SOURCE_DIR) + "/examples/demo/settle_pa6.toml";
+    int rc = 0;
+    const std::string err = run_capture(std::string(TABOR_CLI) + " run " + demo + " --quiet --strict --out " + (dir / "a").string() +
+                                            " --set run.timestep_fraction_of_rayleigh=0.4 2>&1",
+                                        rc);
+    EXPECT_EQ(rc, 2);
+    EXPECT_NE(err.find("--strict"), std::string::npos) << err;
+    EXPECT_NE(err.find("run.timestep_fraction_of_rayleigh"), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "a"));
+
+    const std::string warn = run_capture(std::string(TABOR_CLI) + " run " + demo + " --quiet --out " + (dir / "b").string() +
+                                             " --set run.timestep_fraction_of_rayleigh=0.4 --set stages.0.max_duration_s=1e-5 2>&1",
+                                         rc);
+    EXPECT_EQ(rc, 0) << warn;
+    EXPECT_NE(warn.find("WARNING: outside the verified range"), std::string::npos) << warn;
+    std::ifstream in(dir / "b" / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_FALSE(j["verification"]["within_verified_range"].get<bool>());
+    EXPECT_NEAR(j["verification"]["time_step_fraction_of_rayleigh"].get<double>(), 0.4, 1e-12);
+    std::filesystem::remove_all(dir);
+}
+
+// `--seeds K`: K runs with seeds s, s+1, … and their mean ± sample standard deviation.
+TEST(Cli, SeedsAggregateMeanAndStd) {
+    const auto dir = temp_dir("seeds");
+    const std::string demo = std::string(TABOR_SOURCE_DIR) + "/examples/demo/settle_pa6.toml";
+    int rc = 0;
+    const std::string err = run_capture(std::string(TABOR_CLI) + " run " + demo + " --quiet --seeds 3 --out " + dir.string() +
+                                            " --set run.seed=11 --set stages.0.max_duration_s=2e-5 2>&1",
+                                        rc);
+    ASSERT_EQ(rc, 0) << err;
+    std::ifstream in(dir / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["seeds"], nlohmann::json({11, 12, 13}));
+    // recompute one observable from the three runs' own summaries
+    std::vector<double> z;
+    for (int s : {11, 12, 13}) {
+        std::ifstream f(dir / ("seed_" + std::to_string(s)) / "summary.json");
+        z.push_back(nlohmann::json::parse(f)["final"]["total_mass_kg"].get<double>());
+    }
+    const double mean = (z[0] + z[1] + z[2]) / 3.0;
+    const double sd = std::sqrt(((z[0] - mean) * (z[0] - mean) + (z[1] - mean) * (z[1] - mean) + (z[2] - mean) * (z[2] - mean)) / 2.0);
+    const nlohmann::json& m = j["observables"]["final.total_mass_kg"];
+    EXPECT_NEAR(m["mean"].get<double>(), mean, 1e-12 * mean);
+    EXPECT_NEAR(m["std"].get<double>(), sd, 1e-9 * mean);
+    EXPECT_GT(sd, 0.0);  // different seeds draw different particles
     std::filesystem::remove_all(dir);
 }

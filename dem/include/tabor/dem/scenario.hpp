@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "tabor/dem/factory.hpp"
 #include "tabor/dem/protocol.hpp"
 #include "tabor/dem/scenarios/driver.hpp"
@@ -50,6 +52,7 @@ struct RunOptions {
     std::uint64_t max_steps = 0;    ///< stop (with a checkpoint) after this many steps in this invocation; 0 = no limit
     bool progress = true;           ///< progress line on stderr
     bool quiet = false;
+    bool strict = false;            ///< refuse (ConfigError) a run outside the verified range of its laws
 };
 
 enum class RunStatus { finished, interrupted, step_limit, failed };
@@ -60,9 +63,20 @@ struct RunResult {
     std::filesystem::path checkpoint;  ///< last checkpoint written, if any
 };
 
+/// The `verification` block of summary.json (verified_range.hpp) for every interaction the run can
+/// use — the table and each stage's switches — at the run's time-step fraction; one warning line
+/// per law outside its verified range.
+nlohmann::json scenario_verification(const Scenario& sc, std::vector<std::string>& warnings);
+
 /// Run all stages. Writes OUT/summary.json (at the end), OUT/timeseries.csv, ParaView files
 /// (OUT/vtk/*.vtu + OUT/particles.pvd) and checkpoints (OUT/checkpoint.tabor).
 RunResult run_scenario(Scenario& sc, const RunOptions& opt);
+
+/// Mean ± standard deviation over seeds (`tabor run --seeds K`): every numeric value of the
+/// summaries' top level and of their `final` block, flattened with dots (`final.particles`),
+/// except bookkeeping (seed, steps, wall time, …). Sample standard deviation (K − 1); a key
+/// missing or non-finite in some summaries is aggregated over the others, with its count.
+nlohmann::json aggregate_seed_summaries(const std::vector<nlohmann::json>& summaries);
 
 /// Request a graceful stop (what SIGINT/SIGTERM do): checkpoint at the end of the current step.
 void request_stop();
