@@ -1,5 +1,7 @@
 #include "tabor/dem/interaction.hpp"
 
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "tabor/dem/contact_laws.hpp"
@@ -49,6 +51,9 @@ PairCoefficients make_coefficients(const Material& a, const Material& b, const I
     c.e_star_pa = contact::effective_modulus(a.youngs_modulus_pa, a.poisson_ratio, b.youngs_modulus_pa, b.poisson_ratio);
     c.g_star_pa = contact::effective_shear_modulus(a.youngs_modulus_pa, a.poisson_ratio, b.youngs_modulus_pa, b.poisson_ratio);
     c.damping_beta = contact::edem_damping_beta(in.restitution);
+    c.jkr_c = (in.work_of_adhesion_j_m2 > 0.0 && std::isfinite(c.e_star_pa) && c.e_star_pa > 0.0)
+                  ? std::sqrt(2.0 * std::numbers::pi * in.work_of_adhesion_j_m2 / c.e_star_pa)
+                  : 0.0;
     return c;
 }
 }  // namespace

@@ -29,7 +29,9 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 1;
+constexpr std::uint64_t kCheckpointVersion = 2;  // 2: ContactState gained the JKR Newton start and δ_c
+// Contact histories are written byte for byte: a change of their layout must bump the version.
+static_assert(sizeof(ContactState) == 80, "ContactState changed: bump kCheckpointVersion and update this size");
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }

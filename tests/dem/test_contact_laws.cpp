@@ -463,3 +463,45 @@ TEST(JKRContactRadius, AccuracyAgainstQuadReference) {
                 "(max err/(eps*cond) = %.3e); max backward err: %.3e\n",
                 max_far, max_lin, max_near, max_near_ratio, max_back);
 }
+
+// The force loop's warm start: Newton on s⁴/R* − c s − δ from the previous step's √a. Against the
+// same __float128 root: relative error of a ≤ 1e-12 wherever it returns a value, from guesses 1 %
+// and 30 % off on either side (a DEM step moves √a by ~1e-3 or less); NaN — so that the caller
+// falls back to the closed form — when the guess or the root lies at the turning point.
+TEST(JKRContactRadius, NewtonWarmStartAgainstQuadReference) {
+    double max_e = 0.0;
+    int returned = 0, refused = 0;
+    for (const auto& p : parameter_sets()) {
+        SCOPED_TRACE(p.name);
+        const double dc = tc::jkr_critical_overlap(p.w, p.E, p.R);
+        const double c = std::sqrt(2.0 * std::numbers::pi * p.w / p.E);
+        for (int i = 0; i <= 400; ++i) {
+            const double r = std::pow(10.0, -3.0 + 9.0 * i / 400);  // (δ − δ_c)/|δ_c| from 1e-3 to 1e6
+            const double d = dc + r * std::fabs(dc);
+            const double aq = static_cast<double>(ref_contact_radius(d, p.w, p.E, p.R));
+            for (double f : {0.7, 0.99, 1.01, 1.3}) {
+                const double s = tc::jkr_sqrt_radius_newton(d, c, p.R, f * std::sqrt(aq));
+                if (std::isnan(s)) {
+                    ++refused;
+                    // a DEM-like guess (1 % off) away from the turning point is never refused
+                    EXPECT_FALSE(r >= 0.1 && std::abs(f - 1.0) < 0.02) << "r = " << r << " guess factor " << f;
+                    continue;
+                }
+                ++returned;
+                const double e = std::abs(s * s - aq) / aq;
+                EXPECT_LE(e, 1e-12) << "r = " << r << " guess factor " << f;
+                max_e = std::max(max_e, e);
+            }
+            // the force from √a is the library's force of a
+            const double s = std::sqrt(aq);
+            EXPECT_NEAR(tc::jkr_force_from_sqrt_radius(s, c, p.E, p.R), tc::jkr_force(aq, p.w, p.E, p.R),
+                        1e-12 * std::max(std::abs(tc::jkr_force(aq, p.w, p.E, p.R)), tc::jkr_pull_off_force(p.w, p.R)));
+        }
+        // at the turning point (s_c³ = cR*/4) Newton refuses, and below it (unstable branch) too
+        const double sc = std::cbrt(c * p.R / 4.0);
+        EXPECT_TRUE(std::isnan(tc::jkr_sqrt_radius_newton(dc, c, p.R, sc)));
+        EXPECT_TRUE(std::isnan(tc::jkr_sqrt_radius_newton(0.5 * std::fabs(dc), c, p.R, 0.9 * sc)));
+    }
+    std::printf("Newton warm start: max relative error of a %.2e over %d solves (%d refused near the turning point)\n", max_e,
+                returned, refused);
+}

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/interaction.hpp"
@@ -23,6 +24,8 @@ struct ContactState {
     Vec3 tangential_displacement_m{};  ///< Mindlin spring elongation ξ (in the current tangent plane)
     Vec3 rolling_spring_torque_nm{};   ///< type C spring torque M_k
     double max_overlap_m = 0.0;        ///< largest δ seen (for plastic laws)
+    double jkr_sqrt_radius = 0.0;      ///< √a of the last JKR evaluation (m^{1/2}): Newton's start
+    double jkr_critical_overlap_m = 0.0;  ///< δ_c of the pair (0: not yet computed)
     std::uint32_t touching = 0;        ///< 1 once the contact has formed (hysteretic JKR)
     std::uint32_t sliding = 0;         ///< 1 if the Coulomb cap was active in the last evaluation
 };
@@ -115,11 +118,22 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
                 break;
             }
             if (in.normal == NormalModel::jkr_hysteretic && !h.touching && d < 0.0) return r;  // approaching: no force until first touch
-            const contact::JkrState js = contact::jkr_state(d, w, es, rs);  // δ_c and a(δ) from one set of scales
-            if (d < js.critical_overlap) return r;                           // separated (history dropped by the caller)
+            // δ_c is a constant of the pair: computed once (the scales cost a cbrt) and kept
+            const double dc = h.jkr_critical_overlap_m != 0.0 ? h.jkr_critical_overlap_m : contact::jkr_critical_overlap(w, es, rs);
+            if (d < dc) return r;  // separated (history dropped by the caller)
             if (in.normal == NormalModel::jkr_hysteretic) h.touching = 1;
-            a = js.contact_radius;
-            f_el = contact::jkr_force(a, w, es, rs);
+            // a(δ): Newton from the previous step's √a; the closed form at first contact and near δ_c
+            double sq = h.jkr_sqrt_radius > 0.0 ? contact::jkr_sqrt_radius_newton(d, c.jkr_c, rs, h.jkr_sqrt_radius)
+                                                : std::numeric_limits<double>::quiet_NaN();
+            if (sq > 0.0) {
+                a = sq * sq;
+            } else {
+                a = contact::jkr_contact_radius(d, w, es, rs);
+                sq = std::sqrt(a);
+            }
+            h.jkr_critical_overlap_m = dc;
+            h.jkr_sqrt_radius = sq;
+            f_el = contact::jkr_force_from_sqrt_radius(sq, c.jkr_c, es, rs);
             f_offset = 2.0 * contact::jkr_pull_off_force(w, rs);
             break;
         }

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace tabor::contact {
@@ -152,6 +153,37 @@ struct JkrState {
     double contact_radius;
 };
 JkrState jkr_state(double overlap, double w, double Estar, double Rstar);
+
+/// The square root s = √a of the stable-branch JKR contact radius by Newton's method from a guess
+/// (the force loop's previous step). In s the JKR overlap is a quartic without roots or powers:
+///   f(s) = s⁴/R* − c s − δ = 0,   c = √(2πw/E*)   [JKR; J85 5.6 with a = s²],
+/// f'(s) = 4s³/R* − c, f'' = 12 s²/R* > 0: on the stable branch (f' > 0) Newton converges
+/// monotonically after at most one overshoot, quadratically (relative error e → 1.5 e² for
+/// s ≫ s_c). It stops when a step is below 2⁻⁴⁴ s (the next error is then far below eps) and
+/// returns NaN — the caller uses the closed form `jkr_contact_radius` — when the iterate comes
+/// within s³ ≤ 1.25 s_c³ of the turning point (4 s_c³ = c R*: f' is small and δ(a) ill-conditioned
+/// there), or after 8 iterations. Cost: about one division per iteration, no cbrt or sqrt; a step
+/// of the force loop changes s by ~1e-3 relative or less, so 2–3 iterations.
+inline double jkr_sqrt_radius_newton(double overlap, double c, double Rstar, double s_guess) {
+    double s = s_guess;
+    const double inv_r = 1.0 / Rstar;
+    for (int it = 0; it < 8; ++it) {
+        const double s3 = s * s * s;
+        const double fp = 4.0 * s3 * inv_r - c;
+        if (!(fp > 0.25 * c)) return std::numeric_limits<double>::quiet_NaN();
+        const double ds = (s3 * s * inv_r - c * s - overlap) / fp;
+        s -= ds;
+        if (std::abs(ds) <= 0x1p-44 * s) return s;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// JKR force from s = √a (repulsive positive): F = 4E* s⁶/(3R*) − 2E* c s³ with c = √(2πw/E*)
+/// (the same law as jkr_force: √(8πwE* a³) = 2E* c s³), without a square root.
+inline double jkr_force_from_sqrt_radius(double s, double c, double Estar, double Rstar) {
+    const double s3 = s * s * s;
+    return Estar * s3 * (4.0 * s3 / (3.0 * Rstar) - 2.0 * c);
+}
 
 /// Energy dissipated in one displacement-controlled JKR cycle (contact made at delta = 0 with the
 /// jump to -(8/9) F_c, separation at delta_c with the jump from -(5/9) F_c to 0):

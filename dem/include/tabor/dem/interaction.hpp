@@ -54,6 +54,7 @@ struct PairCoefficients {
     double e_star_pa = 0.0;  ///< E*
     double g_star_pa = 0.0;  ///< G*
     double damping_beta = 0.0;  ///< EDEM's β = ln e/√(ln²e + π²) of `in.restitution` (≤ 0)
+    double jkr_c = 0.0;         ///< √(2πw/E*) (m^{1/2}) of the JKR laws (contact::jkr_sqrt_radius_newton)
 };
 
 /// Interaction table: `species × species` and `species × geometry` entries.
