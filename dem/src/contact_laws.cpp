@@ -1,6 +1,7 @@
 // Tabor DEM — contact laws as pure functions (see the header for equations and sources).
 #include "tabor/dem/contact_laws.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -199,6 +200,99 @@ double jkr_hysteresis_energy(double w, double Estar, double Rstar) {
 double dmt_force(double overlap, double w, double Estar, double Rstar) {
     if (!(overlap > 0.0)) return 0.0;
     return hertz_force(overlap, Estar, Rstar) - dmt_pull_off_force(w, Rstar);
+}
+
+// ----------------------------------------------------------------------------- Thornton–Ning
+
+ThorntonNingYield thornton_ning_yield(double w, double Estar, double Rstar, double yield_pressure) {
+    // the centre value of the Hertzian part of the JKR pressure, 2E*a/(πR*), reaches p_y
+    double ay = pi * yield_pressure * Rstar / (2.0 * Estar);
+    if (w > 0.0) ay = std::max(ay, jkr_first_touch_contact_radius(w, Estar, Rstar));  // yield at first touch (small R*)
+    return {ay, jkr_overlap(ay, w, Estar, Rstar), jkr_force(ay, w, Estar, Rstar)};
+}
+
+namespace {
+/// R_p of the JKR curve through (a_p, F_max): 4E*a_p³/(3R_p) − √(8πwE*a_p³) = F_max.
+double tn_plastic_radius(double ap, double fmax, double w, double Estar) {
+    return 4.0 * Estar * ap * ap * ap / (3.0 * (fmax + std::sqrt(8.0 * pi * w * Estar * ap * ap * ap)));
+}
+}  // namespace
+
+ThorntonNingPoint thornton_ning_loading(double overlap, double w, double Estar, double Rstar, double yield_pressure) {
+    const ThorntonNingYield y = thornton_ning_yield(w, Estar, Rstar, yield_pressure);
+    if (overlap <= y.overlap_m) {
+        const double a = jkr_contact_radius(overlap, w, Estar, Rstar);
+        if (std::isnan(a)) return {false, 0.0, 0.0, Rstar};
+        return {true, jkr_force(a, w, Estar, Rstar), a, Rstar};
+    }
+    const double a = std::sqrt(y.contact_radius_m * y.contact_radius_m + Rstar * (overlap - y.overlap_m));
+    const double f = y.force_n + pi * yield_pressure * Rstar * (overlap - y.overlap_m);
+    return {true, f, a, std::max(Rstar, tn_plastic_radius(a, f, w, Estar))};
+}
+
+ThorntonNingUnloading thornton_ning_unloading(double max_overlap, double w, double Estar, double Rstar, double yield_pressure) {
+    ThorntonNingUnloading u{};
+    u.max_overlap_m = max_overlap;
+    const ThorntonNingYield y = thornton_ning_yield(w, Estar, Rstar, yield_pressure);
+    if (max_overlap <= y.overlap_m) {  // elastic so far: plain JKR
+        const double a = jkr_contact_radius(max_overlap, w, Estar, Rstar);
+        u.contact_radius_at_max_m = a;
+        u.max_force_n = jkr_force(a, w, Estar, Rstar);
+        u.plastic_radius_m = Rstar;
+        u.plastic_overlap_m = 0.0;
+    } else {
+        const double ap = std::sqrt(y.contact_radius_m * y.contact_radius_m + Rstar * (max_overlap - y.overlap_m));
+        u.contact_radius_at_max_m = ap;
+        u.max_force_n = y.force_n + pi * yield_pressure * Rstar * (max_overlap - y.overlap_m);
+        // R_p ≥ R* holds exactly in real arithmetic (see the header); max() removes rounding at δ_y
+        u.plastic_radius_m = std::max(Rstar, tn_plastic_radius(ap, u.max_force_n, w, Estar));
+        u.plastic_overlap_m = std::max(0.0, max_overlap - jkr_overlap(ap, w, Estar, u.plastic_radius_m));
+    }
+    u.separation_overlap_m = u.plastic_overlap_m + jkr_critical_overlap(w, Estar, u.plastic_radius_m);
+    u.pull_off_force_n = jkr_pull_off_force(w, u.plastic_radius_m);
+    return u;
+}
+
+ThorntonNingPoint thornton_ning_force(double overlap, double max_overlap, double w, double Estar, double Rstar,
+                                      double yield_pressure) {
+    if (overlap >= max_overlap) return thornton_ning_loading(overlap, w, Estar, Rstar, yield_pressure);
+    const ThorntonNingUnloading u = thornton_ning_unloading(max_overlap, w, Estar, Rstar, yield_pressure);
+    const double rel = overlap - u.plastic_overlap_m;  // overlap measured on the unloading curve
+    if (w <= 0.0) {
+        if (rel < 0.0) return {false, 0.0, 0.0, u.plastic_radius_m};
+        const double a = std::sqrt(u.plastic_radius_m * rel);
+        return {true, 4.0 * Estar * a * a * a / (3.0 * u.plastic_radius_m), a, u.plastic_radius_m};
+    }
+    const JkrState js = jkr_state(rel, w, Estar, u.plastic_radius_m);
+    if (rel < js.critical_overlap) return {false, 0.0, 0.0, u.plastic_radius_m};
+    return {true, jkr_force(js.contact_radius, w, Estar, u.plastic_radius_m), js.contact_radius, u.plastic_radius_m};
+}
+
+double thornton_ning_plastic_radius_bound(double w, double Estar, double Rstar, double yield_pressure) {
+    const double ay = thornton_ning_yield(w, Estar, Rstar, yield_pressure).contact_radius_m;
+    return std::max(Rstar, 2.0 * Estar * std::sqrt(ay * ay + Rstar * Rstar) / (pi * yield_pressure));
+}
+
+// ----------------------------------------------------------------------------- EEPA
+
+double eepa_plastic_overlap(double max_overlap, const EepaParameters& p) {
+    return max_overlap * std::pow(p.plasticity_ratio, 1.0 / p.exponent);
+}
+
+double eepa_force(double overlap, double max_overlap, const EepaParameters& p) {
+    if (!(overlap > 0.0)) return 0.0;
+    const double dn = std::pow(overlap, p.exponent);
+    const double dpn = std::pow(eepa_plastic_overlap(std::max(max_overlap, overlap), p), p.exponent);
+    const double f_load = p.constant_pull_off_n + p.k1 * dn;
+    const double f_unload = p.constant_pull_off_n + eepa_unloading_stiffness(p) * (dn - dpn);
+    const double f_adh = p.constant_pull_off_n - p.adhesion_stiffness * std::pow(overlap, p.adhesion_exponent);
+    return std::max(f_adh, std::min(f_load, f_unload));
+}
+
+double eepa_coulomb_load(double overlap, double normal_force, const EepaParameters& p) {
+    if (!(overlap > 0.0)) return 0.0;
+    const double f_adh = p.constant_pull_off_n - p.adhesion_stiffness * std::pow(overlap, p.adhesion_exponent);
+    return std::max(normal_force - f_adh, 0.0);
 }
 
 }  // namespace tabor::contact

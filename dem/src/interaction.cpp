@@ -11,8 +11,10 @@ NormalModel parse_normal_model(std::string_view name) {
     if (name == "jkr_edem_v1") return NormalModel::jkr_edem_v1;
     if (name == "jkr_hysteretic") return NormalModel::jkr_hysteretic;
     if (name == "dmt") return NormalModel::dmt;
+    if (name == "thornton_ning") return NormalModel::thornton_ning;
+    if (name == "eepa") return NormalModel::eepa;
     throw std::invalid_argument("unknown normal model '" + std::string(name) +
-                                "' (expected one of: hertz, jkr_edem_v1, jkr_hysteretic, dmt)");
+                                "' (expected one of: hertz, jkr_edem_v1, jkr_hysteretic, dmt, thornton_ning, eepa)");
 }
 
 RollingModel parse_rolling_model(std::string_view name) {
@@ -29,6 +31,8 @@ std::string_view to_string(NormalModel m) {
         case NormalModel::jkr_edem_v1: return "jkr_edem_v1";
         case NormalModel::jkr_hysteretic: return "jkr_hysteretic";
         case NormalModel::dmt: return "dmt";
+        case NormalModel::thornton_ning: return "thornton_ning";
+        case NormalModel::eepa: return "eepa";
     }
     return "?";
 }

@@ -146,11 +146,47 @@ void read_interaction_fields(const TableReader& t, InteractionChange& c) {
     if (t.has("edem_interfacial_energy_j_m2"))
         c.work_of_adhesion_j_m2 = contact::work_of_adhesion_from_edem_interfacial_energy(t.non_negative("edem_interfacial_energy_j_m2"));
     if (t.has("normal_model"))
-        c.normal = parse_normal_model(t.choice("normal_model", {"hertz", "jkr_edem_v1", "jkr_hysteretic", "dmt"}));
+        c.normal = parse_normal_model(
+            t.choice("normal_model", {"hertz", "jkr_edem_v1", "jkr_hysteretic", "dmt", "thornton_ning", "eepa"}));
     if (t.has("rolling_model")) c.rolling = parse_rolling_model(t.choice("rolling_model", {"none", "type_a", "type_c"}));
+    // Thornton–Ning: the limiting contact pressure (Pa)
+    if (t.has("yield_pressure_pa")) c.yield_pressure_pa = t.in_range("yield_pressure_pa", 0.0, true, INFINITY, true);
+    // EEPA (Thakur et al. 2014): k1 in N/m^n, λ_p, n, f0 in N (≤ 0), k_adh in N/m^χ, χ
+    if (t.has("eepa_k1_n_per_m_pow_n")) c.eepa_k1 = t.in_range("eepa_k1_n_per_m_pow_n", 0.0, true, INFINITY, true);
+    if (t.has("eepa_plasticity_ratio")) c.eepa_plasticity_ratio = t.in_range("eepa_plasticity_ratio", 0.0, false, 1.0, true);
+    if (t.has("eepa_exponent")) c.eepa_exponent = t.in_range("eepa_exponent", 1.0, false, INFINITY, true);
+    if (t.has("eepa_constant_pull_off_n")) c.eepa_constant_pull_off_n = t.in_range("eepa_constant_pull_off_n", -INFINITY, true, 0.0, false);
+    if (t.has("eepa_adhesion_stiffness_n_per_m_pow_chi"))
+        c.eepa_adhesion_stiffness = t.non_negative("eepa_adhesion_stiffness_n_per_m_pow_chi");
+    if (t.has("eepa_adhesion_exponent")) c.eepa_adhesion_exponent = t.in_range("eepa_adhesion_exponent", 0.0, true, INFINITY, true);
     for (const char* k : {"restitution", "sliding_friction", "rolling_friction", "rolling_damping_ratio", "work_of_adhesion_j_m2",
-                          "edem_interfacial_energy_j_m2", "normal_model", "rolling_model"})
+                          "edem_interfacial_energy_j_m2", "normal_model", "rolling_model", "yield_pressure_pa", "eepa_k1_n_per_m_pow_n",
+                          "eepa_plasticity_ratio", "eepa_exponent", "eepa_constant_pull_off_n", "eepa_adhesion_stiffness_n_per_m_pow_chi",
+                          "eepa_adhesion_exponent"})
         (void)t.has(k);
+}
+
+/// The keys each plastic law needs, and the keys of one law given with another (refused: a
+/// parameter that would be silently ignored).
+void check_law_keys(const TableReader& t, NormalModel law) {
+    const bool tn = law == NormalModel::thornton_ning, eepa = law == NormalModel::eepa;
+    if (tn && !t.has("yield_pressure_pa"))
+        t.fail("yield_pressure_pa", "the limiting contact pressure p_y in Pa (required by normal_model = \"thornton_ning\")", "nothing");
+    if (!tn && t.has("yield_pressure_pa"))
+        t.fail("yield_pressure_pa", "no yield pressure: it is used by normal_model = \"thornton_ning\" only",
+               std::string("normal_model = \"") + std::string(to_string(law)) + "\"");
+    if (eepa && !t.has("eepa_k1_n_per_m_pow_n"))
+        t.fail("eepa_k1_n_per_m_pow_n", "the EEPA loading stiffness k1 in N/m^n (required by normal_model = \"eepa\")", "nothing");
+    for (const char* k : {"eepa_k1_n_per_m_pow_n", "eepa_plasticity_ratio", "eepa_exponent", "eepa_constant_pull_off_n",
+                          "eepa_adhesion_stiffness_n_per_m_pow_chi", "eepa_adhesion_exponent"})
+        if (!eepa && t.has(k))
+            t.fail(k, "no EEPA parameter: it is used by normal_model = \"eepa\" only",
+                   std::string("normal_model = \"") + std::string(to_string(law)) + "\"");
+    if (eepa && (t.has("work_of_adhesion_j_m2") || t.has("edem_interfacial_energy_j_m2")))
+        t.fail(t.has("work_of_adhesion_j_m2") ? "work_of_adhesion_j_m2" : "edem_interfacial_energy_j_m2",
+               "no work of adhesion with normal_model = \"eepa\" (its adhesion is eepa_constant_pull_off_n and "
+               "eepa_adhesion_stiffness_n_per_m_pow_chi)",
+               "a work of adhesion");
 }
 
 /// Resolve `between = [a, b]` into entries: species × species, species × geometry, or species × all
@@ -389,6 +425,7 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         read_interaction_fields(t, fields);
         for (const char* k : {"normal_model", "restitution", "sliding_friction"})
             if (!t.has(k)) t.fail(k, "a value (required in [[interactions]])", "nothing");
+        check_law_keys(t, *fields.normal);
         for (InteractionChange c : resolve_between(t, names)) {
             InteractionChange f = fields;
             f.wall = c.wall;
@@ -533,6 +570,13 @@ Interaction InteractionChange::apply(Interaction in) const {
     if (rolling_damping_ratio) in.rolling_damping_ratio = *rolling_damping_ratio;
     if (normal) in.normal = *normal;
     if (rolling) in.rolling = *rolling;
+    if (yield_pressure_pa) in.yield_pressure_pa = *yield_pressure_pa;
+    if (eepa_k1) in.eepa.k1 = *eepa_k1;
+    if (eepa_plasticity_ratio) in.eepa.plasticity_ratio = *eepa_plasticity_ratio;
+    if (eepa_exponent) in.eepa.exponent = *eepa_exponent;
+    if (eepa_constant_pull_off_n) in.eepa.constant_pull_off_n = *eepa_constant_pull_off_n;
+    if (eepa_adhesion_stiffness) in.eepa.adhesion_stiffness = *eepa_adhesion_stiffness;
+    if (eepa_adhesion_exponent) in.eepa.adhesion_exponent = *eepa_adhesion_exponent;
     return in;
 }
 

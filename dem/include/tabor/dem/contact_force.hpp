@@ -57,10 +57,16 @@ struct ContactResult {
 
 /// Overlap beyond which (in tension) the law can still act: 0 for Hertz/DMT/hysteretic-on-approach,
 /// |δ_c| for EDEM's JKR V1 (attraction before contact) and for the hysteretic JKR once formed.
+/// Thornton–Ning: |δ_c| of the largest plastic radius R_p a contact of this R* can reach
+/// (contact::thornton_ning_plastic_radius_bound), since δ_sep = δ_p + δ_c(R_p) ≥ δ_c(R_p). EEPA: 0.
 inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
-    if (c.in.work_of_adhesion_j_m2 <= 0.0) return 0.0;
+    const double w = c.in.work_of_adhesion_j_m2;
+    if (w <= 0.0) return 0.0;
     if (c.in.normal == NormalModel::jkr_edem_v1 || c.in.normal == NormalModel::jkr_hysteretic)
-        return -contact::jkr_critical_overlap(c.in.work_of_adhesion_j_m2, c.e_star_pa, r_star_m);
+        return -contact::jkr_critical_overlap(w, c.e_star_pa, r_star_m);
+    if (c.in.normal == NormalModel::thornton_ning && c.in.yield_pressure_pa > 0.0)
+        return -contact::jkr_critical_overlap(
+            w, c.e_star_pa, contact::thornton_ning_plastic_radius_bound(w, c.e_star_pa, r_star_m, c.in.yield_pressure_pa));
     return 0.0;
 }
 
@@ -73,6 +79,14 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
 /// Coulomb cap μ N with N = max(F_n + F_offset, 0), F_offset = 2F_c = 3πwR* for JKR (Thornton 1991:
 /// μ|F_JKR + 2F_c|), 2πwR* for DMT, 0 for Hertz. On slip the force is the cap along the trial
 /// force and ξ is reset so that the spring alone carries it (no tangential damping while sliding).
+/// Thornton–Ning (contact::thornton_ning_force, history δ_max = max_overlap_m): forms at δ = 0 like
+/// jkr_hysteretic, breaks at δ_sep = δ_p + δ_c(R_p); damping stiffness S_n = 2E*a with its current
+/// contact radius; Coulomb offset 2 × (3/2)πwR_p = 3πwR_p (Thornton 1991's rule with the current R_p).
+/// EEPA (contact::eepa_force): acts for δ > 0; the Mindlin slot uses the geometric radius a = √(R*δ)
+/// (EDEM's tangential stiffness multiplier is 1); damping stiffness S_n = n k1 δ^{n−1} (Thakur et al.
+/// 2014 use k1 for n = 1; EDEM's formula −2√(5/6)β√(S_n m*) as for the other laws); Coulomb load
+/// measured from the adhesive branch, N = f − f0 + k_adh δ^χ (contact::eepa_coulomb_load).
+/// A contact that breaks forgets its history: touching again later starts a virgin contact.
 /// Rolling slot: type A τ_i = −μ_r N R_i ω̂_i (and τ_j likewise with the particle's own ω_j),
 /// each capped so that it cannot reverse the spin within one step (|τ| ≤ I|ω|/Δt; removes the
 /// chatter of the sign function); type C (Ai et al. 2011): M_k += −k_r Δθ_r, k_r = 2.25 S_n μ_r² R*²,
@@ -123,6 +137,25 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
             f_offset = 2.0 * contact::jkr_pull_off_force(w, rs);
             break;
         }
+        case NormalModel::thornton_ning: {
+            if (!h.touching && d < 0.0) return r;  // forms at δ = 0 (first touch), as jkr_hysteretic
+            const contact::ThorntonNingPoint tp =
+                contact::thornton_ning_force(d, std::max(h.max_overlap_m, d), w, es, rs, in.yield_pressure_pa);
+            if (!tp.in_contact) return r;  // broken (history dropped by the caller)
+            h.touching = 1;
+            a = tp.contact_radius_m;
+            f_el = tp.force_n;
+            f_offset = 2.0 * contact::jkr_pull_off_force(w, tp.plastic_radius_m);
+            break;
+        }
+        case NormalModel::eepa: {
+            if (d <= 0.0) return r;
+            const contact::EepaParameters& ep = in.eepa;
+            a = std::sqrt(rs * d);
+            f_el = contact::eepa_force(d, std::max(h.max_overlap_m, d), ep);
+            f_offset = contact::eepa_coulomb_load(d, f_el, ep) - f_el;  // −f0 + k_adh δ^χ
+            break;
+        }
     }
     r.active = true;
     r.contact_radius_m = a;
@@ -130,7 +163,9 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
 
     const Vec3& n = q.normal;
     const double vn = dot(q.v_rel_contact, n);
-    const double s_n = 2.0 * es * a;
+    const double s_n = in.normal == NormalModel::eepa
+                           ? in.eepa.exponent * in.eepa.k1 * std::pow(std::max(d, 0.0), in.eepa.exponent - 1.0)
+                           : 2.0 * es * a;
     const double cn = damping_coefficient(c.damping_beta, s_n, q.m_star_kg);
     const double fn = f_el - cn * vn;
     const double load = std::max(f_el + f_offset - cn * vn, 0.0);  // normal load for the Coulomb cap

@@ -19,6 +19,10 @@
 //   [Ai11] J. Ai, J.-F. Chen, J.M. Rotter, J.Y. Ooi, Powder Technol. 206 (2011) 269, model C (EPSD).
 //   [LXT05] Y. Li, Y. Xu, C. Thornton, Powder Technol. 160 (2005) 219 (Rayleigh time step), as
 //          used by EDEM.
+//   [T97]  C. Thornton, J. Appl. Mech. 64 (1997) 383 (elastic-perfectly plastic spheres: limiting
+//          contact pressure, plastic loading, unloading with an enlarged radius R_p, e(v)).
+//   [Th14] S.C. Thakur, J.P. Morrissey, J. Sun, J.F. Chen, J.Y. Ooi, Granular Matter 16 (2014) 383
+//          (the Edinburgh elasto-plastic adhesion model, EEPA; as in EDEM since 2018).
 // Equation numbers are not quoted where they were not checked against the printed source.
 #pragma once
 
@@ -185,5 +189,114 @@ inline double dmt_pull_off_force(double w, double Rstar) { return 2.0 * std::num
 inline double rolling_stiffness_type_c(double normal_stiffness, double rolling_friction, double rolling_radius) {
     return 2.25 * normal_stiffness * rolling_friction * rolling_friction * rolling_radius * rolling_radius;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Thornton–Ning (1998): elastic–plastic adhesive spheres [TN98; non-adhesive limit T97]
+//
+// The model, as implemented (the relations are those of [TN98] sec. 2–3 and [T97] sec. 2; their
+// equation numbers are not quoted because they were not checked against the printed pages):
+//  * Elastic loading on the JKR curve (radius R*) until the Hertzian part of the JKR pressure,
+//    whose centre value is 2E*a/(πR*), reaches the limiting contact pressure p_y:
+//        a_y = π p_y R*/(2 E*),  δ_y = δ_JKR(a_y; R*),  F_y = F_JKR(a_y; R*).
+//    (w = 0: Hertz, δ_y = a_y²/R*, F_y = π³p_y³R*²/(6E*²) [T97].) Tabor choice, where a_y is below
+//    the first-touch radius (small R*: a_y ∝ R*, a_touch ∝ R*^{2/3}) the yield point is the first
+//    touch itself, so that the law stays continuous.
+//  * Plastic loading (δ > δ_y, δ = δ_max): the force grows linearly with the contact area,
+//        F = F_y + π p_y (a² − a_y²),  with  a² − a_y² = R*(δ − δ_y),
+//    i.e. linearly with the overlap, slope π p_y R* [T97; TN98].
+//  * Unloading and reloading below δ_max: elastic JKR with an enlarged radius R_p, through the
+//    point of maximum load (a_p, F_max):
+//        R_p = 4E* a_p³ / (3 (F_max + √(8πwE*a_p³))),   δ − δ_p = a²/R_p − √(2πwa/E*),
+//        F = 4E*a³/(3R_p) − √(8πwE*a³),   δ_p = δ_max − (a_p²/R_p − √(2πwa_p/E*)).
+//    (w = 0: R_p = 4E*a_p³/(3F_max) [T97].) Below yield R_p = R*, δ_p = 0 (plain JKR).
+//  * Adhesion grows with plastic deformation: the load-controlled pull-off is (3/2)πwR_p; under
+//    displacement control the contact breaks at δ_sep = δ_p + δ_c(R_p) with
+//    δ_c(R_p) = −(3/4)(π²w²R_p/E*²)^{1/3} (w = 0: at δ_p, where F = 0).
+// The history is δ_max alone (the largest overlap of the contact): every other quantity of the
+// unloading curve is a function of it.
+// ---------------------------------------------------------------------------------------------
+
+/// Yield point of the Thornton–Ning law (see the block comment): contact radius a_y, overlap δ_y,
+/// force F_y. Preconditions: w ≥ 0, E*, R*, p_y > 0.
+struct ThorntonNingYield {
+    double contact_radius_m;
+    double overlap_m;
+    double force_n;
+};
+ThorntonNingYield thornton_ning_yield(double w, double Estar, double Rstar, double yield_pressure);
+
+/// The elastic unloading curve after a maximum overlap δ_max (≥ 0): the point of maximum load
+/// (a_p, F_max), R_p, δ_p, the displacement-controlled separation overlap δ_sep and the
+/// load-controlled pull-off (3/2)πwR_p. For δ_max ≤ δ_y: R_p = R*, δ_p = 0.
+struct ThorntonNingUnloading {
+    double max_overlap_m;
+    double max_force_n;             ///< F at δ_max on the loading curve
+    double contact_radius_at_max_m; ///< a_p
+    double plastic_radius_m;        ///< R_p ≥ R*
+    double plastic_overlap_m;       ///< δ_p ≥ 0
+    double separation_overlap_m;    ///< δ_sep = δ_p + δ_c(R_p)
+    double pull_off_force_n;        ///< (3/2) π w R_p (magnitude)
+};
+ThorntonNingUnloading thornton_ning_unloading(double max_overlap, double w, double Estar, double Rstar, double yield_pressure);
+
+/// Force on the virgin loading curve at δ = δ_max ≥ 0: JKR for δ ≤ δ_y, F_y + πp_yR*(δ − δ_y) above.
+/// Its contact radius: a(δ) of JKR, and √(a_y² + R*(δ − δ_y)) above yield.
+struct ThorntonNingPoint {
+    bool in_contact;   ///< false: separated (δ < δ_sep); force and radius are then 0
+    double force_n;
+    double contact_radius_m;
+    double plastic_radius_m;  ///< R_p of the unloading curve in use (R* on the loading curve below yield)
+};
+ThorntonNingPoint thornton_ning_loading(double overlap, double w, double Estar, double Rstar, double yield_pressure);
+
+/// The law with its history: the force at overlap δ after the largest overlap `max_overlap`
+/// (the caller passes max(history, δ); δ ≥ max_overlap means loading). Unloading points with
+/// δ < δ_sep are separated. An adhesive contact forms at δ = 0 (as jkr_hysteretic; the caller
+/// enforces that, this function does not know whether the contact has formed).
+ThorntonNingPoint thornton_ning_force(double overlap, double max_overlap, double w, double Estar, double Rstar,
+                                      double yield_pressure);
+
+/// An upper bound of R_p over all δ_max ≤ R* (for the interaction range): from
+/// F_max + √(8πwE*a_p³) ≥ (2/3)π p_y a_p² on the plastic branch, R_p ≤ 2E*a_p/(π p_y), with
+/// a_p² ≤ a_y² + R*² ; and R_p ≥ R*. Returns max(R*, 2E*√(a_y² + R*²)/(π p_y)).
+double thornton_ning_plastic_radius_bound(double w, double Estar, double Rstar, double yield_pressure);
+
+// ---------------------------------------------------------------------------------------------
+// EEPA, the Edinburgh elasto-plastic adhesion model [Th14] (EDEM's "Edinburgh Elasto-Plastic
+// Adhesion"), with its own symbols: k1 loading stiffness (N/m^n), λ_p plasticity ratio, k2 =
+// k1/(1 − λ_p) unloading/reloading stiffness, n exponent, f0 constant pull-off force (N, ≤ 0),
+// k_adh adhesive stiffness (N/m^χ), χ adhesive-branch exponent. Force (repulsive positive) for
+// δ > 0 after the largest overlap δ_max ≥ δ:
+//     f = f0 + k1 δ^n                 loading           (k2(δ^n − δ_p^n) ≥ k1 δ^n, i.e. δ = δ_max)
+//     f = f0 + k2 (δ^n − δ_p^n)       unloading/reloading (k1 δ^n > k2(δ^n − δ_p^n) > −k_adh δ^χ)
+//     f = f0 − k_adh δ^χ              adhesive branch   (−k_adh δ^χ ≥ k2(δ^n − δ_p^n))
+// with the plastic overlap δ_p = δ_max (1 − k1/k2)^{1/n} = δ_max λ_p^{1/n} [Th14 sec. 2]. Written
+// as f = max(f0 − k_adh δ^χ, min(f0 + k1δ^n, f0 + k2(δ^n − δ_p^n))): the same three branches. The
+// contact acts for δ > 0 only; the history is δ_max.
+// ---------------------------------------------------------------------------------------------
+
+struct EepaParameters {
+    double k1 = 0.0;                  ///< loading stiffness, N/m^n (> 0)
+    double plasticity_ratio = 0.0;    ///< λ_p ∈ [0, 1)
+    double exponent = 1.5;            ///< n ≥ 1
+    double constant_pull_off_n = 0.0; ///< f0 ≤ 0
+    double adhesion_stiffness = 0.0;  ///< k_adh ≥ 0, N/m^χ
+    double adhesion_exponent = 1.0;   ///< χ > 0
+};
+
+/// k2 = k1/(1 − λ_p) [Th14].
+inline double eepa_unloading_stiffness(const EepaParameters& p) { return p.k1 / (1.0 - p.plasticity_ratio); }
+
+/// δ_p = δ_max λ_p^{1/n} [Th14].
+double eepa_plastic_overlap(double max_overlap, const EepaParameters& p);
+
+/// The EEPA force at overlap δ > 0 after the largest overlap max_overlap (≥ δ; δ = max_overlap is
+/// loading). Returns 0 for δ ≤ 0 (no contact).
+double eepa_force(double overlap, double max_overlap, const EepaParameters& p);
+
+/// The Coulomb normal load of EEPA, "including adhesion": the force measured from the adhesive
+/// branch at the same overlap, N = f − (f0 − k_adh δ^χ) ≥ 0 [Th14 sec. 2, as recalled: the
+/// printed form was not checked]. Zero on the adhesive branch.
+double eepa_coulomb_load(double overlap, double normal_force, const EepaParameters& p);
 
 }  // namespace tabor::contact

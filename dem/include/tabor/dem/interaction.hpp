@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include "tabor/dem/contact_laws.hpp"
+
 namespace tabor::dem {
 
 /// Bulk elastic material of a particle species or a wall.
@@ -21,6 +23,8 @@ enum class NormalModel {
     jkr_edem_v1,     ///< EDEM 2018/2019 JKR: one curve on approach and separation, force from δ_c on
     jkr_hysteretic,  ///< physical JKR (Thornton–Ning; EDEM "JKR V2"; LAMMPS): forms at δ = 0, breaks at δ_c
     dmt,             ///< Derjaguin–Muller–Toporov: Hertz minus the constant 2πwR*, breaks at δ = 0
+    thornton_ning,   ///< Thornton & Ning 1998: JKR to the limiting pressure p_y, plastic loading, unloading with R_p
+    eepa,            ///< Edinburgh elasto-plastic adhesion (Thakur et al. 2014; EDEM's EEPA)
 };
 
 /// Rolling resistance model.
@@ -46,6 +50,10 @@ struct Interaction {
     NormalModel normal = NormalModel::hertz;
     RollingModel rolling = RollingModel::type_a;
     double rolling_damping_ratio = 0.3; ///< η_r of type C (fraction of the critical rolling damping)
+    /// thornton_ning: limiting contact pressure p_y (Pa, > 0); uses work_of_adhesion_j_m2 for adhesion.
+    double yield_pressure_pa = 0.0;
+    /// eepa: k1, λ_p, n, f0, k_adh, χ (contact::EepaParameters documents each and its unit).
+    contact::EepaParameters eepa{};
 };
 
 /// Pre-computed coefficients used by the force loop for one entry of the table.

@@ -68,6 +68,9 @@ struct InteractionChange {
     bool wall = false;
     int a = 0, b = 0;  ///< species, species — or species, geometry when `wall`
     std::optional<double> restitution, sliding_friction, rolling_friction, work_of_adhesion_j_m2, rolling_damping_ratio;
+    std::optional<double> yield_pressure_pa;  ///< thornton_ning
+    std::optional<double> eepa_k1, eepa_plasticity_ratio, eepa_exponent, eepa_constant_pull_off_n, eepa_adhesion_stiffness,
+        eepa_adhesion_exponent;  ///< eepa (contact::EepaParameters)
     std::optional<NormalModel> normal;
     std::optional<RollingModel> rolling;
     Interaction apply(Interaction in) const;
