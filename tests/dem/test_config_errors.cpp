@@ -562,3 +562,55 @@ TEST_F(ConfigErrors, CliTinyValidRunWritesOutputs) {
 }
 
 }  // namespace
+
+// The elasto-plastic laws: their keys are read, required where the law needs them, and refused
+// with a law that would ignore them.
+TEST_F(ConfigErrors, PlasticLawKeys) {
+    const std::string pp = "normal_model = \"jkr_edem_v1\"\nrestitution = 0.5\nsliding_friction = 0.57";
+    // Thornton–Ning: accepted with p_y and w; the values arrive in the table
+    const std::string tn = replace(kBase, pp, "normal_model = \"thornton_ning\"\nyield_pressure_pa = 1e8\nrestitution = 0.5\nsliding_friction = 0.57");
+    auto sc = accepted(tn);
+    ASSERT_TRUE(sc);
+    EXPECT_EQ(sc->sim.table.pair_interaction(0, 0).normal, NormalModel::thornton_ning);
+    EXPECT_DOUBLE_EQ(sc->sim.table.pair_interaction(0, 0).yield_pressure_pa, 1e8);
+    EXPECT_DOUBLE_EQ(sc->sim.table.pair_interaction(0, 0).work_of_adhesion_j_m2, 4e-3);
+    // ... refused without p_y, with p_y ≤ 0, and p_y with another law
+    const std::string tn0 = replace(kBase, pp, "normal_model = \"thornton_ning\"\nrestitution = 0.5\nsliding_friction = 0.57");
+    expect_refused(tn0, "interactions[0].yield_pressure_pa", line_of_nth(tn0, "[[interactions]]", 0), "limiting contact pressure", "nothing");
+    const std::string tn1 = replace(tn, "yield_pressure_pa = 1e8", "yield_pressure_pa = -1");
+    expect_refused(tn1, "interactions[0].yield_pressure_pa", line_of(tn1, "yield_pressure_pa"), "a number in (0", "-1");
+    const std::string tn2 = replace(kBase, pp, pp + "\nyield_pressure_pa = 1e8");
+    expect_refused(tn2, "interactions[0].yield_pressure_pa", line_of(tn2, "yield_pressure_pa"), "thornton_ning", "jkr_edem_v1");
+    // EEPA: all six parameters
+    const std::string eepa_keys =
+        "normal_model = \"eepa\"\neepa_k1_n_per_m_pow_n = 2.7e7\neepa_plasticity_ratio = 0.5\neepa_exponent = 1.5\n"
+        "eepa_constant_pull_off_n = -1e-7\neepa_adhesion_stiffness_n_per_m_pow_chi = 2e3\neepa_adhesion_exponent = 1.0\n"
+        "restitution = 0.5\nsliding_friction = 0.57";
+    const std::string ee = replace(replace(kBase, pp, eepa_keys), "edem_interfacial_energy_j_m2 = 2e-3\n", "");
+    auto se = accepted(ee);
+    ASSERT_TRUE(se);
+    const Interaction& in = se->sim.table.pair_interaction(0, 0);
+    EXPECT_EQ(in.normal, NormalModel::eepa);
+    EXPECT_DOUBLE_EQ(in.eepa.k1, 2.7e7);
+    EXPECT_DOUBLE_EQ(in.eepa.plasticity_ratio, 0.5);
+    EXPECT_DOUBLE_EQ(in.eepa.exponent, 1.5);
+    EXPECT_DOUBLE_EQ(in.eepa.constant_pull_off_n, -1e-7);
+    EXPECT_DOUBLE_EQ(in.eepa.adhesion_stiffness, 2e3);
+    EXPECT_DOUBLE_EQ(in.eepa.adhesion_exponent, 1.0);
+    // ... with a work of adhesion (which EEPA would ignore), a positive f0, λ_p = 1, n < 1: refused
+    const std::string ew = replace(kBase, pp, eepa_keys);
+    expect_refused(ew, "interactions[0].edem_interfacial_energy_j_m2", line_of(ew, "edem_interfacial_energy_j_m2"), "no work of adhesion",
+                   "a work of adhesion");
+    const std::string ef = replace(ee, "eepa_constant_pull_off_n = -1e-7", "eepa_constant_pull_off_n = 1e-7");
+    expect_refused(ef, "interactions[0].eepa_constant_pull_off_n", line_of(ef, "eepa_constant_pull_off_n"), "0]", "1e-07");
+    const std::string el = replace(ee, "eepa_plasticity_ratio = 0.5", "eepa_plasticity_ratio = 1.0");
+    expect_refused(el, "interactions[0].eepa_plasticity_ratio", line_of(el, "eepa_plasticity_ratio"), "[0, 1)", "1");
+    const std::string en = replace(ee, "eepa_exponent = 1.5", "eepa_exponent = 0.8");
+    expect_refused(en, "interactions[0].eepa_exponent", line_of(en, "eepa_exponent"), "[1,", "0.8");
+    // an EEPA key with another law
+    const std::string eh = replace(kBase, pp, pp + "\neepa_exponent = 1.5");
+    expect_refused(eh, "interactions[0].eepa_exponent", line_of(eh, "eepa_exponent"), "eepa", "jkr_edem_v1");
+    // EEPA without k1
+    const std::string ek = replace(ee, "eepa_k1_n_per_m_pow_n = 2.7e7\n", "");
+    expect_refused(ek, "interactions[0].eepa_k1_n_per_m_pow_n", line_of_nth(ek, "[[interactions]]", 0), "loading stiffness", "nothing");
+}
