@@ -95,6 +95,13 @@ int cmd_contact(const ContactOptions& o) {
         fmt::print(stderr, "tabor contact: --law: {}\n", e.what());
         return 2;
     }
+    if (in.normal == NormalModel::thornton_ning || in.normal == NormalModel::eepa) {
+        // their force depends on the contact's history (the largest overlap) and on parameters this
+        // command has no options for; their loops are traced by `tabor verify --case plastic_*_loop`
+        fmt::print(stderr, "tabor contact: --law {}: history-dependent plastic law, not supported here (see tabor verify --case "
+                           "plastic_thornton_ning_loop / plastic_eepa_loop)\n", o.law);
+        return 2;
+    }
     if (o.work_of_adhesion >= 0 && o.edem_interfacial_energy >= 0) {
         fmt::print(stderr, "tabor contact: give either --work-of-adhesion or --edem-interfacial-energy (Γ = w/2), not both\n");
         return 2;

@@ -6,6 +6,7 @@
 // Every case starts from one small valid scenario (kBase, 20 particles) and changes one thing, so a
 // refusal can only be due to that change. Line numbers are looked up in the text actually written.
 #include "tabor/dem/config.hpp"
+#include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -613,4 +615,30 @@ TEST_F(ConfigErrors, PlasticLawKeys) {
     // EEPA without k1
     const std::string ek = replace(ee, "eepa_k1_n_per_m_pow_n = 2.7e7\n", "");
     expect_refused(ek, "interactions[0].eepa_k1_n_per_m_pow_n", line_of_nth(ek, "[[interactions]]", 0), "loading stiffness", "nothing");
+}
+
+// Fines: the PA6 log-normal fitted to d10/d50/d90 = 25/55/95 µm runs below the study's 25 µm cut
+// down to a stated minimum (5 µm here); the Rayleigh step is that of the smallest particle, so
+// it shrinks by exactly min/25 µm (Δt_R ∝ R); an untruncated lower tail is refused.
+TEST_F(ConfigErrors, LognormalWithFinesDownToAStatedMinimum) {
+    const std::string tg = "{ kind = \"truncated_gaussian\", mean_m = 55e-6, sigma_m = 10e-6, min_m = 25e-6, max_m = 95e-6 }";
+    const std::string ln = "{ kind = \"lognormal\", d10_m = 25e-6, d50_m = 55e-6, d90_m = 95e-6, min_m = 5e-6, max_m = 95e-6 }";
+    auto base = accepted(kBase);
+    auto fines = accepted(replace(kBase, tg, ln));
+    ASSERT_TRUE(base && fines);
+    const SizeDistribution& sd = fines->sim.species[0].size;
+    EXPECT_EQ(sd.kind(), SizeDistributionKind::lognormal);
+    EXPECT_DOUBLE_EQ(sd.min_diameter(), 5e-6);
+    EXPECT_DOUBLE_EQ(fines->sim.rayleigh_time_step(), tabor::contact::rayleigh_time_step(2.5e-6, 1140.0, 3.4e9, 0.35));
+    EXPECT_NEAR(fines->sim.rayleigh_time_step() / base->sim.rayleigh_time_step(), 5.0 / 25.0, 1e-14);
+    // the number fraction below the study's 25 µm cut: (Φ(z25) − Φ(z5)) / (Φ(z95) − Φ(z5)),
+    // z = ln(d/d50)/σ, σ = ln(95/25)/(2 z90) (fit_lognormal)
+    const double sig = std::log(95.0 / 25.0) / (2.0 * kNormalZ90);
+    auto z = [&](double d_um) { return std::log(d_um / 55.0) / sig; };
+    const double below25 = (normal_cdf(z(25)) - normal_cdf(z(5))) / (normal_cdf(z(95)) - normal_cdf(z(5)));
+    EXPECT_NEAR(sd.cdf(25e-6), below25, 1e-12);
+    EXPECT_GT(below25, 0.05);  // fines the truncated law leaves out
+    // a lognormal without a stated minimum is refused
+    const std::string ln0 = replace(kBase, tg, "{ kind = \"lognormal\", d10_m = 25e-6, d50_m = 55e-6, d90_m = 95e-6, max_m = 95e-6 }");
+    expect_refused(ln0, "species[0].size_distribution.min_m", line_of(ln0, "size_distribution ="), "a stated minimum diameter > 0", "nothing");
 }
