@@ -25,7 +25,7 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 1;
+constexpr std::uint64_t kCheckpointVersion = 2;  ///< 2: interactions carry the plastic laws' parameters
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }

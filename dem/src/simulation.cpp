@@ -408,6 +408,13 @@ void write_interaction(BinaryWriter& w, const Interaction& in) {
     w.write(static_cast<std::uint64_t>(in.normal));
     w.write(static_cast<std::uint64_t>(in.rolling));
     w.write(in.rolling_damping_ratio);
+    w.write(in.yield_pressure_pa);  // checkpoint version 2: the plastic laws' parameters
+    w.write(in.eepa.k1);
+    w.write(in.eepa.plasticity_ratio);
+    w.write(in.eepa.exponent);
+    w.write(in.eepa.constant_pull_off_n);
+    w.write(in.eepa.adhesion_stiffness);
+    w.write(in.eepa.adhesion_exponent);
 }
 Interaction read_interaction(BinaryReader& r) {
     Interaction in;
@@ -418,6 +425,13 @@ Interaction read_interaction(BinaryReader& r) {
     in.normal = static_cast<NormalModel>(r.read<std::uint64_t>());
     in.rolling = static_cast<RollingModel>(r.read<std::uint64_t>());
     in.rolling_damping_ratio = r.read<double>();
+    in.yield_pressure_pa = r.read<double>();
+    in.eepa.k1 = r.read<double>();
+    in.eepa.plasticity_ratio = r.read<double>();
+    in.eepa.exponent = r.read<double>();
+    in.eepa.constant_pull_off_n = r.read<double>();
+    in.eepa.adhesion_stiffness = r.read<double>();
+    in.eepa.adhesion_exponent = r.read<double>();
     return in;
 }
 }  // namespace

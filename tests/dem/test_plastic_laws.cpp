@@ -12,6 +12,7 @@
 #include <limits>
 #include <numbers>
 
+#include "tabor/dem/binary_io.hpp"
 #include "tabor/dem/contact_force.hpp"
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/simulation.hpp"
@@ -313,4 +314,59 @@ TEST(PlasticHistory, EepaSurvivesNeighbourRebuilds) {
     in.restitution = 1.0;
     in.sliding_friction = 0.0;
     expect_history_survives(in, 2e-7);
+}
+
+// A checkpoint carries the plastic laws' parameters (checkpoint version 2) and their history: a
+// state saved from a Thornton–Ning pair (EEPA on the wall entry, unused here but round-tripped)
+// and loaded into a simulation set up with Hertz continues bitwise like the original.
+TEST(PlasticHistory, CheckpointCarriesTheLawsAndTheirHistory) {
+    dem::Interaction in;
+    in.normal = dem::NormalModel::thornton_ning;
+    in.work_of_adhesion_j_m2 = 0.5;
+    in.yield_pressure_pa = py;
+    in.restitution = 0.02;
+    in.sliding_friction = 0.0;
+    const double es = tc::effective_modulus(3.4e9, 0.35, 3.4e9, 0.35);
+    const double dy = tc::thornton_ning_yield(0.5, es, 0.5 * 27.5e-6, py).overlap_m;
+    auto a = pressed_pair(in, 2.0 * dy, 0.0);
+    for (int s = 0; s < 50; ++s) ASSERT_FALSE(a->advance());
+    ASSERT_EQ(a->pair_contacts(), 1u);
+    ASSERT_GT(a->neighbors.history[0].max_overlap_m, 0.0);
+    dem::BinaryWriter w;
+    a->save_state(w);
+    dem::Interaction hertz;
+    hertz.restitution = 0.5;
+    auto b = pressed_pair(hertz, 2.0 * dy, 0.0);
+    dem::BinaryReader r = dem::BinaryReader::from_image(w.file_image("tabor-test", 1), "memory", "tabor-test", 1);
+    b->load_state(r);
+    const dem::Interaction& got = b->table.pair_interaction(0, 0);
+    EXPECT_EQ(got.normal, dem::NormalModel::thornton_ning);
+    EXPECT_EQ(got.yield_pressure_pa, py);
+    EXPECT_EQ(b->neighbors.history[0].max_overlap_m, a->neighbors.history[0].max_overlap_m);
+    for (int s = 0; s < 300; ++s) {
+        ASSERT_FALSE(a->advance());
+        ASSERT_FALSE(b->advance());
+    }
+    EXPECT_EQ(a->particles.x[0], b->particles.x[0]);
+    EXPECT_EQ(a->particles.x[1], b->particles.x[1]);
+    // EEPA parameters round-trip too
+    dem::Interaction e;
+    e.normal = dem::NormalModel::eepa;
+    e.eepa = eepa_linear();
+    e.eepa.exponent = 1.25;
+    e.eepa.adhesion_exponent = 0.75;
+    auto c = pressed_pair(e, 1e-7, 0.0);
+    dem::BinaryWriter w2;
+    c->save_state(w2);
+    auto d = pressed_pair(hertz, 1e-7, 0.0);
+    dem::BinaryReader r2 = dem::BinaryReader::from_image(w2.file_image("tabor-test", 1), "memory", "tabor-test", 1);
+    d->load_state(r2);
+    const tc::EepaParameters& q = d->table.pair_interaction(0, 0).eepa;
+    EXPECT_EQ(d->table.pair_interaction(0, 0).normal, dem::NormalModel::eepa);
+    EXPECT_EQ(q.k1, e.eepa.k1);
+    EXPECT_EQ(q.plasticity_ratio, e.eepa.plasticity_ratio);
+    EXPECT_EQ(q.exponent, 1.25);
+    EXPECT_EQ(q.constant_pull_off_n, e.eepa.constant_pull_off_n);
+    EXPECT_EQ(q.adhesion_stiffness, e.eepa.adhesion_stiffness);
+    EXPECT_EQ(q.adhesion_exponent, 0.75);
 }
