@@ -15,6 +15,7 @@
 #include "tabor/dem/binary_io.hpp"
 #include "tabor/dem/contact_force.hpp"
 #include "tabor/dem/contact_laws.hpp"
+#include "tabor/dem/scenario.hpp"
 #include "tabor/dem/simulation.hpp"
 
 namespace tc = tabor::contact;
@@ -369,4 +370,16 @@ TEST(PlasticHistory, CheckpointCarriesTheLawsAndTheirHistory) {
     EXPECT_EQ(q.constant_pull_off_n, e.eepa.constant_pull_off_n);
     EXPECT_EQ(q.adhesion_stiffness, e.eepa.adhesion_stiffness);
     EXPECT_EQ(q.adhesion_exponent, 0.75);
+}
+
+// The example inputs load and carry their law (their runs are reported in the README).
+TEST(PlasticExamples, UniaxialQuickPresetsLoad) {
+    const std::string dir = std::string(TABOR_SOURCE_DIR) + "/examples/uniaxial/";
+    auto tn = dem::load_scenario(dir + "quick_thornton_ning.toml", {});
+    EXPECT_EQ(tn->sim.table.pair_interaction(0, 0).normal, dem::NormalModel::thornton_ning);
+    EXPECT_EQ(tn->sim.table.pair_interaction(0, 0).yield_pressure_pa, 1e6);
+    auto ee = dem::load_scenario(dir + "quick_eepa.toml", {});
+    EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).normal, dem::NormalModel::eepa);
+    EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).eepa.exponent, 1.5);
+    EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).work_of_adhesion_j_m2, 0.0);
 }
