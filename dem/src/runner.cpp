@@ -29,7 +29,7 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 2;  // 2: ContactState gained the JKR Newton start and δ_c
+constexpr std::uint64_t kCheckpointVersion = 3;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c
 // Contact histories are written byte for byte: a change of their layout must bump the version.
 static_assert(sizeof(ContactState) == 80, "ContactState changed: bump kCheckpointVersion and update this size");
 
