@@ -126,6 +126,25 @@ bool clear_of_walls(const Simulation& sim, const Vec3& x, double r) {
     return true;
 }
 
+/// Try once to place a clump of volume-equivalent diameter d with a fresh random orientation:
+/// a centre drawn so that the clump's bounding sphere lies in the region, every member clear of
+/// the other particles and the walls. Adds it on success.
+bool try_place_clump(Simulation& sim, const Factory& f, PlacementGrid& grid, std::mt19937_64& rng, double d) {
+    const Species& sp = sim.species[static_cast<std::size_t>(f.species)];
+    Vec3 x;
+    if (!f.region.sample_centre(rng, d * sp.shape.extent_ratio(), x)) return false;
+    const Quat q = random_orientation(rng);
+    for (const ClumpSphere& m : sp.shape.members) {
+        Vec3 xm = x + rotate(q, d * m.offset_m);
+        sim.domain.wrap(xm);
+        if (!grid.free(xm, d * m.radius_m) || !clear_of_walls(sim, xm, d * m.radius_m)) return false;
+    }
+    const std::size_t k = sim.add_clump(f.species, d, x, q, f.initial_velocity_m_s);
+    const Clump& c = sim.clumps[k];
+    for (std::uint32_t i = c.first; i < c.first + c.count; ++i) grid.insert(sim.particles.x[i], sim.particles.radius_m[i]);
+    return true;
+}
+
 bool target_reached(const Factory& f, const Simulation& sim) {
     if (f.target_count > 0) return f.created >= f.target_count;
     if (f.target_mass_kg > 0.0) return f.created_mass_kg >= f.target_mass_kg;
@@ -144,6 +163,13 @@ void run_static_factory(Simulation& sim, Factory& f, std::mt19937_64& rng) {
         const double r = 0.5 * d;
         bool placed = false;
         for (int a = 0; a < f.max_attempts && !placed; ++a) {
+            if (sp.shape.is_clump()) {
+                if (!try_place_clump(sim, f, grid, rng, d)) continue;
+                ++f.created;
+                f.created_mass_kg += density * (4.0 / 3.0) * M_PI * r * r * r;  // d is the volume-equivalent diameter
+                placed = true;
+                continue;
+            }
             Vec3 x;
             if (!f.region.sample_centre(rng, r, x)) break;
             if (!grid.free(x, r) || !clear_of_walls(sim, x, r)) continue;
@@ -182,6 +208,10 @@ std::size_t run_dynamic_factory(Simulation& sim, Factory& f, std::mt19937_64& rn
         if (!grid) grid.emplace(sim, f.region, 0.5 * sp.size.max_diameter());
         bool placed = false;
         for (int a = 0; a < f.max_attempts && !placed; ++a) {
+            if (sp.shape.is_clump()) {
+                placed = try_place_clump(sim, f, *grid, rng, f.pending_diameter_m);
+                continue;
+            }
             Vec3 x;
             if (!f.region.sample_centre(rng, r, x)) break;
             if (!grid->free(x, r) || !clear_of_walls(sim, x, r)) continue;

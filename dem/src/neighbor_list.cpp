@@ -106,10 +106,12 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
             js.clear();
             const Vec3 xi = p.x[i];
             const double ri = p.radius_m[i];
+            const std::int32_t clump_i = p.clump[i];
             for (int k = 0; k < m; ++k) {
                 for (std::uint32_t s = cell_start_[ncells[k]]; s < cell_start_[ncells[k] + 1]; ++s) {
                     const std::uint32_t j = cell_items_[s];
                     if (j <= i) continue;
+                    if (clump_i >= 0 && p.clump[j] == clump_i) continue;  // members of one clump never touch
                     const Vec3 dv = d.min_image(p.x[j] - xi);
                     const double cut = ri + p.radius_m[j] + range_m + skin_m;
                     if (norm2(dv) < cut * cut) js.push_back(j);

@@ -25,7 +25,7 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 1;
+constexpr std::uint64_t kCheckpointVersion = 2;  // 2: clumps section
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -190,10 +190,47 @@ void write_snapshot(const std::filesystem::path& out, const Simulation& sim, Run
     VtkPointData pd;
     pd.scalars = {{"radius_m", radius}, {"species", species}};
     pd.vectors = {{"velocity_m_s", p.v}, {"angular_velocity_rad_s", p.omega}, {"force_n", p.force}};
-    pd.ids = {{"id", p.id}};
+    // the rigid body a sphere belongs to: its clump's id for a member, its own id for a free sphere
+    std::vector<std::uint64_t> body(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) body[i] = p.clump[i] < 0 ? p.id[i] : sim.clumps[static_cast<std::size_t>(p.clump[i])].id;
+    pd.ids = {{"id", p.id}, {"body_id", body}};
     write_particles_vtu(out / rel, p.x, pd);
     st.vtk_entries.push_back({sim.time, rel});
     PvdSeries(out / "particles.pvd", st.vtk_entries).write();
+    const bool has_clump_species =
+        std::any_of(sim.species.begin(), sim.species.end(), [](const Species& s) { return s.shape.is_clump(); });
+    if (has_clump_species) {
+        // clump poses (written for every snapshot of a run with a clump species, so the series has no gaps): one point per clump at its centre of mass, with the orientation quaternion
+        // (body → lab) and the principal axes in the lab frame (axis_1: smallest moment)
+        const std::size_t nc = sim.clumps.size();
+        std::vector<Vec3> xc(nc), vc(nc), wc(nc), a1(nc), a2(nc), a3(nc);
+        std::vector<double> dc(nc), qw(nc), qx(nc), qy(nc), qz(nc);
+        std::vector<std::uint64_t> idc(nc);
+        for (std::size_t k = 0; k < nc; ++k) {
+            const Clump& c = sim.clumps[k];
+            xc[k] = c.x;
+            vc[k] = c.v;
+            wc[k] = c.angular_velocity();
+            a1[k] = rotate(c.q, {1, 0, 0});
+            a2[k] = rotate(c.q, {0, 1, 0});
+            a3[k] = rotate(c.q, {0, 0, 1});
+            dc[k] = c.diameter_m;
+            qw[k] = c.q.w;
+            qx[k] = c.q.x;
+            qy[k] = c.q.y;
+            qz[k] = c.q.z;
+            idc[k] = c.id;
+        }
+        VtkPointData cd;
+        cd.scalars = {{"volume_equivalent_diameter_m", dc}, {"q_w", qw}, {"q_x", qx}, {"q_y", qy}, {"q_z", qz}};
+        cd.vectors = {{"velocity_m_s", vc}, {"angular_velocity_rad_s", wc}, {"axis_1", a1}, {"axis_2", a2}, {"axis_3", a3}};
+        cd.ids = {{"id", idc}};
+        const std::string crel = fmt::format("vtk/clumps_{:06d}.vtu", st.vtk_index - 1);
+        write_particles_vtu(out / crel, xc, cd);
+        std::vector<PvdSeries::Entry> centries;
+        for (const auto& e : st.vtk_entries) centries.push_back({e.time, fmt::format("vtk/clumps_{}", e.file.substr(e.file.find('_') + 1))});
+        PvdSeries(out / "clumps.pvd", centries).write();
+    }
     if (!sim.geometries.empty()) {
         // walls in their current pose; an infinite plane is drawn as a square of the domain's size
         const double extent = std::max({sim.domain.length(0), sim.domain.length(1), sim.domain.length(2)});

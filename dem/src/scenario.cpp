@@ -87,6 +87,41 @@ SizeDistribution read_size_distribution(const TableReader& t) {
     }
 }
 
+/// `shape = {kind = "sphere" | "pair" | "triplet" | "spheres", ...}` of a species. Pair and
+/// triplet take `aspect_ratio` (union length / width); "spheres" takes `spheres = [{offset, radius},
+/// ...]` in any one length unit (the shape is rescaled to the volume-equivalent diameter drawn
+/// from the size distribution). `resolution` is the column count per side of the mass-property
+/// integration (clump.hpp; default 800).
+ClumpShape read_shape(const TableReader& t) {
+    const std::string kind = t.choice("kind", {"sphere", "pair", "triplet", "spheres"});
+    if (kind == "sphere") {
+        t.finish();
+        return {};
+    }
+    const int n = static_cast<int>(t.integer("resolution", 800));
+    if (n < 8 || n > 20000) t.fail("resolution", "an integer in [8, 20000]", std::to_string(n));
+    std::vector<ClumpSphere> spheres;
+    try {
+        if (kind == "pair") spheres = pair_template(t.number("aspect_ratio"));
+        else if (kind == "triplet") spheres = triplet_template(t.number("aspect_ratio"));
+    } catch (const std::invalid_argument& e) {
+        throw ConfigError(t.file(), t.line_of("aspect_ratio"), t.key_path("aspect_ratio"), "a valid aspect ratio", e.what());
+    }
+    if (kind == "spheres") {
+        for (const TableReader& m : t.tables("spheres")) {
+            spheres.push_back({m.vec3("offset"), m.positive("radius")});
+            m.finish();
+        }
+        if (spheres.size() < 2) t.fail("spheres", "an array of at least two {offset = [x, y, z], radius} tables", fmt::format("{}", spheres.size()));
+    }
+    t.finish();
+    try {
+        return make_clump_shape(kind, spheres, n);
+    } catch (const std::invalid_argument& e) {
+        throw ConfigError(t.file(), t.line_of("kind"), t.key_path("kind"), "one connected body of overlapping spheres", e.what());
+    }
+}
+
 std::unique_ptr<Geometry> read_geometry(const TableReader& t, int material, Names& names) {
     const std::string name = t.string("name");
     const std::string kind = t.choice("kind", {"plane", "disk", "cylinder", "half_cylinder", "truncated_cone", "box", "mesh"});
@@ -360,6 +395,7 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         if (s.material.density_kg_m3 <= 0.0)
             t.fail("material", "a material with density_kg_m3 > 0 (particles need a density)", "\"" + s.material.name + "\"");
         s.size = read_size_distribution(t.table("size_distribution"));
+        if (auto shape = t.optional_table("shape")) s.shape = read_shape(*shape);
         t.finish();
         if (names.species.count(s.name)) t.fail("name", "a unique species name", "\"" + s.name + "\" again");
         names.species[s.name] = static_cast<int>(sim.species.size());

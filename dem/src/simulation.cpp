@@ -34,6 +34,12 @@ int thread_id() {
 #endif
 }
 constexpr double kInf = std::numeric_limits<double>::infinity();
+double clump_translational_energy(const Clump& c) { return 0.5 * c.mass_kg * norm2(c.v); }
+/// T = Σ_k L_k² / (2 I_k) in the principal frame
+double clump_rotational_energy(const Clump& c) {
+    const Vec3& L = c.angular_momentum_body;
+    return 0.5 * (L.x * L.x / c.inertia_kg_m2[0] + L.y * L.y / c.inertia_kg_m2[1] + L.z * L.z / c.inertia_kg_m2[2]);
+}
 /// Below this many particles (or pairs) the loops run on one thread: a parallel region costs
 /// microseconds, and on a loaded machine its barriers cost far more than a small loop.
 constexpr long kParallelMin = 512;
@@ -42,7 +48,8 @@ constexpr long kParallelMin = 512;
 double Simulation::rayleigh_time_step() const {
     double t = kInf;
     for (const Species& s : species) {
-        const double r = 0.5 * s.size.min_diameter();
+        // smallest sphere: for a clump, its smallest member at the smallest volume-equivalent diameter
+        const double r = s.size.min_diameter() * s.shape.min_radius_ratio();
         t = std::min(t, contact::rayleigh_time_step(r, s.material.density_kg_m3, s.material.youngs_modulus_pa,
                                                     s.material.poisson_ratio));
     }
@@ -51,7 +58,7 @@ double Simulation::rayleigh_time_step() const {
 
 double Simulation::max_radius() const {
     double r = 0.0;
-    for (const Species& s : species) r = std::max(r, 0.5 * s.size.max_diameter());
+    for (const Species& s : species) r = std::max(r, s.size.max_diameter() * s.shape.max_radius_ratio());
     for (double ri : particles.radius_m) r = std::max(r, ri);
     return r;
 }
@@ -96,8 +103,81 @@ std::uint64_t Simulation::add_particle(int s, double radius_m, const Vec3& x, co
     return id;
 }
 
-void Simulation::remove_particles(const std::vector<char>& keep) {
+std::size_t Simulation::add_clump(int s, double d, const Vec3& x, const Quat& q_in, const Vec3& v, const Vec3& w) {
+    const Species& sp = species.at(static_cast<std::size_t>(s));
+    if (!sp.shape.is_clump())
+        throw std::invalid_argument(fmt::format("add_clump: species '{}' is a sphere, not a clump shape", sp.name));
+    if (!(d > 0.0)) throw std::invalid_argument(fmt::format("add_clump: volume-equivalent diameter {} (expected > 0)", d));
+    const double rho = sp.material.density_kg_m3;
+    Clump c;
+    c.species = s;
+    c.diameter_m = d;
+    c.mass_kg = rho * sp.shape.volume_m3 * d * d * d;
+    const double d5 = d * d * d * d * d;
+    for (int k = 0; k < 3; ++k) c.inertia_kg_m2[k] = rho * sp.shape.principal_m5[k] * d5;
+    c.x = x;
+    c.v = v;
+    c.q = normalized(q_in);
+    const Vec3 wb = rotate_inverse(c.q, w);
+    c.angular_momentum_body = {c.inertia_kg_m2[0] * wb.x, c.inertia_kg_m2[1] * wb.y, c.inertia_kg_m2[2] * wb.z};
+    c.first = static_cast<std::uint32_t>(particles.size());
+    c.count = static_cast<std::uint32_t>(sp.shape.members.size());
+    const std::int32_t index = static_cast<std::int32_t>(clumps.size());
+    for (const ClumpSphere& m : sp.shape.members) {
+        const Vec3 body = d * m.offset_m;
+        const Vec3 r = rotate(c.q, body);
+        Vec3 xm = x + r;
+        domain.wrap(xm);
+        const std::uint64_t id = next_id++;
+        if (particles.size() == c.first) c.id = id;
+        particles.add(id, s, d * m.radius_m, rho, xm, v + cross(w, r), w);
+        const std::size_t i = particles.size() - 1;
+        // a member carries the body's mass (contact m* and damping see the clump, as in EDEM) and
+        // its smallest principal moment (rolling-resistance limits); it is never integrated itself
+        particles.mass_kg[i] = c.mass_kg;
+        particles.inv_mass[i] = 1.0 / c.mass_kg;
+        particles.inertia_kg_m2[i] = c.inertia_kg_m2[0];
+        particles.inv_inertia[i] = 1.0 / c.inertia_kg_m2[0];
+        particles.clump[i] = index;
+        particles.body_offset[i] = body;
+    }
+    clumps.push_back(c);
+    dirty_ = true;
+    return clumps.size() - 1;
+}
+
+void Simulation::remove_particles(const std::vector<char>& keep_in) {
+    if (clumps.empty()) {
+        particles.compact(keep_in);
+        dirty_ = true;
+        return;
+    }
+    // a clump goes as a whole when any member goes
+    std::vector<char> keep = keep_in;
+    std::vector<char> keep_clump(clumps.size(), 1);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        if (!keep[i] && particles.clump[i] >= 0) keep_clump[static_cast<std::size_t>(particles.clump[i])] = 0;
+    std::vector<std::int32_t> new_index(clumps.size(), -1);
+    std::vector<Clump> kept;
+    for (std::size_t k = 0; k < clumps.size(); ++k)
+        if (keep_clump[k]) {
+            new_index[k] = static_cast<std::int32_t>(kept.size());
+            kept.push_back(clumps[k]);
+        }
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        if (particles.clump[i] >= 0) {
+            if (!keep_clump[static_cast<std::size_t>(particles.clump[i])]) keep[i] = 0;
+            else particles.clump[i] = new_index[static_cast<std::size_t>(particles.clump[i])];
+        }
     particles.compact(keep);
+    for (Clump& c : kept) c.count = 0;
+    for (std::size_t i = particles.size(); i-- > 0;)
+        if (particles.clump[i] >= 0) {
+            Clump& c = kept[static_cast<std::size_t>(particles.clump[i])];
+            c.first = static_cast<std::uint32_t>(i);
+            ++c.count;
+        }
+    clumps = std::move(kept);
     dirty_ = true;
 }
 
@@ -125,7 +205,8 @@ void Simulation::compute_forces_at(bool) {
 #pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
-        Vec3 f = particles.mass_kg[i] * gravity;
+        // a clump member carries the body's mass: gravity goes onto the clump once (sum_clump_forces)
+        Vec3 f = particles.clump[i] < 0 ? particles.mass_kg[i] * gravity : Vec3{};
         Vec3 t{};
         for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
             const std::int32_t e = ent[k];
@@ -141,6 +222,69 @@ void Simulation::compute_forces_at(bool) {
         particles.torque[i] = t;
     }
     compute_wall_forces();
+    sum_clump_forces();
+}
+
+void Simulation::sum_clump_forces() {
+    const Particles& p = particles;
+#pragma omp parallel for schedule(static) if (static_cast<long>(clumps.size()) > kParallelMin)
+    for (long kk = 0; kk < static_cast<long>(clumps.size()); ++kk) {
+        Clump& c = clumps[static_cast<std::size_t>(kk)];
+        Vec3 f = c.mass_kg * gravity, t{};
+        for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
+            // member torques are about the member centre: add r × F for the lever about the centre of mass
+            f += p.force[i];
+            t += p.torque[i] + cross(rotate(c.q, p.body_offset[i]), p.force[i]);
+        }
+        c.force = f;
+        c.torque = t;
+    }
+}
+
+void Simulation::kick_drift_clumps() {
+    const double h = dt, hh = 0.5 * dt;
+    Particles& p = particles;
+#pragma omp parallel for schedule(static) if (static_cast<long>(clumps.size()) > kParallelMin)
+    for (long kk = 0; kk < static_cast<long>(clumps.size()); ++kk) {
+        Clump& c = clumps[static_cast<std::size_t>(kk)];
+        const Vec3 dv = (hh / c.mass_kg) * c.force;
+        c.v += dv;
+        c.x += h * c.v;
+        domain.wrap(c.x);
+        // NO_SQUISH [MI02]: half kick of the body-frame angular momentum with the body-frame torque,
+        // then the exact free-rotation splitting over the whole step
+        c.angular_momentum_body += hh * rotate_inverse(c.q, c.torque);
+        no_squish_free_rotation(c.q, c.angular_momentum_body, c.inertia_kg_m2, h);
+        const Vec3 w = c.angular_velocity();
+        // velocities at the new time predicted with the old force and torque (damping only)
+        const Vec3 v_pred = c.v + dv;
+        const Vec3 w_pred = lab_angular_velocity(c.q, c.angular_momentum_body + hh * rotate_inverse(c.q, c.torque), c.inertia_kg_m2);
+        for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
+            const Vec3 r = rotate(c.q, p.body_offset[i]);
+            p.x[i] = c.x + r;
+            domain.wrap(p.x[i]);
+            p.v[i] = c.v + cross(w, r);
+            p.omega[i] = w;
+            v_pred_[i] = v_pred + cross(w_pred, r);
+            omega_pred_[i] = w_pred;
+        }
+    }
+}
+
+void Simulation::kick_clumps() {
+    const double hh = 0.5 * dt;
+    Particles& p = particles;
+#pragma omp parallel for schedule(static) if (static_cast<long>(clumps.size()) > kParallelMin)
+    for (long kk = 0; kk < static_cast<long>(clumps.size()); ++kk) {
+        Clump& c = clumps[static_cast<std::size_t>(kk)];
+        c.v += (hh / c.mass_kg) * c.force;
+        c.angular_momentum_body += hh * rotate_inverse(c.q, c.torque);
+        const Vec3 w = c.angular_velocity();
+        for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
+            p.v[i] = c.v + cross(w, rotate(c.q, p.body_offset[i]));
+            p.omega[i] = w;
+        }
+    }
 }
 
 void Simulation::compute_pair_forces() {
@@ -316,6 +460,7 @@ std::optional<Diagnosis> Simulation::advance() {
 #pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
+        if (p.clump[i] >= 0) continue;  // moved with its clump below
         const Vec3 dv = (hh * p.inv_mass[i]) * p.force[i];
         const Vec3 dw = (hh * p.inv_inertia[i]) * p.torque[i];
         p.v[i] += dv;
@@ -327,16 +472,20 @@ std::optional<Diagnosis> Simulation::advance() {
         v_pred_[i] = p.v[i] + dv;
         omega_pred_[i] = p.omega[i] + dw;
     }
+    kick_drift_clumps();
     for (auto& g : geometries) g->advance(h);
     time += h;
     ++step;
     compute_forces_at(true);
+    kick_clumps();
     int bad = 0;
 #pragma omp parallel for schedule(static) reduction(| : bad) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
-        p.v[i] += (hh * p.inv_mass[i]) * p.force[i];
-        p.omega[i] += (hh * p.inv_inertia[i]) * p.torque[i];
+        if (p.clump[i] < 0) {
+            p.v[i] += (hh * p.inv_mass[i]) * p.force[i];
+            p.omega[i] += (hh * p.inv_inertia[i]) * p.torque[i];
+        }
         if (!is_finite(p.x[i]) || !is_finite(p.v[i]) || !is_finite(p.force[i]) || !is_finite(p.omega[i]) ||
             !domain.contains(p.x[i]))
             bad = 1;
@@ -458,6 +607,11 @@ void Simulation::save_state(BinaryWriter& w) const {
         for (std::size_t g = 0; g < table.geometry_count(); ++g) write_interaction(w, table.wall_interaction(a, g));
     }
     w.end_section();
+    w.begin_section("clumps");
+    w.write_vector(p.clump);
+    w.write_vector(p.body_offset);
+    w.write_vector(clumps);
+    w.end_section();
 }
 
 void Simulation::load_state(BinaryReader& r) {
@@ -504,9 +658,18 @@ void Simulation::load_state(BinaryReader& r) {
         for (std::size_t g = 0; g < table.geometry_count(); ++g) table.set_wall(a, g, read_interaction(r));
     }
     r.end_section();
+    r.expect_section("clumps");
+    p.clump = r.read_vector<std::int32_t>();
+    p.body_offset = r.read_vector<Vec3>();
+    clumps = r.read_vector<Clump>();
+    r.end_section();
     const std::size_t np = particles.size();
-    if (p.species.size() != np || p.x.size() != np || p.torque.size() != np || n.offsets.size() != n.ids_ref.size() + 1)
+    if (p.species.size() != np || p.x.size() != np || p.torque.size() != np || n.offsets.size() != n.ids_ref.size() + 1 ||
+        p.clump.size() != np || p.body_offset.size() != np)
         throw CheckpointError("checkpoint: inconsistent array sizes");
+    for (const Clump& c : clumps)
+        if (c.count == 0 || static_cast<std::size_t>(c.first) + c.count > np)
+            throw CheckpointError("checkpoint: a clump's members lie outside the particle arrays");
     initialize(false);
     dirty_ = dirty;
 }
@@ -515,19 +678,24 @@ double Simulation::kinetic_energy() const {
     const Particles& p = particles;
     double e = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
-        e += 0.5 * (p.mass_kg[i] * norm2(p.v[i]) + p.inertia_kg_m2[i] * norm2(p.omega[i]));
+        if (p.clump[i] < 0) e += 0.5 * (p.mass_kg[i] * norm2(p.v[i]) + p.inertia_kg_m2[i] * norm2(p.omega[i]));
+    for (const Clump& c : clumps) e += clump_translational_energy(c) + clump_rotational_energy(c);
     return e;
 }
 
 double Simulation::translational_kinetic_energy() const {
     double e = 0.0;
-    for (std::size_t i = 0; i < particles.size(); ++i) e += 0.5 * particles.mass_kg[i] * norm2(particles.v[i]);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        if (particles.clump[i] < 0) e += 0.5 * particles.mass_kg[i] * norm2(particles.v[i]);
+    for (const Clump& c : clumps) e += clump_translational_energy(c);
     return e;
 }
 
 double Simulation::rotational_kinetic_energy() const {
     double e = 0.0;
-    for (std::size_t i = 0; i < particles.size(); ++i) e += 0.5 * particles.inertia_kg_m2[i] * norm2(particles.omega[i]);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        if (particles.clump[i] < 0) e += 0.5 * particles.inertia_kg_m2[i] * norm2(particles.omega[i]);
+    for (const Clump& c : clumps) e += clump_rotational_energy(c);
     return e;
 }
 

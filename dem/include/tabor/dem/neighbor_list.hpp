@@ -12,7 +12,7 @@
 namespace tabor::dem {
 
 /// Verlet list of particle pairs (i < j by index, hence by id) whose surfaces are closer than
-/// `range + skin`, sorted by (i, j). Each pair carries its contact history. A per-particle index
+/// `range + skin`, sorted by (i, j); two members of the same rigid clump are never a pair. Each pair carries its contact history. A per-particle index
 /// (CSR) lets the force gather visit a particle's pairs in a fixed order, so forces do not depend
 /// on the number of threads.
 class NeighborList {

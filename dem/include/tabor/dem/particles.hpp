@@ -16,6 +16,12 @@ struct Particles {
     std::vector<std::int32_t> species;
     std::vector<double> radius_m, mass_kg, inertia_kg_m2, inv_mass, inv_inertia;
     std::vector<Vec3> x, v, omega, force, torque;
+    /// Rigid clumps (clump.hpp): index into Simulation::clumps, −1 for a free sphere. Members of
+    /// one clump are contiguous, carry the clump's mass (so contact damping sees the body) and its
+    /// smallest principal moment, and are moved with it; body_offset is the member centre in the
+    /// clump's principal frame (zero for a free sphere).
+    std::vector<std::int32_t> clump;
+    std::vector<Vec3> body_offset;
 
     std::size_t size() const { return id.size(); }
 
@@ -36,6 +42,8 @@ struct Particles {
         omega.push_back(w);
         force.push_back({});
         torque.push_back({});
+        clump.push_back(-1);
+        body_offset.push_back({});
     }
 
     /// Keep the particles for which keep[i] is true, preserving order.
@@ -46,16 +54,21 @@ struct Particles {
             id[k] = id[i]; species[k] = species[i]; radius_m[k] = radius_m[i]; mass_kg[k] = mass_kg[i];
             inertia_kg_m2[k] = inertia_kg_m2[i]; inv_mass[k] = inv_mass[i]; inv_inertia[k] = inv_inertia[i];
             x[k] = x[i]; v[k] = v[i]; omega[k] = omega[i]; force[k] = force[i]; torque[k] = torque[i];
+            clump[k] = clump[i]; body_offset[k] = body_offset[i];
             ++k;
         }
         id.resize(k); species.resize(k); radius_m.resize(k); mass_kg.resize(k); inertia_kg_m2.resize(k);
         inv_mass.resize(k); inv_inertia.resize(k); x.resize(k); v.resize(k); omega.resize(k);
-        force.resize(k); torque.resize(k);
+        force.resize(k); torque.resize(k); clump.resize(k); body_offset.resize(k);
     }
 
+    bool is_member(std::size_t i) const { return clump[i] >= 0; }
+
+    /// Free spheres plus each clump once (at its first member: members are contiguous).
     double total_mass() const {
         double m = 0.0;
-        for (double mi : mass_kg) m += mi;
+        for (std::size_t i = 0; i < size(); ++i)
+            if (clump[i] < 0 || i == 0 || clump[i - 1] != clump[i]) m += mass_kg[i];
         return m;
     }
 };

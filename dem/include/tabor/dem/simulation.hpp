@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tabor/dem/clump.hpp"
 #include "tabor/dem/contact_force.hpp"
 #include "tabor/dem/domain.hpp"
 #include "tabor/dem/geometry.hpp"
@@ -20,11 +21,33 @@ namespace tabor::dem {
 class BinaryWriter;
 class BinaryReader;
 
-/// A particle species: a material and a size distribution.
+/// A particle species: a material, a size distribution and a shape. For a clump shape the size
+/// distribution is that of the volume-equivalent diameter.
 struct Species {
     std::string name;
     Material material;
     SizeDistribution size = SizeDistribution::mono(1e-4);
+    ClumpShape shape{};  ///< no members: a plain sphere
+};
+
+/// A rigid clump of member spheres (clump.hpp), integrated as one body: translation by velocity
+/// Verlet, rotation by NO_SQUISH [MI02] with the body-frame angular momentum. Trivially copyable
+/// (checkpoints write it byte for byte).
+struct Clump {
+    std::uint64_t id = 0;        ///< the id of its first member sphere
+    std::int32_t species = 0;
+    std::uint32_t first = 0;     ///< index of the first member in Particles (members are contiguous)
+    std::uint32_t count = 0;
+    double diameter_m = 0.0;     ///< volume-equivalent diameter
+    double mass_kg = 0.0;
+    std::array<double, 3> inertia_kg_m2{};  ///< principal moments, ascending (body axes 1, 2, 3)
+    Vec3 x{};                    ///< centre of mass
+    Vec3 v{};
+    Quat q{};                    ///< orientation: body (principal) frame → lab
+    Vec3 angular_momentum_body{};  ///< L in the body frame (kg m²/s)
+    Vec3 force{}, torque{};      ///< total on the body (lab frame; torque about the centre of mass)
+
+    Vec3 angular_velocity() const { return lab_angular_velocity(q, angular_momentum_body, inertia_kg_m2); }
 };
 
 /// A particle–wall contact with its history. The list is kept in particle order.
@@ -60,19 +83,27 @@ public:
     std::uint64_t next_id = 0;
     NeighborList neighbors;
     std::vector<WallContact> wall_contacts;
+    std::vector<Clump> clumps;
 
     /// Compute the time step, skin and ranges, build the neighbour list, evaluate the forces.
     /// Call once after set-up (and after restoring a checkpoint, with `recompute_forces = false`).
     void initialize(bool recompute_forces = true);
 
-    /// Smallest Rayleigh time step over the species (at their smallest diameter).
+    /// Smallest Rayleigh time step over the species (at their smallest diameter; for a clump
+    /// species, of its smallest member sphere at the smallest volume-equivalent diameter).
     double rayleigh_time_step() const;
     /// Largest particle radius any species can produce.
     double max_radius() const;
 
     /// Append a particle; returns its id. The neighbour list is rebuilt before the next force evaluation.
     std::uint64_t add_particle(int species_index, double radius_m, const Vec3& x, const Vec3& v = {});
-    /// Remove particles where keep[i] == 0 (order preserved).
+    /// Append a rigid clump of species `species_index` (whose shape must be a clump) with
+    /// volume-equivalent diameter d, centre of mass x, orientation q, velocity v and lab angular
+    /// velocity omega; its members become particles. Returns the clump's index in `clumps`.
+    std::size_t add_clump(int species_index, double diameter_m, const Vec3& x, const Quat& q, const Vec3& v = {},
+                          const Vec3& omega = {});
+    /// Remove particles where keep[i] == 0 (order preserved). Removing one member of a clump
+    /// removes the whole clump.
     void remove_particles(const std::vector<char>& keep);
 
     /// One velocity-Verlet step (translation and rotation). Returns a diagnosis if the state became
@@ -106,6 +137,9 @@ public:
 
 private:
     void ensure_neighbors();
+    void sum_clump_forces();
+    void kick_drift_clumps();
+    void kick_clumps();
     void compute_forces_at(bool predicted);
     void compute_pair_forces();
     void compute_wall_forces();
