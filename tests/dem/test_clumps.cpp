@@ -1,0 +1,501 @@
+// Rigid multi-sphere clumps: mass properties of a union of spheres against closed forms,
+// quaternion and eigen-decomposition helpers, the NO_SQUISH free rotation, and the engine
+// (members never touch each other, forces and torques summed onto the body, Rayleigh step of the
+// smallest member, checkpoints, factories, scenario keys). The free-rotation comparison with an
+// independent solution of Euler's equations is the verification case clump_free_rotation.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "tabor/dem/binary_io.hpp"
+#include "tabor/dem/clump.hpp"
+#include "tabor/dem/config.hpp"
+#include "tabor/dem/contact_laws.hpp"
+#include "tabor/dem/factory.hpp"
+#include "tabor/dem/scenario.hpp"
+#include "tabor/dem/simulation.hpp"
+
+using namespace tabor;
+using dem::Vec3;
+
+namespace {
+
+/// ∫_a^b f(z) dz by 5-point Gauss–Legendre: exact for polynomials up to degree 9 (Abramowitz &
+/// Stegun 25.4.29), so exact for the profile integrals below (degree ≤ 4).
+template <class F>
+double gauss5(F f, double a, double b) {
+    static const double x[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
+    static const double w[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891, 0.2369268850561891};
+    double s = 0.0;
+    for (int k = 0; k < 5; ++k) s += w[k] * f(0.5 * (a + b) + 0.5 * (b - a) * x[k]);
+    return 0.5 * (b - a) * s;
+}
+
+/// Closed-form mass properties (unit density) of the union of two spheres with centres on the
+/// z axis at 0 and d (|r1 − r2| < d < r1 + r2). The union is a solid of revolution whose squared
+/// profile is ρ²(z) = r1² − z² below the plane z* = (d² + r1² − r2²)/(2d) where the two spheres'
+/// surfaces meet and r2² − (z − d)² above it; then V = ∫πρ², z_c = ∫πzρ²/V, the axial moment
+/// I_a = ∫πρ⁴/2 and the transverse moment about the centroid I_t = ∫π(ρ⁴/4 + z²ρ²) − V z_c²
+/// (discs of radius ρ, parallel-axis theorem). The integrands are polynomials of degree ≤ 4.
+struct AxialUnion {
+    double volume, zc, axial, transverse;
+};
+AxialUnion two_sphere_union(double r1, double r2, double d) {
+    const double zs = (d * d + r1 * r1 - r2 * r2) / (2.0 * d);
+    auto rho2 = [&](double z) { return z <= zs ? r1 * r1 - z * z : r2 * r2 - (z - d) * (z - d); };
+    auto integ = [&](auto f) { return gauss5(f, -r1, zs) + gauss5(f, zs, d + r2); };
+    AxialUnion u;
+    u.volume = integ([&](double z) { return M_PI * rho2(z); });
+    u.zc = integ([&](double z) { return M_PI * z * rho2(z); }) / u.volume;
+    u.axial = integ([&](double z) { return 0.5 * M_PI * rho2(z) * rho2(z); });
+    u.transverse = integ([&](double z) { return M_PI * (0.25 * rho2(z) * rho2(z) + z * z * rho2(z)); }) - u.volume * u.zc * u.zc;
+    return u;
+}
+
+/// Lens (intersection) volume of two spheres at distance d: V = π (r1 + r2 − d)² (d² + 2d(r1 + r2)
+/// − 3(r1 − r2)²) / (12 d)  (e.g. Weisstein, MathWorld "Sphere–Sphere Intersection").
+double lens_volume(double r1, double r2, double d) {
+    const double s = r1 + r2 - d;
+    return M_PI * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * (r1 - r2) * (r1 - r2)) / (12.0 * d);
+}
+
+/// The accuracy union_mass_properties promises at its default resolution (n = 800, clump.hpp).
+constexpr double kMassTol = 1e-5;
+
+}  // namespace
+
+TEST(ClumpMassProperties, SingleSphereMatchesClosedForm) {
+    const double r = 0.7;
+    const Vec3 c{0.3, -0.2, 1.1};
+    const dem::MassProperties mp = dem::union_mass_properties({{c, r}});
+    const double v = 4.0 / 3.0 * M_PI * r * r * r;  // sphere volume
+    const double i = 0.4 * v * r * r;                // (2/5) m r² per unit density
+    EXPECT_NEAR(mp.volume_m3 / v, 1.0, kMassTol);
+    EXPECT_LT(dem::norm(mp.centroid_m - c) / (2 * r), kMassTol);
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) EXPECT_NEAR(mp.inertia_m5[a][b] / i, a == b ? 1.0 : 0.0, kMassTol) << a << b;
+}
+
+TEST(ClumpMassProperties, TwoSphereUnionMatchesClosedForm) {
+    // unequal spheres, overlapping strongly, along an oblique axis so that all tensor entries are non-zero
+    const double r1 = 1.0, r2 = 0.6, d = 1.1;
+    const Vec3 axis = dem::normalized(Vec3{1.0, 2.0, -0.5});
+    const Vec3 c1{0.2, 0.1, -0.3};
+    const dem::MassProperties mp = dem::union_mass_properties({{c1, r1}, {c1 + d * axis, r2}});
+    const AxialUnion u = two_sphere_union(r1, r2, d);
+    const double v1 = 4.0 / 3.0 * M_PI * r1 * r1 * r1, v2 = 4.0 / 3.0 * M_PI * r2 * r2 * r2;
+    ASSERT_NEAR(u.volume, v1 + v2 - lens_volume(r1, r2, d), 1e-12 * u.volume);  // the two closed forms agree
+    EXPECT_NEAR(mp.volume_m3 / u.volume, 1.0, kMassTol);
+    EXPECT_LT(dem::norm(mp.centroid_m - (c1 + u.zc * axis)) / (d + r1 + r2), kMassTol);
+    // tensor about the centroid: I = I_t (1 − a aᵀ) + I_a a aᵀ
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+            const double ref = u.transverse * ((a == b ? 1.0 : 0.0) - axis[a] * axis[b]) + u.axial * axis[a] * axis[b];
+            EXPECT_NEAR(mp.inertia_m5[a][b] / u.transverse, ref / u.transverse, kMassTol) << a << b;
+        }
+}
+
+// The error falls with the resolution (the accuracy statement in clump.hpp is measured, not assumed).
+TEST(ClumpMassProperties, ConvergesWithResolution) {
+    const double r1 = 1.0, r2 = 1.0, d = 1.0;
+    const AxialUnion u = two_sphere_union(r1, r2, d);
+    double previous = 1.0;
+    for (int n : {50, 200, 800}) {
+        const dem::MassProperties mp = dem::union_mass_properties({{{0, 0, 0}, r1}, {{0, 0, d}, r2}}, n);
+        const double err = std::max({std::abs(mp.volume_m3 / u.volume - 1.0), std::abs(mp.inertia_m5[0][0] / u.transverse - 1.0),
+                                     std::abs(mp.inertia_m5[2][2] / u.axial - 1.0)});
+        EXPECT_LT(err, previous / 4.0) << "n = " << n;  // at least n^(−1) per factor 4 in n; n^(−3/2) expected
+        previous = err;
+    }
+}
+
+TEST(ClumpMassProperties, RefusesBadInput) {
+    EXPECT_THROW(dem::union_mass_properties({}), std::invalid_argument);
+    EXPECT_THROW(dem::union_mass_properties({{{0, 0, 0}, -1.0}}), std::invalid_argument);
+    EXPECT_THROW(dem::make_clump_shape("apart", {{{0, 0, 0}, 1.0}, {{3, 0, 0}, 1.0}}), std::invalid_argument);
+    EXPECT_THROW(dem::pair_template(2.0), std::invalid_argument);
+    EXPECT_THROW(dem::triplet_template(0.9), std::invalid_argument);
+}
+
+TEST(ClumpShape, PrincipalFrameAndUnitVolumeEquivalentDiameter) {
+    const dem::ClumpShape s = dem::make_clump_shape("pair", dem::pair_template(1.5));
+    EXPECT_NEAR(s.volume_m3, M_PI / 6.0, 1e-12);  // d_ve = 1 by construction
+    ASSERT_EQ(s.members.size(), 2u);
+    // the long axis is the axis of the smallest moment (axis 1); centroid at the origin
+    EXPECT_NEAR(std::abs(s.members[0].offset_m.x), std::abs(s.members[1].offset_m.x), 1e-9);
+    EXPECT_NEAR(s.members[0].offset_m.y, 0.0, 1e-9);
+    EXPECT_NEAR(s.members[0].offset_m.z, 0.0, 1e-9);
+    EXPECT_LT(s.principal_m5[0], s.principal_m5[1]);
+    EXPECT_NEAR(s.principal_m5[1], s.principal_m5[2], 1e-5 * s.principal_m5[2]);
+    // aspect ratio of the union: length / width = (2r + s)/(2r)
+    const double r = s.members[0].radius_m;
+    EXPECT_NEAR((2 * r + std::abs(s.members[0].offset_m.x - s.members[1].offset_m.x)) / (2 * r), 1.5, 1e-12);
+}
+
+TEST(Quaternion, RotationAgreesWithMatrixAndEigenvectors) {
+    std::mt19937_64 rng(7);
+    const dem::Quat q = dem::random_orientation(rng);
+    // matrix of q: columns are the images of the axes
+    std::array<std::array<double, 3>, 3> m{};
+    for (int k = 0; k < 3; ++k) {
+        Vec3 e{};
+        e[k] = 1.0;
+        const Vec3 c = dem::rotate(q, e);
+        for (int r = 0; r < 3; ++r) m[r][k] = c[r];
+    }
+    const dem::Quat q2 = dem::from_rotation_matrix(m);
+    const double sign = q.w * q2.w + q.x * q2.x + q.y * q2.y + q.z * q2.z > 0 ? 1.0 : -1.0;
+    EXPECT_NEAR(q.w, sign * q2.w, 1e-14);
+    EXPECT_NEAR(q.x, sign * q2.x, 1e-14);
+    EXPECT_NEAR(q.z, sign * q2.z, 1e-14);
+    const Vec3 v{0.3, -1.2, 0.5};
+    EXPECT_LT(dem::norm(dem::rotate_inverse(q, dem::rotate(q, v)) - v), 1e-14 * dem::norm(v));  // round-off
+    // A = R diag(1, 2, 3) Rᵀ: the eigen-decomposition returns 1, 2, 3 and R's columns (up to sign)
+    std::array<std::array<double, 3>, 3> a{};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k) a[i][j] += m[i][k] * (k + 1.0) * m[j][k];
+    const dem::SymmetricEigen e = dem::symmetric_eigen(a);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(e.values[k], k + 1.0, 1e-13);
+        double c = 0.0;
+        for (int r = 0; r < 3; ++r) c += e.vectors[r][k] * m[r][k];
+        EXPECT_NEAR(std::abs(c), 1.0, 1e-13);
+    }
+}
+
+// Shoemake's construction is uniform on SO(3): a rotated unit vector is uniform on the sphere, so
+// each component has mean 0 and mean square 1/3 (standard errors √(1/(3N)) and √(4/(45N))).
+TEST(Quaternion, RandomOrientationIsIsotropic) {
+    std::mt19937_64 rng(11);
+    const int n = 40000;
+    Vec3 mean{}, msq{};
+    for (int k = 0; k < n; ++k) {
+        const Vec3 a = dem::rotate(dem::random_orientation(rng), {0, 0, 1});
+        mean += a;
+        msq += Vec3{a.x * a.x, a.y * a.y, a.z * a.z};
+    }
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_LT(std::abs(mean[c] / n), 5.0 * std::sqrt(1.0 / (3.0 * n)));
+        EXPECT_LT(std::abs(msq[c] / n - 1.0 / 3.0), 5.0 * std::sqrt(4.0 / (45.0 * n)));
+    }
+}
+
+// NO_SQUISH: each sub-step is an exact rotation, so the lab angular momentum is kept to round-off;
+// the energy error of the symmetric splitting is bounded and O(h²): halving h divides it by ~4.
+TEST(NoSquish, ConservesAngularMomentumAndBoundsEnergyError) {
+    const std::array<double, 3> inertia{1.0, 2.0, 3.0};
+    auto run = [&](double h, int steps, double& de, double& dl) {
+        dem::Quat q{};
+        Vec3 L{1.0, 0.3, 2.0};  // near neither axis: a tumbling asymmetric top
+        const double e0 = 0.5 * (L.x * L.x / inertia[0] + L.y * L.y / inertia[1] + L.z * L.z / inertia[2]);
+        const Vec3 l0 = dem::rotate(q, L);
+        de = dl = 0.0;
+        for (int k = 0; k < steps; ++k) {
+            dem::no_squish_free_rotation(q, L, inertia, h);
+            const double e = 0.5 * (L.x * L.x / inertia[0] + L.y * L.y / inertia[1] + L.z * L.z / inertia[2]);
+            de = std::max(de, std::abs(e / e0 - 1.0));
+            dl = std::max(dl, dem::norm(dem::rotate(q, L) - l0) / dem::norm(l0));
+        }
+    };
+    double de1, dl1, de2, dl2;
+    run(0.02, 20000, de1, dl1);   // t = 400: ~100 rotation periods (|ω| ~ 1)
+    run(0.01, 40000, de2, dl2);
+    EXPECT_LT(dl1, 1e-12);
+    EXPECT_LT(dl2, 1e-12);
+    EXPECT_LT(de2, 1e-4);
+    EXPECT_NEAR(de1 / de2, 4.0, 0.4);  // second order
+}
+
+namespace {
+
+dem::Material pa6() { return {"pa6", 3.4e9, 0.35, 1140.0}; }
+
+/// A simulation with one species of the given shape, no walls, Hertz–Mindlin between particles.
+std::unique_ptr<dem::Simulation> clump_sim(const dem::ClumpShape& shape, double d, double restitution = 0.5, double friction = 0.5) {
+    auto sim = std::make_unique<dem::Simulation>();
+    sim->species.push_back({"c", pa6(), dem::SizeDistribution::mono(d), shape});
+    sim->domain.lo = {-1e-3, -1e-3, -1e-3};
+    sim->domain.hi = {1e-3, 1e-3, 1e-3};
+    sim->table = dem::InteractionTable({pa6()}, {});
+    dem::Interaction in;
+    in.normal = dem::NormalModel::hertz;
+    in.restitution = restitution;
+    in.sliding_friction = friction;
+    in.rolling_friction = 0.0;
+    sim->table.set_pair(0, 0, in);
+    sim->timestep_fraction = 0.1;
+    return sim;
+}
+
+/// Σ M x × V + R L_body about the origin (lab frame).
+Vec3 total_angular_momentum(const dem::Simulation& s) {
+    Vec3 l{};
+    for (const dem::Clump& c : s.clumps) l += c.mass_kg * dem::cross(c.x, c.v) + dem::rotate(c.q, c.angular_momentum_body);
+    return l;
+}
+
+}  // namespace
+
+// Members of one clump overlap but never form a contact; in free fall the body follows x0 + ½gt²
+// (velocity Verlet is exact for a constant force) and keeps its spin.
+TEST(ClumpEngine, MembersNeverTouchAndFreeFallIsExact) {
+    auto sim = clump_sim(dem::make_clump_shape("triplet", dem::triplet_template(2.2)), 60e-6);
+    sim->gravity = {0, 0, -9.81};
+    const Vec3 w{100.0, -50.0, 30.0};
+    sim->add_clump(0, 60e-6, {0, 0, 0}, dem::axis_angle({0, 1, 0}, 0.3), {0, 0, 0}, w);
+    sim->initialize();
+    EXPECT_EQ(sim->neighbors.pair_count(), 0u);
+    const double e_rot0 = sim->rotational_kinetic_energy();
+    const Vec3 l0 = dem::rotate(sim->clumps[0].q, sim->clumps[0].angular_momentum_body);
+    for (int k = 0; k < 1000; ++k) ASSERT_FALSE(sim->advance().has_value());
+    EXPECT_EQ(sim->pair_contacts(), 0u);
+    const double t = sim->time;
+    EXPECT_NEAR(sim->clumps[0].x.z, -0.5 * 9.81 * t * t, 1e-12 * 9.81 * t * t);
+    EXPECT_NEAR(sim->clumps[0].v.z, -9.81 * t, 1e-12 * 9.81 * t);
+    EXPECT_NEAR(sim->rotational_kinetic_energy() / e_rot0, 1.0, 1e-6);
+    EXPECT_LT(dem::norm(dem::rotate(sim->clumps[0].q, sim->clumps[0].angular_momentum_body) - l0), 1e-12 * dem::norm(l0));
+    // members follow the body: x_i = X + q r_i, v_i = V + ω × (q r_i)
+    const dem::Clump& c = sim->clumps[0];
+    for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
+        const Vec3 r = dem::rotate(c.q, sim->particles.body_offset[i]);
+        EXPECT_LT(dem::norm(sim->particles.x[i] - (c.x + r)), 1e-18);
+        EXPECT_LT(dem::norm(sim->particles.v[i] - (c.v + dem::cross(c.angular_velocity(), r))), 1e-12);
+    }
+}
+
+// An oblique, spinning, frictional collision of two clumps: contact forces are equal and opposite
+// and act along lines through the contact point, so the total linear momentum is kept to round-off
+// and so is the total angular momentum (see below); their spins change (torque r × F
+// reaches the body).
+TEST(ClumpEngine, CollisionConservesMomentumAndTransfersSpin) {
+    const double d = 60e-6;
+    auto sim = clump_sim(dem::make_clump_shape("pair", dem::pair_template(1.6)), d);
+    sim->add_clump(0, d, {-0.6 * d, 0.15 * d, 0}, dem::axis_angle({0, 0, 1}, 0.4), {0.2, 0, 0}, {0, 0, 2000});
+    sim->add_clump(0, d, {0.6 * d, -0.15 * d, 0}, dem::axis_angle({1, 1, 0}, 1.0), {-0.2, 0, 0.05}, {500, 0, 0});
+    sim->initialize();
+    Vec3 p0{};
+    for (const dem::Clump& c : sim->clumps) p0 += c.mass_kg * c.v;
+    const Vec3 l0 = total_angular_momentum(*sim);
+    const Vec3 w0 = sim->clumps[1].angular_velocity();
+    std::size_t touched = 0;
+    for (int k = 0; k < 4000; ++k) {
+        ASSERT_FALSE(sim->advance().has_value());
+        touched = std::max(touched, sim->pair_contacts());
+    }
+    EXPECT_GT(touched, 0u);
+    EXPECT_EQ(sim->pair_contacts(), 0u) << "still in contact: lengthen the run";
+    Vec3 p1{};
+    for (const dem::Clump& c : sim->clumps) p1 += c.mass_kg * c.v;
+    const double pscale = sim->clumps[0].mass_kg * 0.2;
+    EXPECT_LT(dem::norm(p1 - p0), 1e-12 * pscale);
+    const Vec3 l1 = total_angular_momentum(*sim);
+    // Exact up to round-off, not only to O(h²): each half kick adds h/2 Σ (x × F + τ) = 0 (pair
+    // forces evaluated at one configuration, torques about the contact point), the drift keeps
+    // x × MV, and the NO_SQUISH sub-steps keep q L_body.
+    EXPECT_LT(dem::norm(l1 - l0), 1e-11 * dem::norm(l0));
+    EXPECT_GT(dem::norm(sim->clumps[1].angular_velocity() - w0), 0.05 * dem::norm(w0));
+}
+
+// The Rayleigh step is that of the smallest member sphere (at the smallest volume-equivalent diameter).
+TEST(ClumpEngine, RayleighStepUsesSmallestMember) {
+    const dem::ClumpShape shape = dem::make_clump_shape("spheres", {{{0, 0, 0}, 1.0}, {{1.0, 0, 0}, 0.5}, {{0, 0.9, 0}, 0.3}});
+    auto sim = clump_sim(shape, 80e-6);
+    sim->species[0].size = dem::SizeDistribution::truncated_gaussian(80e-6, 10e-6, 60e-6, 100e-6);
+    const double rmin = 60e-6 * shape.min_radius_ratio();
+    // the smallest member's radius over d: 0.3 over the union's volume-equivalent diameter
+    EXPECT_NEAR(shape.min_radius_ratio() / shape.max_radius_ratio(), 0.3, 1e-12);
+    EXPECT_DOUBLE_EQ(sim->rayleigh_time_step(), contact::rayleigh_time_step(rmin, 1140.0, 3.4e9, 0.35));
+    EXPECT_NEAR(sim->max_radius(), 100e-6 * shape.max_radius_ratio(), 1e-18);
+}
+
+// A checkpointed run continues bitwise identically (the clump state is part of the checkpoint),
+// and removing one member removes its whole clump.
+TEST(ClumpEngine, CheckpointRoundTripAndRemoval) {
+    const double d = 60e-6;
+    auto make = [&] {
+        auto s = clump_sim(dem::make_clump_shape("triplet", dem::triplet_template(2.0)), d);
+        s->gravity = {0, 0, -9.81};
+        return s;
+    };
+    auto a = make();
+    a->add_clump(0, d, {-0.7 * d, 0.1 * d, 0}, dem::axis_angle({0, 0, 1}, 0.4), {0.3, 0, 0}, {0, 0, 1000});
+    a->add_particle(0, 0.5 * d, {0.0, 1.4 * d, 0}, {0, -0.2, 0});
+    a->add_clump(0, d, {0.7 * d, -0.1 * d, 0}, dem::axis_angle({1, 1, 0}, 1.0), {-0.3, 0, 0}, {300, 0, 0});
+    a->initialize();
+    ASSERT_EQ(a->pair_contacts(), 0u);
+    // run into the collision, then checkpoint mid-contact
+    for (int k = 0; k < 200000 && a->pair_contacts() == 0; ++k) ASSERT_FALSE(a->advance().has_value());
+    for (int k = 0; k < 50; ++k) ASSERT_FALSE(a->advance().has_value());
+    ASSERT_GT(a->pair_contacts(), 0u);
+    dem::BinaryWriter w;
+    a->save_state(w);
+    auto b = make();
+    b->add_clump(0, d, {0, 0, 0}, {}, {}, {});  // different content: load_state must replace it all
+    dem::BinaryReader r = dem::BinaryReader::from_image(w.file_image("t", 1), "memory", "t", 1);
+    b->load_state(r);
+    for (int k = 0; k < 500; ++k) {
+        ASSERT_FALSE(a->advance().has_value());
+        ASSERT_FALSE(b->advance().has_value());
+    }
+    ASSERT_EQ(a->clumps.size(), b->clumps.size());
+    for (std::size_t k = 0; k < a->clumps.size(); ++k) {
+        EXPECT_EQ(a->clumps[k].x, b->clumps[k].x);
+        EXPECT_EQ(a->clumps[k].angular_momentum_body, b->clumps[k].angular_momentum_body);
+        EXPECT_EQ(a->clumps[k].q.w, b->clumps[k].q.w);
+    }
+    EXPECT_EQ(a->particles.x, b->particles.x);
+    // removal: drop the middle member of the first clump → that clump (3 members) goes, the sphere
+    // and the second clump stay, and the second clump's members are found again
+    std::vector<char> keep(a->particles.size(), 1);
+    keep[1] = 0;
+    const std::uint64_t second_id = a->clumps[1].id;
+    a->remove_particles(keep);
+    ASSERT_EQ(a->clumps.size(), 1u);
+    EXPECT_EQ(a->particles.size(), 4u);
+    EXPECT_EQ(a->clumps[0].id, second_id);
+    EXPECT_EQ(a->clumps[0].first, 1u);
+    EXPECT_EQ(a->particles.id[a->clumps[0].first], second_id);
+    for (std::uint32_t i = 1; i < 4; ++i) EXPECT_EQ(a->particles.clump[i], 0);
+    EXPECT_EQ(a->particles.clump[0], -1);
+    ASSERT_FALSE(a->advance().has_value());
+}
+
+// Kinetic energy and total mass count each clump once.
+TEST(ClumpEngine, ObservablesCountTheBodyOnce) {
+    const double d = 60e-6;
+    auto sim = clump_sim(dem::make_clump_shape("pair", dem::pair_template(1.5)), d);
+    sim->add_clump(0, d, {0, 0, 0}, {}, {0.1, 0, 0}, {});
+    const double m = 1140.0 * M_PI / 6.0 * d * d * d;  // volume-equivalent diameter: V = π d³/6
+    EXPECT_NEAR(sim->particles.total_mass() / m, 1.0, 1e-12);
+    EXPECT_NEAR(sim->kinetic_energy() / (0.5 * m * 0.01), 1.0, 1e-12);
+}
+
+// A static factory fills a box with clumps: every clump's members are clear of the other clumps,
+// the mass is that of the drawn volume-equivalent diameters, and orientations are random.
+TEST(ClumpFactory, StaticFillWithRandomOrientations) {
+    const double d = 60e-6;
+    auto sim = clump_sim(dem::make_clump_shape("pair", dem::pair_template(1.8)), d);
+    sim->species[0].size = dem::SizeDistribution::truncated_gaussian(60e-6, 8e-6, 45e-6, 75e-6);
+    dem::Factory f;
+    f.name = "fill";
+    f.region.lo = {-0.8e-3, -0.8e-3, -0.8e-3};
+    f.region.hi = {0.8e-3, 0.8e-3, 0.8e-3};
+    f.target_count = 300;
+    std::mt19937_64 rng(3);
+    dem::run_static_factory(*sim, f, rng);
+    ASSERT_EQ(sim->clumps.size(), 300u);
+    EXPECT_EQ(sim->particles.size(), 600u);
+    double mass = 0.0;
+    Vec3 mean_axis_sq{};
+    for (const dem::Clump& c : sim->clumps) {
+        mass += c.mass_kg;
+        EXPECT_NEAR(c.mass_kg, 1140.0 * M_PI / 6.0 * std::pow(c.diameter_m, 3), 1e-9 * c.mass_kg);
+        const Vec3 a = dem::rotate(c.q, {1, 0, 0});
+        mean_axis_sq += Vec3{a.x * a.x, a.y * a.y, a.z * a.z};
+    }
+    EXPECT_NEAR(mass / f.created_mass_kg, 1.0, 1e-12);
+    // isotropic long axes: ⟨a_k²⟩ = 1/3 (standard error √(4/(45·300)) = 0.017; 5σ)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(mean_axis_sq[k] / 300.0, 1.0 / 3.0, 0.086);
+    sim->initialize();
+    for (std::size_t i = 0; i < sim->particles.size(); ++i)
+        for (std::size_t j = i + 1; j < sim->particles.size(); ++j) {
+            if (sim->particles.clump[i] == sim->particles.clump[j]) continue;
+            ASSERT_GE(dem::norm(sim->particles.x[i] - sim->particles.x[j]), sim->particles.radius_m[i] + sim->particles.radius_m[j]);
+        }
+    EXPECT_EQ(sim->pair_contacts(), 0u);
+}
+
+namespace {
+std::filesystem::path write_scenario(const std::string& name, const std::string& shape) {
+    const auto dir = std::filesystem::temp_directory_path() / ("tabor_test_clumps_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const auto path = dir / (name + ".toml");
+    std::ofstream(path) << R"([run]
+seed = 1
+[domain]
+min_m = [0, 0, 0]
+max_m = [1e-3, 1e-3, 2e-3]
+[[materials]]
+name = "pa6"
+youngs_modulus_pa = 3.4e9
+poisson_ratio = 0.35
+density_kg_m3 = 1140
+[[materials]]
+name = "steel"
+youngs_modulus_pa = 2e11
+poisson_ratio = 0.3
+[[species]]
+name = "grain"
+material = "pa6"
+size_distribution = {kind = "mono", diameter_m = 6e-5}
+)" << shape << R"(
+[[geometries]]
+name = "floor"
+kind = "plane"
+material = "steel"
+point_m = [0, 0, 0]
+normal = [0, 0, 1]
+[[interactions]]
+between = ["grain", "grain"]
+normal_model = "hertz"
+restitution = 0.5
+sliding_friction = 0.5
+rolling_friction = 0.0
+[[interactions]]
+between = ["grain", "floor"]
+normal_model = "hertz"
+restitution = 0.5
+sliding_friction = 0.5
+rolling_friction = 0.0
+[[factories]]
+name = "fill"
+kind = "static"
+species = "grain"
+region = {kind = "box", min_m = [0, 0, 0.2e-3], max_m = [1e-3, 1e-3, 1.8e-3]}
+count = 50
+[[stages]]
+name = "fill"
+max_duration_s = 1e-4
+factories = ["fill"]
+gravity_m_s2 = [0, 0, -9.81]
+)";
+    return path;
+}
+}  // namespace
+
+TEST(ClumpScenario, ReadsShapesAndRefusesBadOnes) {
+    {
+        auto sc = dem::load_scenario(write_scenario("pair", "shape = {kind = \"pair\", aspect_ratio = 1.5}").string());
+        ASSERT_TRUE(sc->sim.species[0].shape.is_clump());
+        EXPECT_EQ(sc->sim.species[0].shape.members.size(), 2u);
+    }
+    {
+        auto sc = dem::load_scenario(
+            write_scenario("spheres", "shape = {kind = \"spheres\", spheres = [{offset = [0, 0, 0], radius = 1.0}, "
+                                      "{offset = [1, 0, 0], radius = 0.5}], resolution = 200}")
+                .string());
+        EXPECT_EQ(sc->sim.species[0].shape.members.size(), 2u);
+    }
+    auto error_of = [](const std::string& name, const std::string& shape) {
+        try {
+            dem::load_scenario(write_scenario(name, shape).string());
+        } catch (const dem::ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string bad_ar = error_of("bad_ar", "shape = {kind = \"pair\", aspect_ratio = 2.5}");
+    EXPECT_NE(bad_ar.find("bad_ar.toml:"), std::string::npos) << bad_ar;
+    EXPECT_NE(bad_ar.find("aspect_ratio"), std::string::npos) << bad_ar;
+    const std::string typo = error_of("typo", "shape = {kind = \"pair\", aspect = 1.5}");
+    EXPECT_NE(typo.find("aspect"), std::string::npos) << typo;
+    const std::string apart = error_of("apart", "shape = {kind = \"spheres\", spheres = [{offset = [0, 0, 0], radius = 1.0}, "
+                                                "{offset = [3, 0, 0], radius = 1.0}]}");
+    EXPECT_NE(apart.find("does not overlap"), std::string::npos) << apart;
+}
