@@ -585,8 +585,11 @@ CaseResult quasi_static_pull_off(bool quick) {
 
 }  // namespace
 
+std::vector<Case> clump_cases();  // cases_clumps.cpp
+
 const std::vector<Case>& all_cases() {
-    static const std::vector<Case> cases = {
+    static const std::vector<Case> cases = [] {
+    std::vector<Case> c = {
         {"chung_ooi_1_glass", "Chung & Ooi test 1: elastic Hertz impact of two glass spheres (R = 10 mm, ±10 m/s)", true,
          [](bool q) { return chung_ooi_normal(1, "glass", "chung_ooi_1_glass", q); }},
         {"chung_ooi_1_limestone", "Chung & Ooi test 1: two limestone spheres", false,
@@ -626,6 +629,9 @@ const std::vector<Case>& all_cases() {
         {"quasi_static_pull_off", "Displacement-controlled pull-off and cycle energy of each adhesive law", true,
          [](bool q) { return quasi_static_pull_off(q); }},
     };
+    for (Case& k : clump_cases()) c.push_back(std::move(k));
+    return c;
+    }();
     return cases;
 }
 
