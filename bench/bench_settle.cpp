@@ -3,7 +3,12 @@
 // and type A rolling resistance on, 40 % of the Rayleigh step), for N particles and 1..T threads.
 //
 //   bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]
-//                [--export DIR]
+//                [--export DIR] [--shape sphere|pair] [--aspect 1.5]
+//
+// --shape pair makes the bed of rigid pair clumps (aspect ratio --aspect) with N member spheres
+// (N/2 clumps) whose member spheres have the sphere bed's size distribution (the volume-
+// equivalent diameters are scaled up accordingly), so that the two rates compare the cost per
+// sphere at the same sphere count and size; the rate is printed per member sphere and per clump.
 //
 // --export DIR additionally writes, for each N after the bed is loaded or prepared, DIR/bed_N.data
 // (LAMMPS data file, atom_style sphere, with a Velocities section) and DIR/bed_N.json (time step,
@@ -59,13 +64,17 @@ std::vector<long> parse_list(const std::string& s) {
 
 /// The benchmark system: PA6 (data/pa6_sls_powder.toml), study PSD, JKR with EDEM Γ = 2e-3 J/m²
 /// (Rumpf estimate, w = 4e-3), μ = 0.57, μ_r = 0.1 (type A), e = 0.5; aluminium floor μ = 0.33.
-std::unique_ptr<Simulation> make_bed(std::size_t n) {
+std::unique_ptr<Simulation> make_bed(std::size_t n, const ClumpShape& shape = {}) {
     auto sim = std::make_unique<Simulation>();
     Material pa6{"pa6", 3.4e9, 0.35, 1140.0}, al{"aluminium", 69e9, 0.33, 0.0};
-    sim->species.push_back({"powder", pa6, SizeDistribution::truncated_gaussian(55e-6, 10e-6, 25e-6, 95e-6)});
-    // square periodic footprint holding a bed ~12 mean diameters deep at solid fraction ~0.55
-    const double vp = M_PI / 6.0 * (55e-6 * 55e-6 * 55e-6 + 3 * 55e-6 * 10e-6 * 10e-6);
-    const double solid = n * vp;
+    // clumps: volume-equivalent diameters scaled so that member spheres have the sphere bed's sizes
+    const double sc = shape.is_clump() ? 0.5 / shape.max_radius_ratio() : 1.0;
+    const std::size_t bodies = shape.is_clump() ? n / shape.members.size() : n;
+    sim->species.push_back({"powder", pa6, SizeDistribution::truncated_gaussian(55e-6 * sc, 10e-6 * sc, 25e-6 * sc, 95e-6 * sc), shape});
+    // square periodic footprint holding a bed ~12 mean sphere diameters deep at solid fraction ~0.55
+    // (E[d³] = μ³ + 3μσ² for the untruncated Gaussian)
+    const double vp = M_PI / 6.0 * sc * sc * sc * (55e-6 * 55e-6 * 55e-6 + 3 * 55e-6 * 10e-6 * 10e-6);
+    const double solid = bodies * vp;
     const double depth = 12 * 55e-6;
     const double side = std::max(std::sqrt(solid / 0.55 / depth), 6 * 95e-6);
     const double fill_h = solid / (0.18 * side * side);
@@ -95,7 +104,7 @@ std::unique_ptr<Simulation> make_bed(std::size_t n) {
     f.region.lo = {0, 0, 0};
     f.region.hi = {side, side, fill_h};
     f.region.wraps[0] = f.region.wraps[1] = true;
-    f.target_count = n;
+    f.target_count = bodies;
     f.max_attempts = 20000;
     std::mt19937_64 rng(2024);
     run_static_factory(*sim, f, rng);
@@ -204,6 +213,8 @@ int main(int argc, char** argv) {
     long steps = 2000, repeats = 3;
     std::filesystem::path cache = "bench_cache";
     std::filesystem::path export_dir;
+    std::string shape_name = "sphere";
+    double aspect = 1.5;
     for (int a = 1; a < argc; ++a) {
         const std::string k = argv[a];
         const std::string v = a + 1 < argc ? argv[a + 1] : "";
@@ -213,15 +224,20 @@ int main(int argc, char** argv) {
         else if (k == "--repeats") repeats = std::stol(v), ++a;
         else if (k == "--cache") cache = v, ++a;
         else if (k == "--export") export_dir = v, ++a;
+        else if (k == "--shape" && (v == "sphere" || v == "pair")) shape_name = v, ++a;
+        else if (k == "--aspect") aspect = std::stod(v), ++a;
         else {
-            std::fprintf(stderr, "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR] [--export DIR]\n");
+            std::fprintf(stderr, "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR] [--export DIR] "
+                                 "[--shape sphere|pair] [--aspect 1.5]\n");
             return 2;
         }
     }
     std::filesystem::create_directories(cache);
+    const ClumpShape shape = shape_name == "pair" ? make_clump_shape("pair", pair_template(aspect)) : ClumpShape{};
+    const std::string tag = shape_name == "pair" ? "pair" + std::to_string(aspect).substr(0, 4) + "_" : "";
     for (long n : ns) {
-        const auto file = cache / ("bed_" + std::to_string(n) + ".state");
-        auto sim = make_bed(static_cast<std::size_t>(n));
+        const auto file = cache / ("bed_" + tag + std::to_string(n) + ".state");
+        auto sim = make_bed(static_cast<std::size_t>(n), shape);
         bool loaded = false;
         if (std::filesystem::exists(file)) {
             try {
@@ -252,7 +268,7 @@ int main(int argc, char** argv) {
             double contacts = 0.0;
             for (long r = 0; r < repeats; ++r) {
                 const double rss0 = resident_bytes();
-                auto s = make_bed(static_cast<std::size_t>(n));
+                auto s = make_bed(static_cast<std::size_t>(n), shape);
                 BinaryReader rd = BinaryReader::from_image(image, "bed", "tabor-bench-bed", 1);
                 s->load_state(rd);
                 const auto t0 = std::chrono::steady_clock::now();
@@ -265,9 +281,13 @@ int main(int argc, char** argv) {
             std::sort(rates.begin(), rates.end());
             const double med = rates[rates.size() / 2];
             if (t == threads.front()) base_rate = med;
-            std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f particle-steps/s=%.4g memory<=%.0fB/particle (median of %ld x %ld steps)%s\n",
+            const std::string clump_rate =
+                shape.is_clump() ? " (" + shape_name + " clumps: " + std::to_string(static_cast<long>(sim->clumps.size())) + " bodies, clump-steps/s=" +
+                                       std::to_string(med / static_cast<double>(shape.members.size())) + ")"
+                                 : "";
+            std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f particle-steps/s=%.4g memory<=%.0fB/particle (median of %ld x %ld steps)%s%s\n",
                         n, t, contacts, med, bytes_per_particle, repeats, steps,
-                        t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str());
+                        t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str(), clump_rate.c_str());
             std::fflush(stdout);
         }
     }

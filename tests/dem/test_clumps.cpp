@@ -459,9 +459,12 @@ kind = "static"
 species = "grain"
 region = {kind = "box", min_m = [0, 0, 0.2e-3], max_m = [1e-3, 1e-3, 1.8e-3]}
 count = 50
+[output]
+vtk = true
+vtk_interval_s = 1e-5
 [[stages]]
 name = "fill"
-max_duration_s = 1e-4
+max_duration_s = 2e-5
 factories = ["fill"]
 gravity_m_s2 = [0, 0, -9.81]
 )";
@@ -498,4 +501,53 @@ TEST(ClumpScenario, ReadsShapesAndRefusesBadOnes) {
     const std::string apart = error_of("apart", "shape = {kind = \"spheres\", spheres = [{offset = [0, 0, 0], radius = 1.0}, "
                                                 "{offset = [3, 0, 0], radius = 1.0}]}");
     EXPECT_NE(apart.find("does not overlap"), std::string::npos) << apart;
+}
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+dem::RunResult run_file(const std::filesystem::path& file, const std::filesystem::path& out, int threads, std::uint64_t max_steps = 0,
+                        const std::string& restart = "") {
+    auto sc = dem::load_scenario(file.string());
+    dem::RunOptions o;
+    o.out_dir = out;
+    o.threads = threads;
+    o.max_steps = max_steps;
+    o.restart_file = restart;
+    o.quiet = true;
+    return dem::run_scenario(*sc, o);
+}
+}  // namespace
+
+// A scenario of pair clumps through the runner: ParaView files carry the clump poses (clumps.pvd,
+// one point per clump with its principal axes) and the member spheres (body_id); a run stopped
+// and restarted from its checkpoint ends bitwise identical to an uninterrupted one, and one and
+// two threads agree.
+TEST(ClumpScenario, ParaViewOutputAndRestartBitwise) {
+    const auto file = write_scenario("run", "shape = {kind = \"pair\", aspect_ratio = 1.5, resolution = 200}");
+    const auto dir = file.parent_path() / "runs";
+    std::filesystem::remove_all(dir);
+    const auto a = run_file(file, dir / "a", 2);
+    ASSERT_EQ(a.status, dem::RunStatus::finished) << a.message;
+    ASSERT_TRUE(std::filesystem::exists(dir / "a" / "clumps.pvd"));
+    const std::string pvd = slurp(dir / "a" / "clumps.pvd");
+    EXPECT_NE(pvd.find("clumps_000000.vtu"), std::string::npos);
+    const std::string vtu = slurp(dir / "a" / "vtk" / "clumps_000001.vtu");
+    EXPECT_NE(vtu.find("NumberOfPoints=\"50\""), std::string::npos);
+    for (const char* name : {"axis_1", "axis_3", "q_w", "angular_velocity_rad_s", "volume_equivalent_diameter_m"})
+        EXPECT_NE(vtu.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
+    const std::string pv = slurp(dir / "a" / "vtk" / "particles_000001.vtu");
+    EXPECT_NE(pv.find("NumberOfPoints=\"100\""), std::string::npos);
+    EXPECT_NE(pv.find("Name=\"body_id\""), std::string::npos);
+    const auto b1 = run_file(file, dir / "b", 2, 1000);
+    ASSERT_EQ(b1.status, dem::RunStatus::step_limit) << b1.message;
+    std::filesystem::copy_file(dir / "b" / "checkpoint.tabor", dir / "b.ckp");
+    const auto b2 = run_file(file, dir / "b", 2, 0, (dir / "b.ckp").string());
+    ASSERT_EQ(b2.status, dem::RunStatus::finished) << b2.message;
+    EXPECT_TRUE(slurp(dir / "a" / "checkpoint.tabor") == slurp(dir / "b" / "checkpoint.tabor")) << "restarted run differs";
+    ASSERT_EQ(run_file(file, dir / "c", 1).status, dem::RunStatus::finished);
+    EXPECT_TRUE(slurp(dir / "a" / "checkpoint.tabor") == slurp(dir / "c" / "checkpoint.tabor")) << "1 and 2 threads differ";
+    std::filesystem::remove_all(dir);
 }
