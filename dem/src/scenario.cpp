@@ -487,11 +487,15 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         if (attempts <= 0 || attempts > std::numeric_limits<int>::max())
             t.fail("max_attempts", fmt::format("an integer in [1, {}]", std::numeric_limits<int>::max()), std::to_string(attempts));
         f.max_attempts = static_cast<int>(attempts);
-        const double dmax = sim.species[static_cast<std::size_t>(f.species)].size.max_diameter();
+        const Species& fs = sim.species[static_cast<std::size_t>(f.species)];
+        const double dmax = fs.size.max_diameter();
+        // a clump is placed by the sphere about its centre of mass that holds all its members
+        const double reach = fs.shape.is_clump() ? dmax * fs.shape.extent_ratio() : 0.5 * dmax;
         Vec3 probe;
         std::mt19937_64 rng(1);
-        if (!f.region.sample_centre(rng, 0.5 * dmax, probe))
-            t.fail("region", fmt::format("a region that can hold the largest particle of '{}' (diameter {:g} m)", sp, dmax),
+        if (!f.region.sample_centre(rng, reach, probe))
+            t.fail("region", fmt::format("a region that can hold the largest particle of '{}' (diameter {:g} m{})", sp, dmax,
+                                         fs.shape.is_clump() ? fmt::format(", clump reach {:g} m from its centre", reach) : ""),
                    "a region too small for it");
         Vec3 rlo, rhi;
         f.region.bounds(rlo, rhi);

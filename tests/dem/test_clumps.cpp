@@ -411,6 +411,32 @@ TEST(ClumpFactory, StaticFillWithRandomOrientations) {
     EXPECT_EQ(sim->pair_contacts(), 0u);
 }
 
+// A dynamic factory creates clumps at its rate; a clump that does not fit waits for the next step.
+TEST(ClumpFactory, DynamicCreationAtRate) {
+    const double d = 60e-6;
+    auto sim = clump_sim(dem::make_clump_shape("triplet", dem::triplet_template(2.0)), d);
+    sim->gravity = {0, 0, -9.81};
+    dem::Factory f;
+    f.name = "pour";
+    f.dynamic = true;
+    f.region.lo = {-0.5e-3, -0.5e-3, 0.5e-3};
+    f.region.hi = {0.5e-3, 0.5e-3, 0.9e-3};
+    f.target_count = 20;
+    f.rate_per_s = 2e5;  // 20 clumps in 1e-4 s
+    sim->initialize();
+    std::mt19937_64 rng(5);
+    std::size_t made = 0;
+    while (sim->time < 2e-4 && !f.done) {
+        made += dem::run_dynamic_factory(*sim, f, rng, sim->dt);
+        ASSERT_FALSE(sim->advance().has_value());
+    }
+    EXPECT_TRUE(f.done);
+    EXPECT_EQ(made, 20u);
+    EXPECT_EQ(sim->clumps.size(), 20u);
+    EXPECT_EQ(sim->particles.size(), 60u);
+    EXPECT_GE(sim->time, 20.0 / f.rate_per_s * 0.99);  // not faster than the rate
+}
+
 namespace {
 std::filesystem::path write_scenario(const std::string& name, const std::string& shape) {
     const auto dir = std::filesystem::temp_directory_path() / ("tabor_test_clumps_" + std::to_string(::getpid()));
