@@ -484,7 +484,8 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
                           {"steps", r.end_step - r.start_step}});
     j["stages"] = stages;
     nlohmann::json fin;
-    fin["particles"] = sim.particles.size();
+    fin["particles"] = sim.particles.size();  // spheres, clump members included
+    fin["clumps"] = sim.clumps.size();
     fin["total_mass_kg"] = sim.particles.total_mass();
     fin["kinetic_energy_j"] = sim.kinetic_energy();
     fin["max_speed_m_s"] = sim.max_speed();
@@ -520,6 +521,8 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
         }
     }
     j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"paraview_geometry", "geometry.pvd"}, {"checkpoint", "checkpoint.tabor"}};
+    if (std::any_of(sim.species.begin(), sim.species.end(), [](const Species& s) { return s.shape.is_clump(); }))
+        j["files"]["paraview_clumps"] = "clumps.pvd";
     write_text_file_atomic(out / "summary.json", j.dump(2) + "\n");
     result.status = RunStatus::finished;
     result.message = fmt::format("finished: {} stages, {} steps, t = {:.6g} s, {:.3g} particle-steps/s, wall {:.1f} s", st.records.size(), sim.step, sim.time,
