@@ -116,6 +116,7 @@ public:
     void invalidate_neighbors() { dirty_ = true; }
 
     // ---- observables ---------------------------------------------------------------------------
+    // (free spheres, plus each clump once as a body: ½ M V² and Σ_k L_k²/(2 I_k))
     double kinetic_energy() const;  ///< translational + rotational (J)
     double translational_kinetic_energy() const;  ///< Σ ½ m v² (J)
     double rotational_kinetic_energy() const;     ///< Σ ½ I ω² (J)
