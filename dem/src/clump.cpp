@@ -258,11 +258,13 @@ namespace {
 /// Exact flow of T_k = L_k²/(2 I_k) for time t (see no_squish_free_rotation).
 void rotate_about_body_axis(int k, double t, Quat& q, Vec3& L, const std::array<double, 3>& I) {
     const double phi = t * L[k] / I[k];
-    Vec3 e{};
-    e[k] = 1.0;
-    q = q * axis_angle(e, phi);
+    // one sine and cosine of φ/2 serve both the quaternion and L (double-angle formulas)
+    const double ch = std::cos(0.5 * phi), sh = std::sin(0.5 * phi);
+    Quat r{ch, 0.0, 0.0, 0.0};
+    (k == 0 ? r.x : k == 1 ? r.y : r.z) = sh;
+    q = q * r;
     const int a = (k + 1) % 3, b = (k + 2) % 3;
-    const double c = std::cos(phi), s = std::sin(phi);
+    const double c = 1.0 - 2.0 * sh * sh, s = 2.0 * sh * ch;
     // rotate L by −φ about e_k: (L_a, L_b) ← (c L_a + s L_b, −s L_a + c L_b)
     const double la = L[a], lb = L[b];
     L[a] = c * la + s * lb;
