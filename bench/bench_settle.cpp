@@ -3,7 +3,7 @@
 // and type A rolling resistance on, 40 % of the Rayleigh step), for N particles and 1..T threads.
 //
 //   bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]
-//                [--export DIR] [--shape sphere|pair] [--aspect 1.5]
+//                [--export DIR] [--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000]
 //
 // --shape pair makes the bed of rigid pair clumps (aspect ratio --aspect) with N member spheres
 // (N/2 clumps) whose member spheres have the sphere bed's size distribution (the volume-
@@ -167,6 +167,9 @@ void export_bed(const Simulation& sim, const std::filesystem::path& dir, long n)
     std::fprintf(stderr, "bench_settle: exported %s and %s (dt %.4g s)\n", data.c_str(), js.c_str(), sim.dt);
 }
 
+/// Steps of the preparation (defaults: the sphere bed's; --pack-steps / --ramp-steps shorten them).
+long g_pack_steps = 300000, g_ramp_steps = 30000;
+
 void prepare(Simulation& sim) {
     // Pack frictionless (μ = μ_r = 0, e = 0.1, no adhesion) under 1000 g: frictionless spheres jam
     // dense with ~6 contacts each; then switch the benchmark's friction, rolling resistance and
@@ -184,7 +187,7 @@ void prepare(Simulation& sim) {
     const auto t0 = std::chrono::steady_clock::now();
     const double n = static_cast<double>(sim.particles.size());
     int s = 1;
-    for (; s <= 300000; ++s) {
+    for (; s <= g_pack_steps; ++s) {
         sim.advance();
         if (s % 2000 == 0 && 2.0 * sim.pair_contacts() / n > 5.2) break;
     }
@@ -194,15 +197,15 @@ void prepare(Simulation& sim) {
     sim.table.set_wall(0, 0, keep_pw);
     sim.refresh_interaction_ranges();
     for (int k = 0; k < 5000; ++k) sim.advance();
-    const int ramp = 30000;
+    const int ramp = static_cast<int>(g_ramp_steps);
     for (int k = 0; k <= ramp; ++k) {
         sim.gravity = {0, 0, -9.81 * std::pow(1000.0, 1.0 - double(k) / ramp)};
         sim.advance();
     }
     sim.gravity = {0, 0, -9.81};
     for (int k = 0; k < 5000; ++k) sim.advance();
-    std::fprintf(stderr, "bench_settle: prepared N=%zu in %d + 40000 steps, %.1f s (contacts/particle %.2f, max speed %.3g m/s)\n",
-                 sim.particles.size(), s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+    std::fprintf(stderr, "bench_settle: prepared N=%zu in %d + %ld steps, %.1f s (contacts/particle %.2f, max speed %.3g m/s)\n",
+                 sim.particles.size(), s, 10001 + g_ramp_steps, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                  2.0 * sim.pair_contacts() / n, sim.max_speed());
 }
 
@@ -226,9 +229,11 @@ int main(int argc, char** argv) {
         else if (k == "--export") export_dir = v, ++a;
         else if (k == "--shape" && (v == "sphere" || v == "pair")) shape_name = v, ++a;
         else if (k == "--aspect") aspect = std::stod(v), ++a;
+        else if (k == "--pack-steps") g_pack_steps = std::stol(v), ++a;
+        else if (k == "--ramp-steps") g_ramp_steps = std::stol(v), ++a;
         else {
             std::fprintf(stderr, "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR] [--export DIR] "
-                                 "[--shape sphere|pair] [--aspect 1.5]\n");
+                                 "[--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000]\n");
             return 2;
         }
     }

@@ -11,24 +11,10 @@ namespace tabor::dem {
 
 using Mat3 = std::array<std::array<double, 3>, 3>;
 
-Quat normalized(const Quat& q) {
-    const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-    return {q.w / n, q.x / n, q.y / n, q.z / n};
-}
-
 Quat axis_angle(const Vec3& a, double angle) {
     const double s = std::sin(0.5 * angle);
     return {std::cos(0.5 * angle), s * a.x, s * a.y, s * a.z};
 }
-
-Vec3 rotate(const Quat& q, const Vec3& v) {
-    // v' = v + 2w (u × v) + 2 u × (u × v), u = (x, y, z)
-    const Vec3 u{q.x, q.y, q.z};
-    const Vec3 t = 2.0 * cross(u, v);
-    return v + q.w * t + cross(u, t);
-}
-
-Vec3 rotate_inverse(const Quat& q, const Vec3& v) { return rotate(conjugate(q), v); }
 
 Quat from_rotation_matrix(const Mat3& m) {
     const double tr = m[0][0] + m[1][1] + m[2][2];

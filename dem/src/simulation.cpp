@@ -231,10 +231,11 @@ void Simulation::sum_clump_forces() {
     for (long kk = 0; kk < static_cast<long>(clumps.size()); ++kk) {
         Clump& c = clumps[static_cast<std::size_t>(kk)];
         Vec3 f = c.mass_kg * gravity, t{};
+        const Rotation rot = rotation_of(c.q);
         for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
             // member torques are about the member centre: add r × F for the lever about the centre of mass
             f += p.force[i];
-            t += p.torque[i] + cross(rotate(c.q, p.body_offset[i]), p.force[i]);
+            t += p.torque[i] + cross(rot.apply(p.body_offset[i]), p.force[i]);
         }
         c.force = f;
         c.torque = t;
@@ -255,12 +256,16 @@ void Simulation::kick_drift_clumps() {
         // then the exact free-rotation splitting over the whole step
         c.angular_momentum_body += hh * rotate_inverse(c.q, c.torque);
         no_squish_free_rotation(c.q, c.angular_momentum_body, c.inertia_kg_m2, h);
-        const Vec3 w = c.angular_velocity();
+        const Rotation rot = rotation_of(c.q);
+        const std::array<double, 3>& in = c.inertia_kg_m2;
+        const Vec3& L = c.angular_momentum_body;
+        const Vec3 w = rot.apply({L.x / in[0], L.y / in[1], L.z / in[2]});
         // velocities at the new time predicted with the old force and torque (damping only)
         const Vec3 v_pred = c.v + dv;
-        const Vec3 w_pred = lab_angular_velocity(c.q, c.angular_momentum_body + hh * rotate_inverse(c.q, c.torque), c.inertia_kg_m2);
+        const Vec3 lp = L + hh * rot.apply_transposed(c.torque);
+        const Vec3 w_pred = rot.apply({lp.x / in[0], lp.y / in[1], lp.z / in[2]});
         for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
-            const Vec3 r = rotate(c.q, p.body_offset[i]);
+            const Vec3 r = rot.apply(p.body_offset[i]);
             p.x[i] = c.x + r;
             domain.wrap(p.x[i]);
             p.v[i] = c.v + cross(w, r);
@@ -278,10 +283,13 @@ void Simulation::kick_clumps() {
     for (long kk = 0; kk < static_cast<long>(clumps.size()); ++kk) {
         Clump& c = clumps[static_cast<std::size_t>(kk)];
         c.v += (hh / c.mass_kg) * c.force;
-        c.angular_momentum_body += hh * rotate_inverse(c.q, c.torque);
-        const Vec3 w = c.angular_velocity();
+        const Rotation rot = rotation_of(c.q);
+        c.angular_momentum_body += hh * rot.apply_transposed(c.torque);
+        const std::array<double, 3>& in = c.inertia_kg_m2;
+        const Vec3& L = c.angular_momentum_body;
+        const Vec3 w = rot.apply({L.x / in[0], L.y / in[1], L.z / in[2]});
         for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
-            p.v[i] = c.v + cross(w, rotate(c.q, p.body_offset[i]));
+            p.v[i] = c.v + cross(w, rot.apply(p.body_offset[i]));
             p.omega[i] = w;
         }
     }

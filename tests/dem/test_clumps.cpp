@@ -155,6 +155,9 @@ TEST(Quaternion, RotationAgreesWithMatrixAndEigenvectors) {
     EXPECT_NEAR(q.z, sign * q2.z, 1e-14);
     const Vec3 v{0.3, -1.2, 0.5};
     EXPECT_LT(dem::norm(dem::rotate_inverse(q, dem::rotate(q, v)) - v), 1e-14 * dem::norm(v));  // round-off
+    const dem::Rotation rot = dem::rotation_of(q);
+    EXPECT_LT(dem::norm(rot.apply(v) - dem::rotate(q, v)), 1e-14 * dem::norm(v));
+    EXPECT_LT(dem::norm(rot.apply_transposed(v) - dem::rotate_inverse(q, v)), 1e-14 * dem::norm(v));
     // A = R diag(1, 2, 3) Rᵀ: the eigen-decomposition returns 1, 2, 3 and R's columns (up to sign)
     std::array<std::array<double, 3>, 3> a{};
     for (int i = 0; i < 3; ++i)

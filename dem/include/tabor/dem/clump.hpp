@@ -17,6 +17,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -42,13 +43,39 @@ constexpr Quat operator*(const Quat& a, const Quat& b) {
             a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 constexpr Quat conjugate(const Quat& q) { return {q.w, -q.x, -q.y, -q.z}; }
-Quat normalized(const Quat& q);
+inline Quat normalized(const Quat& q) {
+    const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    return {q.w / n, q.x / n, q.y / n, q.z / n};
+}
 /// Rotation by angle_rad about a unit axis.
 Quat axis_angle(const Vec3& unit_axis, double angle_rad);
-/// v' = q v q* (body → lab when q is a clump orientation).
-Vec3 rotate(const Quat& q, const Vec3& v);
+/// v' = q v q* (body → lab when q is a clump orientation): v + 2w (u × v) + 2 u × (u × v), u = (x, y, z).
+inline Vec3 rotate(const Quat& q, const Vec3& v) {
+    const Vec3 u{q.x, q.y, q.z};
+    const Vec3 t = 2.0 * cross(u, v);
+    return v + q.w * t + cross(u, t);
+}
 /// v' = q* v q (lab → body).
-Vec3 rotate_inverse(const Quat& q, const Vec3& v);
+inline Vec3 rotate_inverse(const Quat& q, const Vec3& v) { return rotate(conjugate(q), v); }
+
+/// The rotation matrix of a unit quaternion, for applying one rotation to many vectors.
+struct Rotation {
+    double m[3][3];
+    Vec3 apply(const Vec3& v) const {  ///< R v  (= rotate(q, v))
+        return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+                m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+    }
+    Vec3 apply_transposed(const Vec3& v) const {  ///< Rᵀ v  (= rotate_inverse(q, v))
+        return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z, m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
+                m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
+    }
+};
+inline Rotation rotation_of(const Quat& q) {
+    const double w = q.w, x = q.x, y = q.y, z = q.z;
+    return {{{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+             {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+             {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}}};
+}
 /// Quaternion of a proper rotation matrix (row-major, columns = images of the axes), Shepperd's method.
 Quat from_rotation_matrix(const std::array<std::array<double, 3>, 3>& m);
 /// Uniformly distributed random rotation (Shoemake 1992 [SH85]): with u1, u2, u3 uniform on (0, 1),
