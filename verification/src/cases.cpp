@@ -586,6 +586,7 @@ CaseResult quasi_static_pull_off(bool quick) {
 }  // namespace
 
 std::vector<Case> plastic_cases();  // cases_plastic.cpp
+std::vector<Case> clump_cases();    // cases_clumps.cpp
 
 const std::vector<Case>& all_cases() {
     static const std::vector<Case> cases = [] {
@@ -630,6 +631,7 @@ const std::vector<Case>& all_cases() {
          [](bool q) { return quasi_static_pull_off(q); }},
     };
     for (Case& c : plastic_cases()) v.push_back(std::move(c));
+    for (Case& k : clump_cases()) v.push_back(std::move(k));
     return v;
     }();
     return cases;
