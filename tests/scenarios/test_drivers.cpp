@@ -131,12 +131,12 @@ TEST(ScenarioDrivers, UniaxialQuickReadout) {
 // 100 um gap keeps below ~0.1 mm + 95 um); deposited mass ratio in [0, 1/0.46 * 0.74].
 // Plumbing only: the driver runs the preset, computes every key and writes its map, and the values
 // respect the bounds any layer must (Ra ≤ Sq, 0 ≤ coverage ≤ 1, ...). It does NOT check the layer
-// quality: with Γ = 4e-3 J/m² the quick preset's blade currently drags the whole supply off the
-// plate (coverage 0) — a physics finding for the spreading issue, not a passing result.
+// quality, which a supply cut to 300 particles cannot represent (the full quick preset: coverage
+// 0.27 on the powder-covered plate, 0 on bare aluminium; examples/spreading/quick.toml).
 TEST(ScenarioDrivers, SpreadingQuickPlumbingAndBounds) {
     const fs::path out = temp_dir("spreading");
     const auto s = run_preset("spreading/quick.toml",
-                              {"factories.0.count=200", "scenario.x_max_m=1.6e-3", "stages.1.max_duration_s=0.04",
+                              {"factories.0.count=300", "scenario.x_max_m=1.6e-3", "stages.1.max_duration_s=0.04",
                                "stages.2.max_duration_s=2e-3"},
                               out);
     check_common(s, 3);
