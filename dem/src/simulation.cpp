@@ -190,7 +190,7 @@ void Simulation::compute_pair_forces() {
         const PairCoefficients& c = table.pair(static_cast<std::size_t>(p.species[i]), static_cast<std::size_t>(p.species[j]));
         const ContactResult r = evaluate_contact(c, q, hist, h);
         if (!r.active) {
-            hist = ContactState{};
+            if (!hist.remembered) hist = ContactState{};
             pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
             continue;
         }
@@ -289,7 +289,10 @@ void Simulation::compute_wall_forces() {
                     q.v_rel_increment = particles.v[i] + cross(particles.omega[i], -s.distance * s.normal) - vw;
                     q.omega_rel_increment = particles.omega[i] - q.omega_j;
                     const ContactResult r = evaluate_contact(c, q, wc.state, h);
-                    if (!r.active) continue;
+                    if (!r.active) {
+                        if (wc.state.remembered) out.push_back(wc);  // no force, but the record is kept
+                        continue;
+                    }
                     particles.force[i] += r.force_on_i;
                     particles.torque[i] += r.torque_i;
                     gf[g] -= r.force_on_i;

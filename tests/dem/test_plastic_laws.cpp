@@ -383,3 +383,94 @@ TEST(PlasticExamples, UniaxialQuickPresetsLoad) {
     EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).eepa.exponent, 1.5);
     EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).work_of_adhesion_j_m2, 0.0);
 }
+
+// A Thornton–Ning contact that breaks while the bodies still overlap (δ_sep > 0) is remembered
+// without force until the bodies touch again at δ_p or part (δ ≤ 0).
+TEST(PlasticKernel, ThorntonNingBreakWhileOverlappingIsRemembered) {
+    dem::PairCoefficients c;
+    c.in.normal = dem::NormalModel::thornton_ning;
+    c.in.work_of_adhesion_j_m2 = w;
+    c.in.yield_pressure_pa = py;
+    c.in.restitution = 1.0;
+    c.in.sliding_friction = 0.5;
+    c.e_star_pa = E;
+    c.g_star_pa = 1e9;
+    dem::ContactInput q;
+    q.normal = {0, 0, 1};
+    q.r_star_m = R;
+    q.m_star_kg = 1e-10;
+    q.radius_i_m = R;
+    q.radius_j_m = INFINITY;
+    q.v_rel_increment = {1e-3, 0, 0};  // loads the tangential spring
+    dem::ContactState h;
+    const double dmax = 10.0 * tc::thornton_ning_yield(w, E, R, py).overlap_m;
+    for (double d : {0.0, 0.5 * dmax, dmax}) {
+        q.overlap_m = d;
+        ASSERT_TRUE(dem::evaluate_contact(c, q, h, 1e-9).active);
+    }
+    const tc::ThorntonNingUnloading u = tc::thornton_ning_unloading(dmax, w, E, R, py);
+    ASSERT_GT(u.separation_overlap_m, 0.0) << "the test needs a break while overlapping";
+    q.overlap_m = 0.99 * u.separation_overlap_m;  // breaks
+    EXPECT_FALSE(dem::evaluate_contact(c, q, h, 1e-9).active);
+    EXPECT_EQ(h.remembered, 1u);
+    EXPECT_EQ(h.touching, 0u);
+    EXPECT_DOUBLE_EQ(h.max_overlap_m, dmax);
+    EXPECT_EQ(h.tangential_displacement_m, (dem::Vec3{}));
+    q.overlap_m = 0.999 * u.plastic_overlap_m;  // back towards δ_p, below it: still no force
+    EXPECT_FALSE(dem::evaluate_contact(c, q, h, 1e-9).active);
+    EXPECT_EQ(h.remembered, 1u);
+    q.overlap_m = u.plastic_overlap_m * (1.0 + 1e-12);  // touches again: the first touch of the R_p curve
+    const dem::ContactResult r = dem::evaluate_contact(c, q, h, 1e-9);
+    ASSERT_TRUE(r.active);
+    EXPECT_LT(rel(r.normal_force_n, -8.0 / 9.0 * u.pull_off_force_n), 1e-4);
+    EXPECT_EQ(h.remembered, 0u);
+    EXPECT_EQ(h.touching, 1u);
+    q.overlap_m = 0.5 * u.separation_overlap_m;  // breaks again, then parts
+    EXPECT_FALSE(dem::evaluate_contact(c, q, h, 1e-9).active);
+    EXPECT_EQ(h.remembered, 1u);
+    q.overlap_m = -1e-12;
+    EXPECT_FALSE(dem::evaluate_contact(c, q, h, 1e-9).active);
+    EXPECT_EQ(h.remembered, 0u);  // the caller drops it
+}
+
+// Through the engine: a non-adhesive Thornton–Ning sphere rebounding from a plane separates at
+// δ_p > 0 and must fly off at Thornton's (1997) e(v) without a second kick from a virgin contact
+// formed at δ in (0, δ_p) (what happened before records were remembered).
+TEST(PlasticHistory, NonAdhesiveReboundHasNoSecondKick) {
+    auto sim = std::make_unique<dem::Simulation>();
+    dem::Material pa6{"pa6", 3.4e9, 0.35, 1140.0}, rigid{"rigid", INFINITY, 0.0, 0.0};
+    sim->species.push_back({"a", pa6, dem::SizeDistribution::mono(2 * R)});
+    sim->domain.lo = {-1e-3, -1e-3, -1e-3};
+    sim->domain.hi = {1e-3, 1e-3, 1e-3};
+    sim->geometries.push_back(std::make_unique<dem::Plane>(dem::Vec3{0, 0, 0}, dem::Vec3{0, 0, 1}, "wall", 0));
+    dem::Interaction in;
+    in.normal = dem::NormalModel::thornton_ning;
+    in.yield_pressure_pa = py;
+    in.restitution = 1.0;
+    in.sliding_friction = 0.0;
+    in.rolling_friction = 0.0;
+    sim->table = dem::InteractionTable({pa6}, {rigid});
+    sim->table.set_pair(0, 0, in);
+    sim->table.set_wall(0, 0, in);
+    sim->timestep_fraction = 0.1;
+    // v_y from ½m v_y² = (8/15)E*√R* δ_y^{5/2} (Hertz work to yield); impact at 5 v_y
+    const double m = 4.0 / 3.0 * pi * R * R * R * 1140.0;
+    const double dy = tc::thornton_ning_yield(0.0, E, R, py).overlap_m;
+    const double vy = std::sqrt(2.0 * (8.0 / 15.0) * E * std::sqrt(R) * std::pow(dy, 2.5) / m);
+    sim->add_particle(0, R, {0, 0, R + 1e-9}, {0, 0, -5.0 * vy});
+    sim->initialize();
+    bool was = false;
+    int separations = 0;
+    for (int s = 0; s < 20000 && sim->particles.x[0].z < R + 2e-6; ++s) {
+        ASSERT_FALSE(sim->advance());
+        const bool now = sim->wall_contact_count() > 0;
+        if (was && !now) ++separations;
+        was = now;
+    }
+    EXPECT_EQ(separations, 1);
+    // Thornton (1997): e = (6√3/5)^{1/2}[1 − y²/6]^{1/2}{y/(y + 2√(6/5 − y²/5))}^{1/4}, y = v_y/v_i = 0.2
+    const double y = 0.2;
+    const double e97 = std::sqrt(6.0 * std::sqrt(3.0) / 5.0) * std::sqrt(1.0 - y * y / 6.0) *
+                       std::pow(y / (y + 2.0 * std::sqrt(6.0 / 5.0 - y * y / 5.0)), 0.25);
+    EXPECT_LT(rel(sim->particles.v[0].z / (5.0 * vy), e97), 0.01);
+}

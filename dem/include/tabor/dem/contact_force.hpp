@@ -25,6 +25,11 @@ struct ContactState {
     double max_overlap_m = 0.0;        ///< largest δ seen (for plastic laws)
     std::uint32_t touching = 0;        ///< 1 once the contact has formed (hysteretic JKR)
     std::uint32_t sliding = 0;         ///< 1 if the Coulomb cap was active in the last evaluation
+    /// 1: broken but remembered (Thornton–Ning after a break at δ_sep > 0: the surfaces carry the
+    /// permanent flat δ_p, no force until they touch again at δ ≥ δ_p; dropped once δ ≤ 0).
+    /// The caller keeps such a record (checkpoint format 2) but does not count it as a contact.
+    std::uint32_t remembered = 0;
+    std::uint32_t padding_ = 0;        ///< explicit, so that the checkpoint bytes are defined
 };
 
 /// What the force loop knows about one contact.
@@ -86,7 +91,11 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
 /// (EDEM's tangential stiffness multiplier is 1); damping stiffness S_n = n k1 δ^{n−1} (Thakur et al.
 /// 2014 use k1 for n = 1; EDEM's formula −2√(5/6)β√(S_n m*) as for the other laws); Coulomb load
 /// measured from the adhesive branch, N = f − f0 + k_adh δ^χ (contact::eepa_coulomb_load).
-/// A contact that breaks forgets its history: touching again later starts a virgin contact.
+/// A Thornton–Ning contact that breaks while the bodies still overlap (δ_sep > 0, i.e. δ_p > |δ_c(R_p)|)
+/// keeps its record (`remembered`): no force until δ ≥ δ_p again, where it re-forms on the R_p
+/// curve (jump to −(8/9)(3/2)πwR_p, as the JKR first touch); at δ ≤ 0 it is dropped. Without this
+/// a virgin contact would form at once at δ > 0 and kick the bodies apart with the plastic force.
+/// An EEPA contact lasts while δ > 0. A dropped record is forgotten: touching again later is virgin.
 /// Rolling slot: type A τ_i = −μ_r N R_i ω̂_i (and τ_j likewise with the particle's own ω_j),
 /// each capped so that it cannot reverse the spin within one step (|τ| ≤ I|ω|/Δt; removes the
 /// chatter of the sign function); type C (Ai et al. 2011): M_k += −k_r Δθ_r, k_r = 2.25 S_n μ_r² R*²,
@@ -138,11 +147,27 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
             break;
         }
         case NormalModel::thornton_ning: {
-            if (!h.touching && d < 0.0) return r;  // forms at δ = 0 (first touch), as jkr_hysteretic
-            const contact::ThorntonNingPoint tp =
-                contact::thornton_ning_force(d, std::max(h.max_overlap_m, d), w, es, rs, in.yield_pressure_pa);
-            if (!tp.in_contact) return r;  // broken (history dropped by the caller)
+            const double py = in.yield_pressure_pa;
+            if (!h.touching) {
+                if (h.remembered) {  // broken earlier: touches again at δ_p, the first touch of the R_p curve
+                    if (d < contact::thornton_ning_unloading(h.max_overlap_m, w, es, rs, py).plastic_overlap_m) {
+                        if (d <= 0.0) h.remembered = 0;  // parted: the caller drops the record
+                        return r;
+                    }
+                } else if (d < 0.0) {
+                    return r;  // virgin: forms at δ = 0 (first touch), as jkr_hysteretic
+                }
+            }
+            const contact::ThorntonNingPoint tp = contact::thornton_ning_force(d, std::max(h.max_overlap_m, d), w, es, rs, py);
+            if (!tp.in_contact) {  // breaks (δ < δ_sep); still overlapping: remember the flat δ_p
+                h.touching = 0;
+                h.remembered = d > 0.0 ? 1 : 0;
+                h.tangential_displacement_m = {};
+                h.rolling_spring_torque_nm = {};
+                return r;
+            }
             h.touching = 1;
+            h.remembered = 0;
             a = tp.contact_radius_m;
             f_el = tp.force_n;
             f_offset = 2.0 * contact::jkr_pull_off_force(w, tp.plastic_radius_m);

@@ -90,7 +90,12 @@ public:
     double rotational_kinetic_energy() const;     ///< Σ ½ I ω² (J)
     double max_speed() const;       ///< m/s
     std::size_t pair_contacts() const { return pair_contacts_; }
-    std::size_t wall_contact_count() const { return wall_contacts.size(); }
+    /// Wall contacts that act (records kept without force, ContactState::remembered, not counted).
+    std::size_t wall_contact_count() const {
+        std::size_t k = 0;
+        for (const WallContact& w : wall_contacts) k += w.state.remembered ? 0u : 1u;
+        return k;
+    }
     double interaction_range_pp() const { return range_pp_; }
     double interaction_range_pw() const { return range_pw_; }
     /// Full check of every particle (finite state, inside the domain).
