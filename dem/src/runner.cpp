@@ -29,9 +29,9 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 4;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section
+constexpr std::uint64_t kCheckpointVersion = 5;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning)
 // Contact histories are written byte for byte: a change of their layout must bump the version.
-static_assert(sizeof(ContactState) == 80, "ContactState changed: bump kCheckpointVersion and update this size");
+static_assert(sizeof(ContactState) == 88, "ContactState changed: bump kCheckpointVersion and update this size");
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }

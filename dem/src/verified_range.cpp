@@ -16,6 +16,12 @@ const VerifiedLaw kTable[] = {
     {NormalModel::jkr_hysteretic, {0.0018, 0.0042, 0.0149, 0.0275, 0.1146}, 0.1, "adhesive_impact_jkr_hysteretic"},
     {NormalModel::jkr_edem_v1, {0.0009, 0.0033, 0.0058, 0.0146, 0.1011}, 0.2, "adhesive_impact_jkr_edem_v1"},
     {NormalModel::dmt, {0.0007, 0.0025, 0.0055, 0.0295, 0.1662}, 0.2, "adhesive_impact_dmt"},
+    // The plastic laws' impacts (PA6, 3 v_y): the peak tension is left out. Their tension phase
+    // after the plastic loading lasts only a few steps at these fractions (the case's findings,
+    // tension_phase_steps_at_check_fraction), so its peak is missed by up to 100 % — read it
+    // from a run at 5 % or less of the Rayleigh step.
+    {NormalModel::thornton_ning, {0.0002, 0.0012, 0.0011, 0.0054, 0.1884}, 0.4, "plastic_thornton_ning_impact", "peak_tension_n"},
+    {NormalModel::eepa, {0.0004, 0.0003, 0.0042, 0.0078, 0.0788}, 0.4, "plastic_eepa_impact", "peak_tension_n"},
 };
 }  // namespace
 
@@ -52,6 +58,7 @@ nlohmann::json verification_block(const std::vector<Interaction>& used, double f
         rec["verified"] = true;
         rec["max_fraction_within_1_percent"] = v->max_fraction_within_1_percent;
         rec["evidence"] = std::string("tabor verify: ") + v->evidence;
+        if (v->excluded) rec["not_covered"] = v->excluded;
         nlohmann::json sweep = nlohmann::json::array();
         for (std::size_t k = 0; k < kVerifiedFractions.size(); ++k)
             sweep.push_back({{"fraction", kVerifiedFractions[k]}, {"worst_relative_error", v->worst_error[k]}});

@@ -20,7 +20,7 @@ const verification::Case& find(const std::string& name) {
 }
 
 /// Worst relative error over quantities and cases, at each swept fraction.
-std::array<double, 5> measured_worst(const std::string& evidence) {
+std::array<double, 5> measured_worst(const std::string& evidence, const char* excluded) {
     std::array<double, 5> worst{};
     std::stringstream ss(evidence);
     std::string name;
@@ -34,7 +34,7 @@ std::array<double, 5> measured_worst(const std::string& evidence) {
             if (it == dem::kVerifiedFractions.end()) continue;
             const std::size_t k = static_cast<std::size_t>(it - dem::kVerifiedFractions.begin());
             for (const auto& [q, v] : e.items())
-                if (q != "fraction") worst[k] = std::max(worst[k], v.get<double>());
+                if (q != "fraction" && !(excluded && q == excluded)) worst[k] = std::max(worst[k], v.get<double>());
         }
     }
     return worst;
@@ -46,7 +46,7 @@ class VerifiedRange : public ::testing::TestWithParam<dem::NormalModel> {};
 TEST_P(VerifiedRange, TableMatchesTheVerification) {
     const auto v = dem::verified_law(GetParam());
     ASSERT_TRUE(v.has_value());
-    const std::array<double, 5> m = measured_worst(v->evidence);
+    const std::array<double, 5> m = measured_worst(v->evidence, v->excluded);
     double largest_within = 0.0;  // the largest fraction up to which every swept fraction is within 1 %
     bool all_within = true;
     for (std::size_t k = 0; k < m.size(); ++k) {
@@ -60,7 +60,7 @@ TEST_P(VerifiedRange, TableMatchesTheVerification) {
 
 INSTANTIATE_TEST_SUITE_P(Laws, VerifiedRange,
                          ::testing::Values(dem::NormalModel::hertz, dem::NormalModel::jkr_hysteretic, dem::NormalModel::jkr_edem_v1,
-                                           dem::NormalModel::dmt),
+                                           dem::NormalModel::dmt, dem::NormalModel::thornton_ning, dem::NormalModel::eepa),
                          [](const ::testing::TestParamInfo<dem::NormalModel>& p) { return std::string(dem::to_string(p.param)); });
 
 TEST(VerificationBlock, FlagsARunOutsideTheRange) {

@@ -29,6 +29,7 @@ struct VerifiedLaw {
     std::array<double, 5> worst_error;
     double max_fraction_within_1_percent;  ///< the largest swept fraction whose worst error is ≤ 1 %
     const char* evidence;                  ///< the `tabor verify` cases
+    const char* excluded = nullptr;        ///< a quantity left out of worst_error, with the reason in `evidence`
 };
 
 /// The table entry of a law; empty if the law has not been verified (no entry).
