@@ -12,6 +12,7 @@
 #include <fstream>
 #include <random>
 
+#include "support/run_file.hpp"
 #include "tabor/dem/binary_io.hpp"
 #include "tabor/dem/clump.hpp"
 #include "tabor/dem/config.hpp"
@@ -533,21 +534,8 @@ TEST(ClumpScenario, ReadsShapesAndRefusesBadOnes) {
 }
 
 namespace {
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-dem::RunResult run_file(const std::filesystem::path& file, const std::filesystem::path& out, int threads, std::uint64_t max_steps = 0,
-                        const std::string& restart = "") {
-    auto sc = dem::load_scenario(file.string());
-    dem::RunOptions o;
-    o.out_dir = out;
-    o.threads = threads;
-    o.max_steps = max_steps;
-    o.restart_file = restart;
-    o.quiet = true;
-    return dem::run_scenario(*sc, o);
-}
+using tabor::test::run_file;
+std::string slurp(const std::filesystem::path& p) { return tabor::test::read_file(p); }
 }  // namespace
 
 // A scenario of pair clumps through the runner: ParaView files carry the clump poses (clumps.pvd,

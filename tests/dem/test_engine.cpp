@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/run_file.hpp"
 #include "support/two_body.hpp"
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/binary_io.hpp"
@@ -23,12 +24,7 @@ std::filesystem::path temp_dir(const std::string& name) {
     return p;
 }
 
-std::string read_file(const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+using tabor::test::read_file;
 
 /// Two adhering PA6 spheres (JKR, w = 0.1 J/m²) at their zero-load overlap, sliding slowly against
 /// each other along y, the pair drifting along z with `drift_m_s` through a periodic box.
@@ -251,14 +247,7 @@ std::filesystem::path write_scenario(const std::filesystem::path& dir) {
 
 dem::RunResult run(const std::filesystem::path& file, const std::filesystem::path& out, int threads, std::uint64_t max_steps = 0,
                    const std::string& restart = "") {
-    auto sc = dem::load_scenario(file.string());
-    dem::RunOptions o;
-    o.out_dir = out;
-    o.threads = threads;
-    o.max_steps = max_steps;
-    o.restart_file = restart;
-    o.quiet = true;
-    return dem::run_scenario(*sc, o);
+    return tabor::test::run_file(file, out, threads, max_steps, restart);
 }
 
 }  // namespace
