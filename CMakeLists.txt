@@ -11,7 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(TABOR_WITH_OPENMP "Multithread the DEM force loop with OpenMP" ON)
-option(TABOR_WITH_FEM "Build the deal.II FEM reference (fem_reference/)" OFF)
+# The FEM reference is built whenever deal.II (>= 9.4, Debian: libdeal.ii-dev) is found.
+find_package(deal.II 9.4 QUIET HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR} /usr/share/cmake/deal.II)
+option(TABOR_WITH_FEM "Build the deal.II FEM reference (fem_reference/, `tabor fem`, FEM verification cases)" ${deal.II_FOUND})
 option(TABOR_WITH_SUNDIALS "Build the SUNDIALS CVODE single-contact references (verification/)" ON)
 option(TABOR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TABOR_BUILD_BENCH "Build the benchmarks (bench/)" ON)
@@ -37,6 +39,11 @@ endif()
 if(TABOR_WITH_SUNDIALS)
   tabor_require(SUNDIALS libsundials-dev)
 endif()
+if(TABOR_WITH_FEM AND NOT deal.II_FOUND)
+  message(FATAL_ERROR "TABOR_WITH_FEM is ON but deal.II (>= 9.4) was not found. On Debian 12: "
+                      "apt-get install libdeal.ii-dev (or run scripts/install_deps.sh), or configure with "
+                      "-DTABOR_WITH_FEM=OFF.")
+endif()
 
 set(TABOR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -45,11 +52,11 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 
 add_subdirectory(dem)
-add_subdirectory(verification)
-add_subdirectory(cli)
 if(TABOR_WITH_FEM)
   add_subdirectory(fem_reference)
 endif()
+add_subdirectory(verification)
+add_subdirectory(cli)
 
 if(TABOR_BUILD_TESTS)
   enable_testing()

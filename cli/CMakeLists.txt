@@ -8,3 +8,6 @@ if(TARGET tabor_verification)
   target_link_libraries(tabor PRIVATE tabor_verification)
   target_compile_definitions(tabor PRIVATE TABOR_HAVE_VERIFY=1)
 endif()
+if(TARGET tabor_fem)
+  target_link_libraries(tabor PRIVATE tabor_fem)  # brings TABOR_HAVE_FEM
+endif()

@@ -4,6 +4,7 @@
 //   tabor contact --law NAME [material and adhesion options] --overlap-range LO HI N [--format csv|json]
 //   tabor report DIR
 //   tabor verify [--case NAME]... [--quick] [--out DIR] [--list]
+//   tabor fem FILE [--set k=v]... [--out DIR] [--quiet]   (built with deal.II: TABOR_WITH_FEM)
 //
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
@@ -26,6 +27,9 @@
 #include "tabor/dem/scenario.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
+#endif
+#ifdef TABOR_HAVE_FEM
+#include "tabor/fem/input.hpp"
 #endif
 
 using namespace tabor::dem;
@@ -169,6 +173,39 @@ int cmd_contact(const ContactOptions& o) {
     return 0;
 }
 
+int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const std::string& out, bool quiet) {
+#ifdef TABOR_HAVE_FEM
+    namespace tf = tabor::fem;
+    tf::FemRun run;
+    try {
+        run = tf::load_fem_input(file, sets);
+    } catch (const ConfigError& e) {
+        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+        return 2;
+    }
+    const std::filesystem::path dir = out.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(out);
+    tf::FemResult r;
+    try {
+        r = tf::solve_fem(run.problem, [&](const tf::FemPoint& p) {
+            if (!quiet)
+                fmt::print(stderr, "tabor fem: {} delta = {:+.6e} m  F = {:+.6e} N  a = {:.4e} m  ({} Newton){}\n", p.branch > 0 ? "load  " : "unload",
+                           p.delta_m, p.force_n, p.contact_radius_m, p.newton_iterations, p.after_jump ? "  after a jump" : "");
+        });
+    } catch (const std::invalid_argument& e) {
+        fmt::print(stderr, "tabor: bad input: {}: {}\n", file, e.what());
+        return 2;
+    }
+    tf::write_fem_outputs(run, r, dir);
+    fmt::print(stderr, "tabor fem: {} ({} cells, {} dofs, {:.1f} s); results in {}\n", r.message, r.n_cells, r.n_dofs, r.wall_time_s, dir.string());
+    return r.completed ? 0 : 1;
+#else
+    (void)file; (void)sets; (void)out; (void)quiet;
+    fmt::print(stderr, "tabor fem: this tabor was built without the FEM reference. Install deal.II (Debian 12: "
+                       "apt-get install libdeal.ii-dev, or scripts/install_deps.sh) and reconfigure with -DTABOR_WITH_FEM=ON.\n");
+    return 2;
+#endif
+}
+
 int cmd_report(const std::string& dir) {
     if (find_report_script("render_report.py").empty()) {
         fmt::print(stderr, "tabor report: reports/render_report.py not found\n");
@@ -222,6 +259,16 @@ int main(int argc, char** argv) {
     auto* report = app.add_subcommand("report", "Render OUT/report.html (figures with matplotlib) from the JSON/CSV a run wrote.");
     report->add_option("dir", report_dir, "output directory of a run")->required()->check(CLI::ExistingDirectory);
 
+    std::string fem_file, fem_out;
+    std::vector<std::string> fem_sets;
+    bool fem_quiet = false;
+    auto* fem = app.add_subcommand("fem", "FEM-resolved (deal.II) axisymmetric adhesive contact of two spheres under displacement "
+                                          "control: writes OUT/fem_curve.csv and OUT/fem_summary.json. Presets: examples/fem/*.toml.");
+    fem->add_option("file", fem_file, "FEM input file (TOML); see examples/fem/README.md")->required()->check(CLI::ExistingFile);
+    fem->add_option("--set", fem_sets, "override a key: --set path.steps_per_branch=40 (TOML value syntax; repeatable)");
+    fem->add_option("--out", fem_out, "output directory (default out/<run.name>)");
+    fem->add_flag("--quiet", fem_quiet, "no progress lines on stderr");
+
 #ifdef TABOR_HAVE_VERIFY
     std::vector<std::string> verify_cases;
     bool verify_quick = false, verify_list = false;
@@ -243,6 +290,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet);
     if (*contact) return cmd_contact(co);
     if (*report) return cmd_report(report_dir);
+    if (*fem) return cmd_fem(fem_file, fem_sets, fem_out, fem_quiet);
 #ifdef TABOR_HAVE_VERIFY
     if (*verify) {
         if (verify_list) {

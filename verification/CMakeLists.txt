@@ -13,5 +13,8 @@ target_include_directories(tabor_verification PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(tabor_verification PRIVATE ${TABOR_WARNINGS})
 target_link_libraries(tabor_verification PUBLIC tabor::dem SUNDIALS::cvode)
+if(TARGET tabor_fem)
+  target_link_libraries(tabor_verification PUBLIC tabor_fem)  # the FEM cases (cases_fem.cpp; TABOR_HAVE_FEM)
+endif()
 install(TARGETS tabor_verification EXPORT TaborTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

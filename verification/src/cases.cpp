@@ -585,8 +585,13 @@ CaseResult quasi_static_pull_off(bool quick) {
 
 }  // namespace
 
+#ifdef TABOR_HAVE_FEM
+std::vector<Case> fem_cases();  // cases_fem.cpp (deal.II FEM reference)
+#endif
+
 const std::vector<Case>& all_cases() {
-    static const std::vector<Case> cases = {
+    static const std::vector<Case> cases = [] {
+      std::vector<Case> c = {
         {"chung_ooi_1_glass", "Chung & Ooi test 1: elastic Hertz impact of two glass spheres (R = 10 mm, ±10 m/s)", true,
          [](bool q) { return chung_ooi_normal(1, "glass", "chung_ooi_1_glass", q); }},
         {"chung_ooi_1_limestone", "Chung & Ooi test 1: two limestone spheres", false,
@@ -625,7 +630,12 @@ const std::vector<Case>& all_cases() {
          [](bool q) { return adhesive_impact(dem::NormalModel::dmt, q); }},
         {"quasi_static_pull_off", "Displacement-controlled pull-off and cycle energy of each adhesive law", true,
          [](bool q) { return quasi_static_pull_off(q); }},
-    };
+      };
+#ifdef TABOR_HAVE_FEM
+      for (Case& f : fem_cases()) c.push_back(std::move(f));
+#endif
+      return c;
+    }();
     return cases;
 }
 

@@ -1,0 +1,22 @@
+# FEM reference (deal.II): axisymmetric adhesive contact of an elastic half-space and a rigid
+# sphere profile (the two-sphere contact in R*, E*). Only src/solver.cpp includes deal.II (dim = 2
+# only), so the deal.II compile cost is one translation unit.
+if(NOT TARGET ${DEAL_II_TARGET_RELEASE})
+  include(${DEAL_II_TARGET_CONFIG})  # the imported deal.ii targets (what deal_ii_setup_target would do)
+endif()
+add_library(tabor_fem STATIC src/physics.cpp src/input.cpp src/solver.cpp)
+add_library(tabor::fem ALIAS tabor_fem)
+set_target_properties(tabor_fem PROPERTIES EXPORT_NAME fem)
+target_include_directories(tabor_fem PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(tabor_fem PRIVATE ${TABOR_WARNINGS})
+target_link_libraries(tabor_fem PUBLIC tabor::dem)
+# deal.II's own headers (and the MPI/Trilinos/PETSc ones they pull in) as system headers: our
+# warnings stay on for our code only. deal.II's imported target carries the link line.
+target_include_directories(tabor_fem SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
+target_compile_definitions(tabor_fem PRIVATE ${DEAL_II_USER_DEFINITIONS})
+target_link_libraries(tabor_fem PRIVATE ${DEAL_II_TARGET_RELEASE})
+target_compile_definitions(tabor_fem PUBLIC TABOR_HAVE_FEM=1)
+install(TARGETS tabor_fem EXPORT TaborTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,153 @@
+// Tests of the deal.II FEM reference (tabor/fem/solver.hpp) and its input (tabor/fem/input.hpp).
+// References: the consistent tangent against central finite differences of the residual (no
+// physics); Hertz F = (4/3)E*√R* δ^{3/2} [Johnson 1985 §4.2] for the repulsive law; the mapping
+// of two spheres to (R*, E*) [Johnson 1985 §3.4, §4.2] against a run with the mapped values.
+// Meshes are coarser than in `tabor verify` (quick); the tolerances say what they still hold.
+#include "tabor/fem/input.hpp"
+#include "tabor/fem/solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "tabor/dem/config.hpp"
+
+namespace tf = tabor::fem;
+
+namespace {
+
+tf::FemProblem hertz_problem(double R1, double R2, double E1, double nu1, double E2, double nu2) {
+    tf::FemProblem p;
+    p.contact = tf::fem_contact_from_spheres({R1, E1, nu1, R2, E2, nu2});
+    p.law = tf::SurfaceLaw::repulsive;
+    p.profile = tf::ProfileShape::spheres;
+    const double R = p.contact.effective_radius_m;
+    p.path.delta_start_m = 1e-4 * R;
+    p.path.delta_max_m = 1e-2 * R;
+    p.path.delta_end_m = p.path.delta_max_m;
+    p.path.log_spacing = true;
+    p.path.steps_per_branch = 4;
+    p.mesh.cells_per_radius = 12;
+    return p;
+}
+
+double hertz(double d, double E, double R) { return 4.0 / 3.0 * E * std::sqrt(R) * std::pow(d, 1.5); }
+
+}  // namespace
+
+TEST(FemTangent, ConsistentTangentMatchesFiniteDifferencesOfTheResidual) {
+    tf::FemProblem p;
+    p.contact = tf::fem_contact_from_spheres({27.5e-6, 3.4e9, 0.35, 27.5e-6, 3.4e9, 0.35});
+    p.law = tf::SurfaceLaw::lennard_jones;
+    p.work_of_adhesion_j_m2 = 0.02;
+    p.equilibrium_distance_m = tf::equilibrium_distance_for_tabor(p.contact.effective_radius_m, p.contact.effective_modulus_pa, 0.02, 1.0);
+    p.path.delta_start_m = -2 * p.equilibrium_distance_m;
+    p.path.delta_max_m = 5 * p.equilibrium_distance_m;
+    p.path.delta_end_m = p.path.delta_start_m;
+    p.mesh.refinement_offset = -2;
+    // at δ = −1 z0 the synthetic bump (3 z0) brings gaps from below z0 (repulsion) to the softening tail
+    const tf::TangentCheck c = tf::check_tangent_fd(p, -1.0 * p.equilibrium_distance_m, 1e-6);
+    EXPECT_TRUE(c.negative_slope_sampled);  // the indefinite part of the tangent is exercised
+    EXPECT_LT(c.min_gap_over_z0, 1.2);       // and the repulsive/stiff part too
+    // central differences: error O(ε²·|R'''|) plus roundoff O(eps/ε): 1e-6 is far above both
+    EXPECT_LT(c.max_rel_error, 1e-6);
+}
+
+TEST(FemHertz, RepulsiveLawReproducesHertzOnACoarseMesh) {
+    const tf::FemProblem p = hertz_problem(27.5e-6, 27.5e-6, 3.4e9, 0.35, 3.4e9, 0.35);
+    const tf::FemResult r = tf::solve_fem(p);
+    ASSERT_TRUE(r.completed) << r.message;
+    ASSERT_GE(r.points.size(), 5u);  // 4 nominal geometric steps (halved where Newton needs it)
+    for (const auto& pt : r.points) {
+        const double ref = hertz(pt.delta_m, p.contact.effective_modulus_pa, p.contact.effective_radius_m);
+        // coarse quick mesh (12 cells per contact radius): 1 % is the acceptance of the issue
+        EXPECT_NEAR(pt.force_n / ref, 1.0, 0.01) << pt.delta_m;
+        // contact radius √(R*δ): resolved to a fraction of a surface cell (1/12 of a)
+        EXPECT_NEAR(pt.contact_radius_m / std::sqrt(p.contact.effective_radius_m * pt.delta_m), 1.0, 0.1) << pt.delta_m;
+        EXPECT_GT(pt.elastic_energy_j, 0.0);
+    }
+    EXPECT_TRUE(r.jumps.empty());
+}
+
+TEST(FemMapping, OnlyEstarEntersAndTwoUnequalSpheresEqualTheirEffectiveSphere) {
+    // [J85 §3.4]: with frictionless surfaces the normal displacement depends on E/(1−ν²) only, so the
+    // FEM half-space's own ν must not matter; and two unequal elastic spheres equal one sphere of
+    // radius R* with modulus E* against a rigid flat (up to the O(a²/R²) sag difference of the
+    // exact sphere profiles, < 1e-4 at δ/R* = 1e-3).
+    auto at = [](tf::FemProblem p, double nu_fem) {
+        p.poisson_ratio = nu_fem;
+        p.mesh.far_field_factor = 1e4;  // the far-field truncation (u = 0 at |x| = L) depends on ν: push it to 1e-4 of δ
+        p.path.delta_start_m = 1e-3 * p.contact.effective_radius_m;
+        p.path.delta_max_m = 1.0001 * p.path.delta_start_m;
+        p.path.delta_end_m = p.path.delta_max_m;
+        p.path.steps_per_branch = 2;
+        p.path.log_spacing = false;
+        const auto r = tf::solve_fem(p);
+        EXPECT_TRUE(r.completed);
+        return r.points.front().force_n;
+    };
+    const tf::FemProblem two = hertz_problem(10e-6, 30e-6, 3.4e9, 0.35, 69e9, 0.33);
+    const double f_two_0 = at(two, 0.0), f_two_45 = at(two, 0.45);
+    // ν-independence up to the far-field truncation (|x| = 1e4 × contact zone)
+    EXPECT_NEAR(f_two_45 / f_two_0, 1.0, 1e-3);
+    tf::FemProblem one = hertz_problem(two.contact.effective_radius_m, std::numeric_limits<double>::infinity(), 1.0, 0.0,
+                                       std::numeric_limits<double>::infinity(), 0.0);
+    one.contact.effective_modulus_pa = two.contact.effective_modulus_pa;  // E1 = E* (1 − 0²): the mapped sphere on a rigid flat
+    EXPECT_NEAR(at(one, 0.0) / f_two_0, 1.0, 1e-3);
+}
+
+namespace {
+std::string write_temp(const std::string& name, const std::string& text) {
+    const auto path = std::filesystem::temp_directory_path() / name;
+    std::ofstream(path) << text;
+    return path.string();
+}
+const char* kGood = R"([contact]
+radius_m = 27.5e-6
+youngs_modulus_pa = 3.4e9
+poisson_ratio = 0.35
+[surface]
+law = "lennard_jones"
+edem_interfacial_energy_j_m2 = 0.001
+equilibrium_distance_m = 4e-10
+[path]
+delta_start_over_z0 = -3
+delta_max_maugis = 1.0
+delta_end_over_z0 = -3
+)";
+}  // namespace
+
+TEST(FemInput, ReadsPresetStyleInputAndConvertsGammaAndUnits) {
+    const tf::FemRun run = tf::load_fem_input(write_temp("tabor_fem_good.toml", kGood));
+    EXPECT_NEAR(run.problem.work_of_adhesion_j_m2, 0.002, 1e-18);  // w = 2Γ (EDEM convention)
+    EXPECT_NEAR(run.problem.path.delta_start_m, -3 * 4e-10, 1e-24);
+    EXPECT_EQ(run.problem.path.delta_end_m, run.problem.path.delta_start_m);
+    EXPECT_EQ(run.problem.law, tf::SurfaceLaw::lennard_jones);
+}
+
+TEST(FemInput, BadInputNamesFileLineKeyAndExpectation) {
+    std::string bad = kGood;
+    bad.replace(bad.find("\"lennard_jones\""), 15, "\"lennard\"");
+    const auto path = write_temp("tabor_fem_bad_law.toml", bad);
+    try {
+        tf::load_fem_input(path);
+        FAIL() << "accepted an unknown law";
+    } catch (const tabor::dem::ConfigError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find(path + ":6"), std::string::npos) << m;
+        EXPECT_NE(m.find("surface.law"), std::string::npos) << m;
+        EXPECT_NE(m.find("lennard_jones"), std::string::npos) << m;
+    }
+    std::string both = kGood;
+    both += "";
+    both.insert(both.find("equilibrium_distance_m"), "tabor_parameter = 2\n");
+    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_both.toml", both)), tabor::dem::ConfigError);
+    std::string typo = kGood;
+    typo += "[mesh]\nrefinement_ofset = 1\n";
+    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_typo.toml", typo)), tabor::dem::ConfigError);
+    std::string order = kGood;
+    order.replace(order.find("delta_max_maugis = 1.0"), 22, "delta_max_maugis = -9.");
+    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_order.toml", order)), tabor::dem::ConfigError);
+}

@@ -1,0 +1,311 @@
+// The FEM verification cases of `tabor verify` (built with deal.II, TABOR_HAVE_FEM): the deal.II
+// two-sphere contact (fem_reference/) against the half-space theories it must reproduce in its
+// limits, and its mesh convergence. Tolerances are the acceptance of issue 4, stated once in kFem.
+//
+// Conventions: the LJ surfaces rest at gap z0, so the approach of the half-space theories (where
+// the surfaces touch at h = 0) is δ − z0; every comparison with JKR/DMT/Maugis–Dugdale uses that
+// shift. Errors of F(δ) on an adhesive branch are measured on the scale πwR* (F crosses zero).
+#ifdef TABOR_HAVE_FEM
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "tabor/fem/solver.hpp"
+#include "tabor/verification/analytic.hpp"
+#include "tabor/verification/harness.hpp"
+
+namespace tabor::verification {
+
+namespace {
+
+namespace tf = tabor::fem;
+constexpr double pi = std::numbers::pi;
+
+struct FemTolerances {
+    double hertz = 0.01;          ///< F(δ) vs Hertz, 1e-4 ≤ δ/R* ≤ 1e-2
+    double jkr_pull_off = 0.03;   ///< μ = 5: pull-off vs 1.5πwR*
+    double jkr_curve = 0.05;      ///< μ = 5: F(δ) vs JKR on the stable unloading branch (scale 1.5πwR*)
+    double dmt_pull_off = 0.05;   ///< μ = 0.1: pull-off vs 2πwR*
+    double maugis = 0.10;         ///< 0.5 ≤ μ ≤ 2: pull-off vs Maugis–Dugdale at λ = 1.157μ
+    double mesh = 0.005;          ///< pull-off change on the last refinement
+};
+constexpr FemTolerances kFem{};
+
+// PA6 pair of the data file (d50 spheres) with w at the top of the study's range (Γ = 0.01 J/m²);
+// z0 is set from the Tabor parameter of each case.
+constexpr double kRadius = 27.5e-6, kE = 3.4e9, kNu = 0.35, kW = 0.02;
+
+double maugis_delta_scale(double w, double E, double R) {
+    const double K = 4.0 * E / 3.0;
+    return std::cbrt(pi * pi * w * w * R / (K * K));
+}
+
+tf::FemProblem adhesive_problem(double mu, int offset, int steps) {
+    tf::FemProblem p;
+    p.contact = tf::fem_contact_from_spheres({kRadius, kE, kNu, kRadius, kE, kNu});
+    p.law = tf::SurfaceLaw::lennard_jones;
+    p.work_of_adhesion_j_m2 = kW;
+    const double R = p.contact.effective_radius_m, E = p.contact.effective_modulus_pa;
+    const double z0 = tf::equilibrium_distance_for_tabor(R, E, kW, mu);
+    p.equilibrium_distance_m = z0;
+    const double ds = maugis_delta_scale(kW, E, R);
+    // from outside the jump-in range, to Δ̄ = 1, back beyond the JKR / MD separation (Δ̄ ≈ −0.9 … −1)
+    p.path.delta_start_m = -(0.5 * ds + 3.0 * z0);
+    p.path.delta_max_m = 1.0 * ds + z0;
+    p.path.delta_end_m = -(1.5 * ds + 3.0 * z0);
+    p.path.steps_per_branch = steps;
+    p.mesh.refinement_offset = offset;
+    return p;
+}
+
+const tf::FemResult& cached_run(double mu, int offset, int steps) {
+    static std::map<std::tuple<double, int, int>, tf::FemResult> cache;
+    const auto key = std::make_tuple(mu, offset, steps);
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, tf::solve_fem(adhesive_problem(mu, offset, steps))).first;
+    return it->second;
+}
+
+/// JKR in Maugis units [PHYSICS_NOTES; M92]: P̄ = Ā³ − √(6Ā³), Δ̄ = Ā² − (2/3)√(6Ā); the stable
+/// (displacement-controlled) branch is Ā ≥ 6^{-1/3}, where Δ̄(Ā) increases; solved by bisection.
+double jkr_force_maugis(double Delta) {
+    double lo = std::pow(6.0, -1.0 / 3.0), hi = 10.0;
+    auto D = [](double A) { return A * A - 2.0 / 3.0 * std::sqrt(6.0 * A); };
+    for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (D(mid) < Delta ? lo : hi) = mid;
+    }
+    const double A = 0.5 * (lo + hi);
+    return A * A * A - std::sqrt(6.0 * A * A * A);
+}
+
+void add_run_findings(CaseResult& r, const std::string& tag, const tf::FemProblem& p, const tf::FemResult& f) {
+    r.extra[tag] = {{"completed", f.completed},
+                    {"message", f.message},
+                    {"tabor_parameter", f.tabor_parameter},
+                    {"pull_off_over_pi_w_rstar", f.pull_off_force_n / (pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m)},
+                    {"jump_in_delta_over_z0", std::isfinite(f.jump_in_delta_m) ? nlohmann::json(f.jump_in_delta_m / p.equilibrium_distance_m) : nlohmann::json(nullptr)},
+                    {"jump_out_delta_over_z0", std::isfinite(f.jump_out_delta_m) ? nlohmann::json(f.jump_out_delta_m / p.equilibrium_distance_m) : nlohmann::json(nullptr)},
+                    {"hysteresis_energy_j", f.hysteresis_energy_j},
+                    {"jump_energy_j", f.jump_energy_j},
+                    {"min_gap_over_z0", f.min_gap_over_z0},
+                    {"cells", f.n_cells},
+                    {"dofs", f.n_dofs},
+                    {"band_cell_m", f.band_cell_m},
+                    {"newton_iterations", f.total_newton_iterations},
+                    {"wall_time_s", f.wall_time_s}};
+}
+
+Curve maugis_curve(const std::string& cname, const std::string& name, const tf::FemProblem& p, const tf::FemResult& f,
+                   const std::vector<double>& ref_x = {}, const std::vector<double>& ref_y = {}) {
+    Curve c{cname, name, "approach (delta - z0) / Maugis delta scale", "F / (pi w R*)", {"fem"}, {}, {{}}};
+    const double ds = maugis_delta_scale(p.work_of_adhesion_j_m2, p.contact.effective_modulus_pa, p.contact.effective_radius_m);
+    const double fs = pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m;
+    for (const auto& pt : f.points) {
+        c.x.push_back((pt.delta_m - p.equilibrium_distance_m) / ds);
+        c.y[0].push_back(pt.force_n / fs);
+    }
+    if (!ref_x.empty()) {
+        // reference sampled at the same x (interpolated) so that the report can overlay them
+        c.series.push_back("reference");
+        std::vector<double> y;
+        for (double x : c.x) {
+            auto itx = std::lower_bound(ref_x.begin(), ref_x.end(), x);
+            if (itx == ref_x.begin() || itx == ref_x.end()) { y.push_back(std::nan("")); continue; }
+            const std::size_t k = static_cast<std::size_t>(itx - ref_x.begin());
+            const double t = (x - ref_x[k - 1]) / (ref_x[k] - ref_x[k - 1]);
+            y.push_back(ref_y[k - 1] + t * (ref_y[k] - ref_y[k - 1]));
+        }
+        c.y.push_back(y);
+    }
+    return c;
+}
+
+CaseResult fem_hertz(bool quick) {
+    CaseResult r;
+    tf::FemProblem p;
+    p.contact = tf::fem_contact_from_spheres({kRadius, kE, kNu, kRadius, kE, kNu});
+    p.law = tf::SurfaceLaw::repulsive;
+    const double R = p.contact.effective_radius_m, E = p.contact.effective_modulus_pa;
+    p.path.delta_start_m = 1e-4 * R;
+    p.path.delta_max_m = 1e-2 * R;
+    p.path.delta_end_m = p.path.delta_max_m;
+    p.path.log_spacing = true;
+    p.path.steps_per_branch = quick ? 6 : 20;
+    p.mesh.cells_per_radius = quick ? 12 : 24;
+    const tf::FemResult f = tf::solve_fem(p);
+    double worst = 0, at = 0;
+    Curve c{"fem_hertz", "force_overlap", "delta / R*", "F / F_Hertz - 1", {"fem"}, {}, {{}}};
+    c.log_x = true;
+    for (const auto& pt : f.points) {
+        const double ref = 4.0 / 3.0 * E * std::sqrt(R) * std::pow(pt.delta_m, 1.5);
+        const double e = std::abs(pt.force_n / ref - 1.0);
+        c.x.push_back(pt.delta_m / R);
+        c.y[0].push_back(pt.force_n / ref - 1.0);
+        if (e >= worst) { worst = e; at = pt.delta_m; }
+    }
+    const double ref_at = 4.0 / 3.0 * E * std::sqrt(R) * std::pow(at, 1.5);
+    const auto& last = f.points.back();
+    r.checks.push_back(make_check("fem_hertz", "force_worst_point_n", f.completed ? ref_at * (1 + worst) : 0.0, ref_at, kFem.hertz,
+                                  "formula: Hertz F = (4/3) E* sqrt(R*) delta^{3/2} (Johnson 1985 §4.2)", 0.0,
+                                  fmt::format("largest |F/F_H − 1| over {} points, 1e-4 ≤ δ/R* ≤ 1e-2, at δ/R* = {:.3g}", f.points.size(), at / R)));
+    r.checks.push_back(make_check("fem_hertz", "contact_radius_at_max_m", last.contact_radius_m, std::sqrt(R * last.delta_m), 0.05,
+                                  "formula: Hertz a = sqrt(R* delta)", 0.0, "contact edge located to a fraction of a surface cell"));
+    r.curves.push_back(c);
+    r.extra["hertz"] = {{"max_rel_force_error", worst}, {"cells", f.n_cells}, {"dofs", f.n_dofs}, {"wall_time_s", f.wall_time_s},
+                        {"newton_iterations", f.total_newton_iterations}};
+    return r;
+}
+
+int adhesive_steps(bool quick) { return quick ? 60 : 120; }
+int adhesive_offset(bool quick) { return quick ? -1 : 0; }
+
+CaseResult fem_jkr_limit(bool quick) {
+    CaseResult r;
+    const double mu = 5.0;
+    const tf::FemProblem p = adhesive_problem(mu, adhesive_offset(quick), adhesive_steps(quick));
+    const tf::FemResult& f = cached_run(mu, adhesive_offset(quick), adhesive_steps(quick));
+    const double R = p.contact.effective_radius_m, E = p.contact.effective_modulus_pa, w = p.work_of_adhesion_j_m2;
+    r.checks.push_back(make_check("fem_jkr_limit", "pull_off_force_n", f.completed ? f.pull_off_force_n : 0.0, 1.5 * pi * w * R, kFem.jkr_pull_off,
+                                  "formula: JKR pull-off 1.5 pi w R* (Johnson, Kendall, Roberts 1971)", 0.0, "Tabor parameter 5"));
+    // F(δ) along the stable unloading branch, Δ̄ from 1 down to 0.1 above the JKR separation point
+    const double ds = maugis_delta_scale(w, E, R), fs = pi * w * R;
+    const double Dc = -3.0 * std::pow(6.0, -2.0 / 3.0);
+    double worst = 0, worst_at = 0;
+    int n = 0;
+    std::vector<double> rx, ry;
+    for (double D = Dc + 1e-9; D < 1.5; D += 0.01) { rx.push_back(D); ry.push_back(jkr_force_maugis(D)); }
+    for (const auto& pt : f.points) {
+        if (pt.branch > 0) continue;
+        const double D = (pt.delta_m - p.equilibrium_distance_m) / ds;
+        if (D < Dc + 0.1 || D > 0.95) continue;
+        const double e = std::abs(pt.force_n / fs - jkr_force_maugis(D)) / 1.5;
+        ++n;
+        if (e > worst) { worst = e; worst_at = D; }
+    }
+    r.checks.push_back(make_check_on_scale("fem_jkr_limit", "force_on_stable_branch_worst_n", f.completed && n > 5 ? worst * 1.5 * fs : 1e300, 0.0, 1.5 * fs,
+                                           kFem.jkr_curve, "formula: JKR P̄ = Ā³ − √(6Ā³), Δ̄ = Ā² − (2/3)√(6Ā) (Maugis 1992 units)", 0.0,
+                                           fmt::format("largest |F − F_JKR| / (1.5πwR*) over {} unloading points, Δ̄ ∈ [Δ̄c + 0.1, 0.95], at Δ̄ = {:.3f}; approach δ − z0", n, worst_at)));
+    r.curves.push_back(maugis_curve("fem_jkr_limit", "force_approach", p, f, rx, ry));
+    add_run_findings(r, "mu_5", p, f);
+    r.extra["mu_5"]["jkr_separation_delta_over_z0"] = (Dc * ds + p.equilibrium_distance_m) / p.equilibrium_distance_m;
+    return r;
+}
+
+CaseResult fem_dmt_limit(bool quick) {
+    CaseResult r;
+    const double mu = 0.1;
+    const tf::FemProblem p = adhesive_problem(mu, adhesive_offset(quick), quick ? 40 : 80);
+    const tf::FemResult& f = cached_run(mu, adhesive_offset(quick), quick ? 40 : 80);
+    r.checks.push_back(make_check("fem_dmt_limit", "pull_off_force_n", f.completed ? f.pull_off_force_n : 0.0,
+                                  2.0 * pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m, kFem.dmt_pull_off,
+                                  "formula: DMT pull-off 2 pi w R* (Derjaguin, Muller, Toporov 1975)", 0.0, "Tabor parameter 0.1"));
+    r.curves.push_back(maugis_curve("fem_dmt_limit", "force_approach", p, f));
+    add_run_findings(r, "mu_0.1", p, f);
+    return r;
+}
+
+CaseResult fem_maugis(bool quick) {
+    CaseResult r;
+    const std::vector<double> mus = {0.1, 0.5, 1.0, 2.0, 5.0};
+    std::vector<double> fem_P, md_P;
+    nlohmann::json table = nlohmann::json::array();
+    bool all_done = true;
+    for (double mu : mus) {
+        const int steps = mu < 0.3 ? (quick ? 40 : 80) : adhesive_steps(quick);
+        const tf::FemProblem p = adhesive_problem(mu, adhesive_offset(quick), steps);
+        const tf::FemResult& f = cached_run(mu, adhesive_offset(quick), steps);
+        all_done = all_done && f.completed;
+        const double fs = pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m;
+        const double lambda = tf::maugis_lambda_from_tabor(mu);
+        const double P_md = maugis_dugdale_pull_off(lambda);
+        fem_P.push_back(f.pull_off_force_n / fs);
+        md_P.push_back(P_md);
+        // MD F(Δ̄) on its curve, for the report (parametric in Ā; the stable unloading part)
+        std::vector<double> A;
+        for (double a = 0.02; a < 2.0; a += 0.01) A.push_back(a);
+        const auto md = maugis_dugdale_curve(lambda, A);
+        std::vector<double> rx, ry;
+        const auto mn = maugis_dugdale_min_approach(lambda);
+        for (const auto& q : md)
+            if (q.A >= mn.A && (rx.empty() || q.Delta > rx.back())) { rx.push_back(q.Delta); ry.push_back(q.P); }
+        double worst = 0;
+        int n = 0;
+        const double ds = maugis_delta_scale(p.work_of_adhesion_j_m2, p.contact.effective_modulus_pa, p.contact.effective_radius_m);
+        for (const auto& pt : f.points) {
+            if (pt.branch > 0) continue;
+            const double D = (pt.delta_m - p.equilibrium_distance_m) / ds;
+            auto itx = std::lower_bound(rx.begin(), rx.end(), D);
+            if (itx == rx.begin() || itx == rx.end() || D > 0.95) continue;
+            const std::size_t k = static_cast<std::size_t>(itx - rx.begin());
+            const double Pmd = ry[k - 1] + (D - rx[k - 1]) / (rx[k] - rx[k - 1]) * (ry[k] - ry[k - 1]);
+            worst = std::max(worst, std::abs(pt.force_n / fs - Pmd));
+            ++n;
+        }
+        table.push_back({{"tabor_parameter", mu}, {"maugis_lambda", lambda}, {"fem_pull_off_over_pi_w_rstar", f.pull_off_force_n / fs},
+                         {"md_pull_off_over_pi_w_rstar", P_md}, {"relative_difference", f.pull_off_force_n / fs / P_md - 1.0},
+                         {"max_force_difference_over_pi_w_rstar_stable_unloading", worst}, {"points_compared", n}, {"completed", f.completed}});
+        if (mu >= 0.5 && mu <= 2.0) {
+            r.checks.push_back(make_check("fem_maugis", fmt::format("pull_off_mu_{:g}_over_pi_w_rstar", mu), f.completed ? f.pull_off_force_n / fs : 0.0, P_md,
+                                          kFem.maugis, "solver: Maugis–Dugdale pull-off at lambda = 1.157 mu (analytic.cpp, Maugis 1992)", 0.0,
+                                          "LJ and Dugdale laws differ most here: the difference is the finding, 10 % the bound"));
+            r.curves.push_back(maugis_curve("fem_maugis", fmt::format("force_approach_mu_{:g}", mu), p, f, rx, ry));
+        }
+    }
+    bool monotone = all_done;
+    for (std::size_t k = 1; k < fem_P.size(); ++k) monotone = monotone && fem_P[k] <= fem_P[k - 1] * (1 + 1e-3);
+    r.checks.push_back(make_check("fem_maugis", "pull_off_monotone_from_dmt_to_jkr", monotone ? 1.0 : 0.0, 1.0, 0.0,
+                                  "formula: MD/LJ pull-off falls monotonically from 2 (DMT) to 1.5 (JKR) as mu grows (Maugis 1992; Greenwood 1997)",
+                                  0.0, "1 if P̄(μ) is non-increasing over μ = 0.1, 0.5, 1, 2, 5 (0.1 % slack for mesh noise)"));
+    r.extra["trend"] = table;
+    Curve c{"fem_maugis", "pull_off_vs_tabor", "Tabor parameter", "pull-off / (pi w R*)", {"fem_lj", "maugis_dugdale"}, mus, {fem_P, md_P}};
+    c.log_x = true;
+    r.curves.push_back(c);
+    return r;
+}
+
+CaseResult fem_mesh_convergence(bool quick) {
+    CaseResult r;
+    const double mu = 1.0;
+    const std::vector<int> offsets = quick ? std::vector<int>{-2, -1, 0} : std::vector<int>{-1, 0, 1};
+    std::vector<double> P, h;
+    nlohmann::json table = nlohmann::json::array();
+    for (int off : offsets) {
+        const tf::FemResult& f = cached_run(mu, off, adhesive_steps(quick));
+        P.push_back(f.pull_off_force_n);
+        h.push_back(f.band_cell_m);
+        table.push_back({{"refinement_offset", off}, {"band_cell_m", f.band_cell_m}, {"dofs", f.n_dofs}, {"pull_off_force_n", f.pull_off_force_n},
+                         {"completed", f.completed}, {"wall_time_s", f.wall_time_s}});
+    }
+    const std::size_t n = P.size();
+    r.checks.push_back(make_check("fem_mesh_convergence", "pull_off_last_refinement_n", P[n - 1], P[n - 2], kFem.mesh,
+                                  "solver: the same FEM on the mesh one refinement coarser (self-convergence, no independent reference)", 0.0,
+                                  fmt::format("μ = 1; band cells {:.3g} → {:.3g} m; previous change {:.3g} %", h[n - 2], h[n - 1],
+                                              100 * std::abs(P[n - 2] / P[n - 3] - 1))));
+    r.extra["study"] = table;
+    Curve c{"fem_mesh_convergence", "pull_off_vs_cell", "band cell size (m)", "pull-off force (N)", {"fem"}, h, {P}};
+    c.log_x = true;
+    r.curves.push_back(c);
+    return r;
+}
+
+}  // namespace
+
+std::vector<Case> fem_cases() {
+    return {
+        {"fem_hertz", "deal.II FEM, repulsive wall: F(δ) of two PA6 spheres vs Hertz, 1e-4 ≤ δ/R* ≤ 1e-2", true, fem_hertz},
+        {"fem_jkr_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 5: pull-off and stable branch vs JKR", true, fem_jkr_limit},
+        {"fem_dmt_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 0.1: pull-off vs DMT", true, fem_dmt_limit},
+        {"fem_maugis", "deal.II FEM, μ = 0.1 … 5: pull-off vs Maugis–Dugdale at λ = 1.157μ, monotone trend", false, fem_maugis},
+        {"fem_mesh_convergence", "deal.II FEM, μ = 1: pull-off under mesh refinement", false, fem_mesh_convergence},
+    };
+}
+
+}  // namespace tabor::verification
+
+#endif  // TABOR_HAVE_FEM
