@@ -228,7 +228,8 @@ public:
             ++its;
             // stagnation (no equilibrium nearby, e.g. past a fold): give up early, the caller halves the step
             history.push_back(r.l2_norm());
-            if (its > 8 && history.back() > 0.5 * history[history.size() - 4]) return false;
+            // (LJ only: the penalty law's semi-smooth Newton is non-monotone while its active set settles)
+            if (cap > 0 && its > 8 && history.back() > 0.5 * history[history.size() - 4]) return false;
             const double m = max_surface_dz(du);
             double alpha = 1.0;
             if (cap > 0 && m > cap) alpha = cap / m;
@@ -625,6 +626,22 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                     res.total_newton_iterations += it;
                 }
                 const double pi_after = solver.potential(trial, target);
+                // A real jump changes the force by a finite amount; a "fold" whose new state is
+                // on the same branch (the step only needed to be smaller than the smallest
+                // allowed one) is recorded as an ordinary point.
+                const double f_after = solver.surface(trial, target, nullptr, nullptr, false).force * Fs;
+                const double force_scale = lj ? std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m : std::abs(j.force_before_n);
+                // (the penalty law's energy is convex: it has no jumps at all)
+                if (!lj || std::abs(f_after - j.force_before_n) < 0.05 * force_scale) {
+                    u_prev = u;
+                    d_prev = d;
+                    last_step = target - d;
+                    u = trial;
+                    d = target;
+                    record(d, sign, it, false);
+                    done = true;
+                    break;
+                }
                 d_prev = std::numeric_limits<double>::quiet_NaN();  // no secant across a jump
                 last_step = std::numeric_limits<double>::quiet_NaN();
                 u = trial;

@@ -3,8 +3,9 @@
 // limits, and its mesh convergence. Tolerances are the acceptance of issue 4, stated once in kFem.
 //
 // Conventions: the LJ surfaces rest at gap z0, so the approach of the half-space theories (where
-// the surfaces touch at h = 0) is δ − z0; every comparison with JKR/DMT/Maugis–Dugdale uses that
-// shift. Errors of F(δ) on an adhesive branch are measured on the scale πwR* (F crosses zero).
+// the surfaces touch at h = 0) is δ + z0 (rigid bodies at separation z0, δ = −z0, are "just
+// touching": same surface displacement u = δ_J − h0 = δ + z0 − h0); every comparison with
+// JKR/DMT/Maugis–Dugdale uses that shift. Errors of F(δ) on an adhesive branch are measured on the scale πwR* (F crosses zero).
 #ifdef TABOR_HAVE_FEM
 
 #include <algorithm>
@@ -103,11 +104,11 @@ void add_run_findings(CaseResult& r, const std::string& tag, const tf::FemProble
 
 Curve maugis_curve(const std::string& cname, const std::string& name, const tf::FemProblem& p, const tf::FemResult& f,
                    const std::vector<double>& ref_x = {}, const std::vector<double>& ref_y = {}) {
-    Curve c{cname, name, "approach (delta - z0) / Maugis delta scale", "F / (pi w R*)", {"fem"}, {}, {{}}};
+    Curve c{cname, name, "approach (delta + z0) / Maugis delta scale", "F / (pi w R*)", {"fem"}, {}, {{}}};
     const double ds = maugis_delta_scale(p.work_of_adhesion_j_m2, p.contact.effective_modulus_pa, p.contact.effective_radius_m);
     const double fs = pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m;
     for (const auto& pt : f.points) {
-        c.x.push_back((pt.delta_m - p.equilibrium_distance_m) / ds);
+        c.x.push_back((pt.delta_m + p.equilibrium_distance_m) / ds);
         c.y[0].push_back(pt.force_n / fs);
     }
     if (!ref_x.empty()) {
@@ -154,8 +155,9 @@ CaseResult fem_hertz(bool quick) {
     r.checks.push_back(make_check("fem_hertz", "force_worst_point_n", f.completed ? ref_at * (1 + worst) : 0.0, ref_at, kFem.hertz,
                                   "formula: Hertz F = (4/3) E* sqrt(R*) delta^{3/2} (Johnson 1985 §4.2)", 0.0,
                                   fmt::format("largest |F/F_H − 1| over {} points, 1e-4 ≤ δ/R* ≤ 1e-2, at δ/R* = {:.3g}", f.points.size(), at / R)));
-    r.checks.push_back(make_check("fem_hertz", "contact_radius_at_max_m", last.contact_radius_m, std::sqrt(R * last.delta_m), 0.05,
-                                  "formula: Hertz a = sqrt(R* delta)", 0.0, "contact edge located to a fraction of a surface cell"));
+    r.checks.push_back(make_check("fem_hertz", "contact_radius_at_max_m", last.contact_radius_m, std::sqrt(R * last.delta_m), 1.0 / p.mesh.cells_per_radius,
+                                  "formula: Hertz a = sqrt(R* delta)", 0.0,
+                                  "edge = last compressive quadrature point, interpolated: within one surface cell (a/cells_per_radius)"));
     r.curves.push_back(c);
     r.extra["hertz"] = {{"max_rel_force_error", worst}, {"cells", f.n_cells}, {"dofs", f.n_dofs}, {"wall_time_s", f.wall_time_s},
                         {"newton_iterations", f.total_newton_iterations}};
@@ -163,7 +165,7 @@ CaseResult fem_hertz(bool quick) {
 }
 
 int adhesive_steps(bool quick) { return quick ? 60 : 120; }
-int adhesive_offset(bool quick) { return quick ? -1 : 0; }
+int adhesive_offset(bool quick) { return quick ? -2 : -1; }
 
 CaseResult fem_jkr_limit(bool quick) {
     CaseResult r;
@@ -182,7 +184,7 @@ CaseResult fem_jkr_limit(bool quick) {
     for (double D = Dc + 1e-9; D < 1.5; D += 0.01) { rx.push_back(D); ry.push_back(jkr_force_maugis(D)); }
     for (const auto& pt : f.points) {
         if (pt.branch > 0) continue;
-        const double D = (pt.delta_m - p.equilibrium_distance_m) / ds;
+        const double D = (pt.delta_m + p.equilibrium_distance_m) / ds;
         if (D < Dc + 0.1 || D > 0.95) continue;
         const double e = std::abs(pt.force_n / fs - jkr_force_maugis(D)) / 1.5;
         ++n;
@@ -190,10 +192,10 @@ CaseResult fem_jkr_limit(bool quick) {
     }
     r.checks.push_back(make_check_on_scale("fem_jkr_limit", "force_on_stable_branch_worst_n", f.completed && n > 5 ? worst * 1.5 * fs : 1e300, 0.0, 1.5 * fs,
                                            kFem.jkr_curve, "formula: JKR P̄ = Ā³ − √(6Ā³), Δ̄ = Ā² − (2/3)√(6Ā) (Maugis 1992 units)", 0.0,
-                                           fmt::format("largest |F − F_JKR| / (1.5πwR*) over {} unloading points, Δ̄ ∈ [Δ̄c + 0.1, 0.95], at Δ̄ = {:.3f}; approach δ − z0", n, worst_at)));
+                                           fmt::format("largest |F − F_JKR| / (1.5πwR*) over {} unloading points, Δ̄ ∈ [Δ̄c + 0.1, 0.95], at Δ̄ = {:.3f}; approach δ + z0", n, worst_at)));
     r.curves.push_back(maugis_curve("fem_jkr_limit", "force_approach", p, f, rx, ry));
     add_run_findings(r, "mu_5", p, f);
-    r.extra["mu_5"]["jkr_separation_delta_over_z0"] = (Dc * ds + p.equilibrium_distance_m) / p.equilibrium_distance_m;
+    r.extra["mu_5"]["jkr_separation_delta_over_z0"] = (Dc * ds - p.equilibrium_distance_m) / p.equilibrium_distance_m;
     return r;
 }
 
@@ -239,7 +241,7 @@ CaseResult fem_maugis(bool quick) {
         const double ds = maugis_delta_scale(p.work_of_adhesion_j_m2, p.contact.effective_modulus_pa, p.contact.effective_radius_m);
         for (const auto& pt : f.points) {
             if (pt.branch > 0) continue;
-            const double D = (pt.delta_m - p.equilibrium_distance_m) / ds;
+            const double D = (pt.delta_m + p.equilibrium_distance_m) / ds;
             auto itx = std::lower_bound(rx.begin(), rx.end(), D);
             if (itx == rx.begin() || itx == rx.end() || D > 0.95) continue;
             const std::size_t k = static_cast<std::size_t>(itx - rx.begin());
@@ -272,7 +274,7 @@ CaseResult fem_maugis(bool quick) {
 CaseResult fem_mesh_convergence(bool quick) {
     CaseResult r;
     const double mu = 1.0;
-    const std::vector<int> offsets = quick ? std::vector<int>{-2, -1, 0} : std::vector<int>{-1, 0, 1};
+    const std::vector<int> offsets = quick ? std::vector<int>{-3, -2, -1} : std::vector<int>{-2, -1, 0};
     std::vector<double> P, h;
     nlohmann::json table = nlohmann::json::array();
     for (int off : offsets) {
@@ -299,8 +301,9 @@ CaseResult fem_mesh_convergence(bool quick) {
 std::vector<Case> fem_cases() {
     return {
         {"fem_hertz", "deal.II FEM, repulsive wall: F(δ) of two PA6 spheres vs Hertz, 1e-4 ≤ δ/R* ≤ 1e-2", true, fem_hertz},
-        {"fem_jkr_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 5: pull-off and stable branch vs JKR", true, fem_jkr_limit},
-        {"fem_dmt_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 0.1: pull-off vs DMT", true, fem_dmt_limit},
+        // the adhesive cases take minutes each on one core (jumps, 2 × 120 steps): not in --quick
+        {"fem_jkr_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 5: pull-off and stable branch vs JKR", false, fem_jkr_limit},
+        {"fem_dmt_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 0.1: pull-off vs DMT", false, fem_dmt_limit},
         {"fem_maugis", "deal.II FEM, μ = 0.1 … 5: pull-off vs Maugis–Dugdale at λ = 1.157μ, monotone trend", false, fem_maugis},
         {"fem_mesh_convergence", "deal.II FEM, μ = 1: pull-off under mesh refinement", false, fem_mesh_convergence},
     };
