@@ -301,9 +301,10 @@ CaseResult fem_mesh_convergence(bool quick) {
 std::vector<Case> fem_cases() {
     return {
         {"fem_hertz", "deal.II FEM, repulsive wall: F(δ) of two PA6 spheres vs Hertz, 1e-4 ≤ δ/R* ≤ 1e-2", true, fem_hertz},
-        // the adhesive cases take minutes each on one core (jumps, 2 × 120 steps): not in --quick
+        // μ = 0.1 (no jumps) runs in about a minute on one core at the quick mesh; the cases with jumps
+        // (μ ≥ 0.5: step halving to the fold, minimisation across it) take several minutes each: not in --quick
+        {"fem_dmt_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 0.1: pull-off vs DMT", true, fem_dmt_limit},
         {"fem_jkr_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 5: pull-off and stable branch vs JKR", false, fem_jkr_limit},
-        {"fem_dmt_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 0.1: pull-off vs DMT", false, fem_dmt_limit},
         {"fem_maugis", "deal.II FEM, μ = 0.1 … 5: pull-off vs Maugis–Dugdale at λ = 1.157μ, monotone trend", false, fem_maugis},
         {"fem_mesh_convergence", "deal.II FEM, μ = 1: pull-off under mesh refinement", false, fem_mesh_convergence},
     };
