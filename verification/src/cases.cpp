@@ -587,6 +587,9 @@ CaseResult quasi_static_pull_off(bool quick) {
 
 std::vector<Case> plastic_cases();  // cases_plastic.cpp
 std::vector<Case> clump_cases();    // cases_clumps.cpp
+#ifdef TABOR_HAVE_FEM
+std::vector<Case> fem_cases();  // cases_fem.cpp (deal.II FEM reference)
+#endif
 
 const std::vector<Case>& all_cases() {
     static const std::vector<Case> cases = [] {
@@ -632,6 +635,9 @@ const std::vector<Case>& all_cases() {
     };
     for (Case& c : plastic_cases()) v.push_back(std::move(c));
     for (Case& k : clump_cases()) v.push_back(std::move(k));
+#ifdef TABOR_HAVE_FEM
+    for (Case& f : fem_cases()) v.push_back(std::move(f));
+#endif
     return v;
     }();
     return cases;
