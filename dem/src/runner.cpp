@@ -456,6 +456,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
                 else sim.table.set_pair(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), c.apply(sim.table.pair_interaction(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b))));
             }
             sim.refresh_interaction_ranges();
+            if (!S.interactions.empty()) sim.invalidate_contact_law_caches();
             for (int fi : S.factories) {
                 Factory& f = sc.factories[static_cast<std::size_t>(fi)];
                 if (!f.dynamic && !f.done) run_static_factory(sim, f, st.rng);

@@ -96,6 +96,11 @@ void Simulation::refresh_interaction_ranges() {
     if (range_pp_ != old) dirty_ = true;
 }
 
+void Simulation::invalidate_contact_law_caches() {
+    for (ContactState& h : neighbors.history) h.jkr_sqrt_radius = h.jkr_critical_overlap_m = 0.0;
+    for (WallContact& c : wall_contacts) c.state.jkr_sqrt_radius = c.state.jkr_critical_overlap_m = 0.0;
+}
+
 std::uint64_t Simulation::add_particle(int s, double radius_m, const Vec3& x, const Vec3& v) {
     const std::uint64_t id = next_id++;
     particles.add(id, s, radius_m, species.at(static_cast<std::size_t>(s)).material.density_kg_m3, x, v);

@@ -373,3 +373,40 @@ stop = [{ kind = "kinetic_energy", part = "translational", below_j = 1e-11, afte
                 sc->sim.pair_contacts(), 2.0 * sc->sim.pair_contacts() / 500.0);
     std::filesystem::remove_all(dir);
 }
+
+// The contact history caches the JKR δ_c of its pair (contact_force.hpp). A stage that changes the
+// work of adhesion must drop that cache (Simulation::invalidate_contact_law_caches, called by the
+// runner at a stage's interaction switches). Two PA6 spheres (R = 27.5 µm) with EDEM's JKR V1 at a
+// gap d between the two laws' δ_c: δ_c(w = 4e-2) < d < δ_c(w = 4e-3) < 0 (δ_c from
+// contact::jkr_critical_overlap), so they attract under the strong law and are apart under the weak.
+// Without the invalidation the stale δ_c keeps them attracting: the test tells the two apart.
+TEST(ContactHistory, StageChangeOfAdhesionDropsTheCachedCriticalOverlap) {
+    const dem::Material pa6{"pa6", 3.4e9, 0.35, 1140.0};
+    const double r = 27.5e-6;
+    const double es = tabor::contact::effective_modulus(3.4e9, 0.35, 3.4e9, 0.35);
+    const double dc_strong = tabor::contact::jkr_critical_overlap(4e-2, es, 0.5 * r);
+    const double dc_weak = tabor::contact::jkr_critical_overlap(4e-3, es, 0.5 * r);
+    ASSERT_LT(dc_strong, dc_weak);
+    const double d = dc_weak + 0.1 * (dc_strong - dc_weak);  // the overlap (negative: a gap), 1.36 δ_c(weak)
+    dem::Interaction strong;
+    strong.normal = dem::NormalModel::jkr_edem_v1;
+    strong.work_of_adhesion_j_m2 = 4e-2;
+    strong.sliding_friction = 0.0;
+    strong.rolling_friction = 0.0;
+    dem::Interaction weak = strong;
+    weak.work_of_adhesion_j_m2 = 4e-3;
+    for (bool invalidate : {true, false}) {
+        auto sim = tabor::test::make_pair_collision({r, pa6}, {r, pa6}, strong, 0.0, 0.1, -d);
+        ASSERT_EQ(sim->pair_contacts(), 1u);  // attracted under the strong law
+        // a far larger sphere widens the global interaction range (set by the largest R*), so the
+        // pair stays in range and only its own δ_c decides, as in a polydisperse bed
+        sim->add_particle(1, 8.0 * r, {0.0, 40.0 * r, 0.0});
+        for (std::size_t i = 0; i < 2; ++i)
+            for (std::size_t j = 0; j < 2; ++j) sim->table.set_pair(i, j, weak);
+        sim->refresh_interaction_ranges();
+        if (invalidate) sim->invalidate_contact_law_caches();
+        sim->compute_forces();
+        // with the cache dropped the weak law separates them; a stale δ_c would keep them attracting
+        EXPECT_EQ(sim->pair_contacts(), invalidate ? 0u : 1u) << (invalidate ? "invalidated" : "stale cache");
+    }
+}

@@ -135,6 +135,9 @@ public:
 
     /// Recompute the interaction ranges after the table changed (a stage switched a law).
     void refresh_interaction_ranges();
+    /// Forget what contact histories cache from the table (the JKR δ_c and Newton start), after a
+    /// stage changed it: a cached δ_c belongs to the old work of adhesion.
+    void invalidate_contact_law_caches();
 
     /// Write / read the complete dynamic state (particles, histories, neighbour list, geometries,
     /// interaction table, clock) so that a restarted run continues bitwise identically.
