@@ -436,7 +436,7 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
                 next = TMode::gross;
             } else {
                 // cap-limited stick: the spring is set back to carry the cap alone and stick goes on
-                // (its margin is then c_t|v_t| ≤ 2μN − c_t|v_t|); 1e-9 inside the cone as above
+                // (its margin is then min(c_t|v_t|, 2μN − c_t|v_t|) > 0); 1e-9 inside the cone as above
                 y[XI] = (k.St > 0.0) ? -sigma * mu * k.N * (1.0 - 1e-9) / k.St : 0.0;
                 reset = true;
             }

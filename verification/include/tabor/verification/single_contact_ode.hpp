@@ -122,14 +122,21 @@ double elastic_potential(const ContactPair& p, const NormalModelSpec& s, double 
 ///    is then μN + c_t|v_t| + O(Δt) > μN, so it lasts until v_t = 0 — no root of a slip rate, and
 ///    no singular start at a damped first touch (ξ = −σμN/S_t stays finite as a → 0);
 ///  * cap-limited stick (σv_t > 0: after v_t has reversed, the spring unloads while the cap μN
-///    shrinks faster than the stuck spring force; the DEM alternates stick and slip steps): in the
-///    limit F_t = σμN and |P| = μN + c_t|v_t|, which is the slaved slip mode ξ = −(F_t + c_t v_t)/S_t.
-///    It ends in stick when its plastic slip rate σ(ξ̇_slaved − v_t) reaches 0, or in gross slip
-///    when v_t changes sign again.
-/// Events: stick → gross slip or cap-limited stick when |P − c_t v_t| reaches μN (by the sign of
-/// σv_t); gross slip → stick or cap-limited stick at v_t = 0 (by the sign of the slip rate there:
-/// stick iff d/dt(μN − |P − c_t v_t|) ≥ 0 with ξ̇ = 0); separation. Without damping, gross slip and
-/// cap-limited stick are one mode, and both rules coincide.
+///    shrinks faster than the stuck spring force). A DEM step whose trial force reaches the cap
+///    sets the spring back to carry the cap alone (P = σμN); the next step's force is then
+///    σ(μN − c_t|v_t|), a finite margin c_t|v_t| below the cap, so stick goes on until the margin
+///    is used up again: a sawtooth of finite period c_t|v_t|/|d(margin)/dt| that does not
+///    shrink with Δt (seen step by step in the DEM, Chung & Ooi test 6 at ω = −1 rad/s: the force
+///    ratio climbs 0.82 → 1.00, resets, drops to 0.61). The reference therefore stays in stick and
+///    applies the reset, ξ = −σμN/S_t, at each root of the stick function with σv_t > 0
+///    (`spring_resets`). If c_t|v_t| ≥ 2μN at such a root, the reset force would pass the cap the
+///    other way: the DEM then slides against v_t (gross slip with −σ; this is how N → 0 is met at
+///    separation). A Filippov sliding mode (F_t held at σμN) is NOT the limit: it left the DEM
+///    converging to 2.5 % off the reference at that point, against 0.05 % with the resets.
+/// Events: stick → gross slip (σv_t < 0) or a reset (σv_t > 0) when |P − c_t v_t| reaches μN;
+/// gross slip → stick at v_t = 0, the spring at the cap (F_t continuous); separation. Without
+/// damping the resets have zero margin: gross slip and cap-limited stick are then the one slaved
+/// slip mode, leaving it when σ(ξ̇_slaved − v_t) reaches 0, and both rules coincide.
 ///
 /// `SlipRule::spring_and_damper_carry_cap` (the LAMMPS-type rule: on slip the spring is reset so
 /// that spring + damper equal the cap): one slaved slip mode ξ = −(F_t + c_t v_t)/S_t, leaving slip
