@@ -265,7 +265,8 @@ CaseResult chung_ooi_oblique(int test, const std::string& material, const std::s
             for (std::size_t m = 0; m < kSweep.size(); ++m) {
                 ImpactCase cf = c;
                 cf.timestep_fraction = kSweep[m];
-                const ImpactOutcome o = dem_impact(cf);
+                // the checked fraction was run above: reuse it (the engine is deterministic)
+                const ImpactOutcome o = kSweep[m] == c.timestep_fraction ? d : dem_impact(cf);
                 const double err = std::max(std::abs(o.centre_tangential_velocity_after_m_s - ref.vt_out) / scale,
                                             std::abs(o.spin_a_after_rad_s - ref.omega_i_out) * bc.radius_i / scale);
                 conv["error"].push_back(err);
