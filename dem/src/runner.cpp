@@ -29,7 +29,7 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 5;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning)
+constexpr std::uint64_t kCheckpointVersion = 6;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning); 6: stiffness_check section
 // Contact histories are written byte for byte: a change of their layout must bump the version.
 static_assert(sizeof(ContactState) == 88, "ContactState changed: bump kCheckpointVersion and update this size");
 
@@ -437,6 +437,8 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     double last_progress = 0.0;
     double particle_steps = 0.0;
     std::uint64_t steps_this_run = 0;
+    if (opt.strict) sim.stiffness_check.abort_above = Simulation::kStiffnessWarnAbove;
+    bool stiffness_warned = sim.stiffness_check.max_omega_dt > Simulation::kStiffnessWarnAbove;
 
     while (st.stage < sc.stages.size()) {
         const Stage& S = sc.stages[st.stage];
@@ -490,6 +492,16 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
                 return result;
             }
             ++steps_this_run;
+            if (!stiffness_warned && sim.stiffness_check.last_step == sim.step &&
+                sim.stiffness_check.last_omega_dt > Simulation::kStiffnessWarnAbove) {
+                stiffness_warned = true;
+                fmt::print(stderr,
+                           "tabor: WARNING: stiffness check at t = {:.6g} s (stage '{}'): the contact springs bound ω_max Δt by {:.3g} "
+                           "(particle {}), above {:g}; velocity Verlet is unstable above 2 (1.62 at e = 0.5). The Rayleigh step does "
+                           "not bound this stiffness: lower run.timestep_fraction_of_rayleigh (--strict makes this an error)\n",
+                           sim.time, S.name, sim.stiffness_check.last_omega_dt, sim.stiffness_check.max_particle_id,
+                           Simulation::kStiffnessWarnAbove);
+            }
             const double elapsed = sim.time - st.stage_start_time;
             const bool row_added = sim.step % ts_every == 0;
             if (row_added) add_row();
@@ -556,6 +568,18 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     j["rayleigh_time_step_s"] = sim.rayleigh_time_step();
     j["time_step_fraction_of_rayleigh"] = sim.dt / sim.rayleigh_time_step();
     j["verification"] = verification;
+    {
+        const Simulation::StiffnessCheck& c = sim.stiffness_check;
+        j["stiffness_check"] = {{"what", "Gershgorin bound of omega_max * dt over the normal contact springs (simulation.hpp)"},
+                                {"interval_steps", c.interval_steps},
+                                {"samples", c.samples},
+                                {"max_omega_dt", c.max_omega_dt},
+                                {"max_at_time_s", c.max_at_time_s},
+                                {"max_at_particle", c.max_particle_id},
+                                {"warn_above", Simulation::kStiffnessWarnAbove},
+                                {"verlet_stability_limit_undamped", 2.0},
+                                {"within_limit", c.max_omega_dt <= Simulation::kStiffnessWarnAbove}};
+    }
     j["neighbour_skin_m"] = sim.skin_m;
     j["neighbour_list_builds"] = sim.neighbors.build_count();
     j["steps"] = sim.step;

@@ -228,6 +228,42 @@ void Simulation::compute_forces_at(bool) {
     }
     compute_wall_forces();
     sum_clump_forces();
+    if (monitor_) measure_stiffness();
+}
+
+void Simulation::measure_stiffness() {
+    // Gershgorin row sums of M^{-1/2} K M^{-1/2} over the normal springs (simulation.hpp)
+    const std::size_t n = particles.size();
+    const auto& off = neighbors.offsets;
+    const auto& ent = neighbors.entries;
+    const std::vector<double>& m = particles.mass_kg;
+    double worst = 0.0;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        double s = wall_stiffness_.size() == n ? wall_stiffness_[i] / m[i] : 0.0;
+        for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+            const std::int32_t e = ent[k];
+            const std::size_t pair = static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1);
+            const double kc = pair_stiffness_[pair];
+            if (kc <= 0.0) continue;
+            const std::uint32_t j = e > 0 ? neighbors.pj[pair] : neighbors.pi[pair];
+            s += kc * (1.0 / m[i] + 1.0 / std::sqrt(m[i] * m[j]));
+        }
+        if (s > worst) {
+            worst = s;
+            at = i;
+        }
+    }
+    StiffnessCheck& c = stiffness_check;
+    c.last_omega_dt = std::sqrt(worst) * dt;
+    c.last_step = step;
+    ++c.samples;
+    if (c.last_omega_dt > c.max_omega_dt) {
+        c.max_omega_dt = c.last_omega_dt;
+        c.max_at_time_s = time;
+        c.max_at_step = step;
+        c.max_particle_id = n ? particles.id[at] : 0;
+    }
 }
 
 void Simulation::sum_clump_forces() {
@@ -309,6 +345,8 @@ void Simulation::compute_pair_forces() {
     const double range = range_pp_;
     const double h = dt;
     std::size_t active = 0;
+    const bool monitor = monitor_;
+    if (monitor) pair_stiffness_.assign(np, 0.0);
 #pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(np) > kParallelMin)
     for (long kk = 0; kk < static_cast<long>(np); ++kk) {
         const std::size_t k = static_cast<std::size_t>(kk);
@@ -352,6 +390,7 @@ void Simulation::compute_pair_forces() {
             continue;
         }
         ++active;
+        if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
         pair_force_[k] = r.force_on_i;
         pair_torque_i_[k] = r.torque_i;
         pair_torque_j_[k] = r.torque_j;
@@ -390,6 +429,8 @@ void Simulation::compute_wall_forces() {
     const std::vector<Vec3>& hi = geo_hi_;
     const double range = range_pw_;
     const double h = dt;
+    const bool monitor = monitor_;
+    if (monitor) wall_stiffness_.assign(n, 0.0);
 #pragma omp parallel num_threads(nt)
     {
         const int t = thread_id();
@@ -452,6 +493,7 @@ void Simulation::compute_wall_forces() {
                     }
                     particles.force[i] += r.force_on_i;
                     particles.torque[i] += r.torque_i;
+                    if (monitor) wall_stiffness_[i] += r.normal_stiffness_n_m;
                     gf[g] -= r.force_on_i;
                     gt[g] += cross(s.point - geometries[g]->position(), -r.force_on_i);
                     out.push_back(wc);
@@ -492,7 +534,9 @@ std::optional<Diagnosis> Simulation::advance() {
     for (auto& g : geometries) g->advance(h);
     time += h;
     ++step;
+    monitor_ = stiffness_check.interval_steps > 0 && step % stiffness_check.interval_steps == 0;
     compute_forces_at(true);
+    monitor_ = false;
     kick_clumps();
     int bad = 0;
 #pragma omp parallel for schedule(static) reduction(| : bad) if (static_cast<long>(n) > kParallelMin)
@@ -506,7 +550,25 @@ std::optional<Diagnosis> Simulation::advance() {
             !domain.contains(p.x[i]))
             bad = 1;
     }
-    if (bad) return check_state();
+    const StiffnessCheck& sc = stiffness_check;
+    if (bad) {
+        std::optional<Diagnosis> d = check_state();
+        if (d && sc.samples)
+            d->message += fmt::format(" The stiffness check last bounded ω_max Δt by {:.3g} (step {}; largest {:.3g} at step {}): "
+                                      "velocity Verlet is unstable above 2 (undamped), lower with damping.",
+                                      sc.last_omega_dt, sc.last_step, sc.max_omega_dt, sc.max_at_step);
+        return d;
+    }
+    if (sc.abort_above > 0.0 && sc.last_step == step && sc.last_omega_dt > sc.abort_above) {
+        Diagnosis d;
+        d.particle_id = sc.max_particle_id;
+        d.message = fmt::format("stiffness check at t = {:.9g} s (step {}): the contact springs bound ω_max Δt by {:.3g} > {:.3g} "
+                                "(particle {}): the time step is too large for the contact stiffness (the Rayleigh step does not "
+                                "bound EEPA's k1/k2, nor Hertz-type springs at large overlap); lower run.timestep_fraction_of_rayleigh "
+                                "or run.timestep_s",
+                                time, step, sc.last_omega_dt, sc.abort_above, sc.max_particle_id);
+        return d;
+    }
     return std::nullopt;
 }
 
@@ -642,6 +704,11 @@ void Simulation::save_state(BinaryWriter& w) const {
     w.write_vector(p.body_offset);
     w.write_vector(clumps);
     w.end_section();
+    w.begin_section("stiffness_check");
+    const StiffnessCheck& c = stiffness_check;
+    w.write(c.max_omega_dt); w.write(c.max_at_time_s); w.write(c.max_at_step); w.write(c.max_particle_id);
+    w.write(c.last_omega_dt); w.write(c.last_step); w.write(c.samples);
+    w.end_section();
 }
 
 void Simulation::load_state(BinaryReader& r) {
@@ -692,6 +759,12 @@ void Simulation::load_state(BinaryReader& r) {
     p.clump = r.read_vector<std::int32_t>();
     p.body_offset = r.read_vector<Vec3>();
     clumps = r.read_vector<Clump>();
+    r.end_section();
+    r.expect_section("stiffness_check");
+    StiffnessCheck& sc = stiffness_check;
+    sc.max_omega_dt = r.read<double>(); sc.max_at_time_s = r.read<double>(); sc.max_at_step = r.read<std::uint64_t>();
+    sc.max_particle_id = r.read<std::uint64_t>(); sc.last_omega_dt = r.read<double>(); sc.last_step = r.read<std::uint64_t>();
+    sc.samples = r.read<std::uint64_t>();
     r.end_section();
     const std::size_t np = particles.size();
     if (p.species.size() != np || p.x.size() != np || p.torque.size() != np || n.offsets.size() != n.ids_ref.size() + 1 ||

@@ -152,6 +152,11 @@ TEST(Cli, StrictRefusesARunOutsideTheVerifiedRange) {
     const nlohmann::json j = nlohmann::json::parse(in);
     EXPECT_FALSE(j["verification"]["within_verified_range"].get<bool>());
     EXPECT_NEAR(j["verification"]["time_step_fraction_of_rayleigh"].get<double>(), 0.4, 1e-12);
+    // the stiffness time-step check ran (every 50 steps by default) and recorded its bound (0: the
+    // falling particles have not touched yet; the values are checked in tests/dem/test_stiffness_check)
+    EXPECT_GT(j["stiffness_check"]["samples"].get<int>(), 0);
+    EXPECT_GE(j["stiffness_check"]["max_omega_dt"].get<double>(), 0.0);
+    EXPECT_EQ(j["stiffness_check"]["within_limit"].get<bool>(), j["stiffness_check"]["max_omega_dt"].get<double>() <= 1.0);
     std::filesystem::remove_all(dir);
 }
 

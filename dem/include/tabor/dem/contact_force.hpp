@@ -61,6 +61,14 @@ struct ContactResult {
     Vec3 torque_j{};
     double normal_force_n = 0.0;  ///< signed scalar along n (repulsive > 0), damping included
     double contact_radius_m = 0.0;
+    /// Tangent stiffness of the normal spring, an upper bound of dF_el/dδ on the branch the contact
+    /// is on (N/m), for the stiffness time-step check (Simulation::stiffness_check). Hertz, DMT,
+    /// JKR and Thornton–Ning: 2E*a, the Hertz tangent at the contact radius a (JKR's stable branch
+    /// has dF/dδ = 2E*a (2a/R − 3s/2)/(2a/R − s/2) ≤ 2E*a with s = √(2πw/(E*a)); Thornton–Ning's
+    /// plastic loading is softer, its unloading is JKR on R_p). EEPA: n k δ^{n−1} with k = k2 once
+    /// unloaded below δ_max (k1 on the virgin loading branch): k1 and k2 are inputs that the
+    /// Rayleigh step, which knows only E, does not bound.
+    double normal_stiffness_n_m = 0.0;
 };
 
 /// Overlap beyond which (in tension) the law can still act: 0 for Hertz/DMT/hysteretic-on-approach,
@@ -202,9 +210,9 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
 
     const Vec3& n = q.normal;
     const double vn = dot(q.v_rel_contact, n);
-    const double s_n = in.normal == NormalModel::eepa
-                           ? in.eepa.exponent * in.eepa.k1 * std::pow(std::max(d, 0.0), in.eepa.exponent - 1.0)
-                           : 2.0 * es * a;
+    const bool eepa = in.normal == NormalModel::eepa;
+    const double s_n = eepa ? in.eepa.exponent * in.eepa.k1 * std::pow(std::max(d, 0.0), in.eepa.exponent - 1.0) : 2.0 * es * a;
+    r.normal_stiffness_n_m = eepa && d < h.max_overlap_m ? s_n / (1.0 - in.eepa.plasticity_ratio) : s_n;
     const double cn = damping_coefficient(c.damping_beta, s_n, q.m_star_kg);
     const double fn = f_el - cn * vn;
     const double load = std::max(f_el + f_offset - cn * vn, 0.0);  // normal load for the Coulomb cap

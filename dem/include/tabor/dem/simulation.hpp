@@ -76,6 +76,38 @@ public:
     double timestep_fraction = 0.2;  ///< of the Rayleigh step of the smallest particle
     double skin_m = 0.0;             ///< Verlet skin; 0 → 0.2 × largest radius
 
+    /// Stiffness time-step check. The Rayleigh step bounds the time step by the elastic wave speed
+    /// of the material (E, ν, ρ). It bounds the contact springs only while their stiffness scales
+    /// with E at small overlaps; it does not bound laws whose stiffness is an input of its own
+    /// (EEPA's k1, k2 = k1/(1 − λ_p)), nor Hertz-type springs at large overlap in a dense,
+    /// highly coordinated packing (k = 2E*a grows as √δ). Every `interval_steps` steps the check
+    /// bounds the largest natural frequency of the normal contact springs by Gershgorin's theorem
+    /// on M^{-1/2} K M^{-1/2}: for particle i with contact tangent stiffnesses k_c (partner j, or a
+    /// wall of infinite mass),
+    ///     ω_i² ≤ Σ_c k_c (1/m_i + 1/√(m_i m_j))      (wall: k_c/m_i),
+    /// and records ω_max Δt = max_i ω_i Δt. Velocity Verlet is stable for a linear undamped
+    /// oscillator iff ωΔt < 2, and damping lowers that bound: 2(√(1+ζ²) − ζ) for damping ratio ζ
+    /// (1.62 at e = 0.5). The bound is ≥ the true ω_max (exact for one contact between two free
+    /// bodies). It covers the normal springs only: the tangential spring 8G*a scales with the
+    /// material's G as the Rayleigh step does. Clump members count with their body's mass (a lower
+    /// bound for the body's true row sum).
+    /// Runs warn (and --strict runs stop) once the bound exceeds this: half the undamped Verlet
+    /// limit, 0.62 of the limit at e = 0.5; a single contact at δ/R* = 1e-3 sits at ωΔt ≈ 0.13
+    /// at 20 % of the Rayleigh step (the verified fraction), ≈ 0.3 with six such contacts.
+    static constexpr double kStiffnessWarnAbove = 1.0;
+    struct StiffnessCheck {
+        std::uint64_t interval_steps = 50;  ///< 0: off
+        double abort_above = 0.0;           ///< > 0: advance() stops with a diagnosis when ω_max Δt exceeds it
+        // measured (over the whole run; kept in checkpoints)
+        double max_omega_dt = 0.0;          ///< the largest bound seen
+        double max_at_time_s = 0.0;
+        std::uint64_t max_at_step = 0;
+        std::uint64_t max_particle_id = 0;
+        double last_omega_dt = 0.0;         ///< the bound at the latest check
+        std::uint64_t last_step = 0;
+        std::uint64_t samples = 0;
+    } stiffness_check;
+
     // ---- state -------------------------------------------------------------------------------
     Particles particles;
     double time = 0.0;
@@ -153,6 +185,7 @@ private:
     void compute_pair_forces();
     void compute_wall_forces();
     std::string describe_contacts(std::size_t i) const;
+    void measure_stiffness();
 
     bool dirty_ = true;
     bool initialized_ = false;
@@ -160,6 +193,9 @@ private:
     std::size_t pair_contacts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
     std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    bool monitor_ = false;                 ///< this force evaluation feeds the stiffness check
+    std::vector<double> pair_stiffness_;   ///< per neighbour pair: normal tangent stiffness (N/m)
+    std::vector<double> wall_stiffness_;   ///< per particle: Σ of its wall contacts' stiffness (N/m)
     std::vector<Vec3> v_pred_, omega_pred_;  ///< velocities predicted at the force time (damping)
     std::vector<std::vector<WallContact>> wall_scratch_;
     std::vector<std::vector<Vec3>> geo_force_scratch_, geo_torque_scratch_;
