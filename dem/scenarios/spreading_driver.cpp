@@ -49,10 +49,15 @@ public:
     nlohmann::json readout(const RunData& run) const override {
         const Particles& p = run.scenario.sim.particles;
         std::vector<Vec3> x;
-        std::vector<double> r;
+        std::vector<double> r, wv;
+        const std::vector<double> weights = solid_volume_weights(run.scenario.sim);  // clump members: overlaps once
         for (std::size_t i = 0; i < p.size(); ++i)
-            if (p.x[i].z <= max_centre_z_) { x.push_back(p.x[i]); r.push_back(p.radius_m[i]); }
-        const scenarios::SpreadingReadout s = scenarios::measure_spreading(x, r, r_, o_);
+            if (p.x[i].z <= max_centre_z_) {
+                x.push_back(p.x[i]);
+                r.push_back(p.radius_m[i]);
+                wv.push_back(weights[i]);
+            }
+        const scenarios::SpreadingReadout s = scenarios::measure_spreading(x, r, r_, o_, &wv);
         nlohmann::json j;
         j["spreading_ok"] = s.ok;
         if (!s.ok) j["spreading_failure"] = s.reason;

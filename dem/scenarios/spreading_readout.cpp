@@ -143,11 +143,13 @@ double sphere_box_volume(const Vec3& c, double r, double x0, double x1, double y
 
 SpreadingReadout measure_spreading(const std::vector<Vec3>& positions,
                                    const std::vector<double>& radii,
-                                   const SpreadingRegion& reg, const SpreadingOptions& opt) {
+                                   const SpreadingRegion& reg, const SpreadingOptions& opt,
+                                   const std::vector<double>* volume_weights) {
     SpreadingReadout out;
     const double Lx = reg.x_max_m - reg.x_min_m, Ly = reg.y_max_m - reg.y_min_m;
     const double T = reg.layer_thickness_m;
     if (positions.size() != radii.size()) { out.reason = "positions and radii differ in size"; return out; }
+    if (volume_weights && volume_weights->size() != radii.size()) { out.reason = "volume weights and radii differ in size"; return out; }
     if (!(Lx > 0.0 && Ly > 0.0)) { out.reason = "empty build-plate region"; return out; }
     if (!(T > 0.0)) { out.reason = "layer thickness must be > 0"; return out; }
     if (!(opt.cell_size_m > 0.0)) { out.reason = "cell size must be > 0"; return out; }
@@ -184,7 +186,10 @@ SpreadingReadout measure_spreading(const std::vector<Vec3>& positions,
                 const double top = c.z + std::sqrt(r * r - d * d) - z0;
                 out.cell_surface_height_m[cell] = std::max(out.cell_surface_height_m[cell], top);
                 const double v = sphere_box_volume(c, r, rx0, rx1, ry0, ry1, z0, z1, opt.quadrature_points);
-                if (v > 0.0) { out.cell_solid_volume_m3[cell] += v; touched = true; }
+                if (v > 0.0) {
+                    out.cell_solid_volume_m3[cell] += volume_weights ? v * (*volume_weights)[p] : v;
+                    touched = true;
+                }
             }
         }
         if (touched) ++out.particles_touching;

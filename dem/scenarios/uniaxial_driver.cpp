@@ -71,9 +71,12 @@ public:
         nlohmann::json j;
         j["bed_cross_section_m2"] = area_;
         const Particles& p = run.scenario.sim.particles;
-        double vs = 0.0;
-        for (double r : p.radius_m) vs += 4.0 / 3.0 * M_PI * r * r * r;
-        j["particles"] = p.size();
+        const double vs = solid_volume_m3(run.scenario.sim);  // a clump's union volume counted once
+        const std::size_t clumps = run.scenario.sim.clumps.size();
+        std::size_t members = 0;
+        for (const Clump& c : run.scenario.sim.clumps) members += c.count;
+        j["particles"] = p.size() - members + clumps;  // bodies: free spheres + clumps
+        if (clumps) j["member_spheres"] = p.size();
         j["solid_volume_m3"] = vs;
 
         // consolidation: the last row of the compaction stage

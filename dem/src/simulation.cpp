@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <functional>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -806,6 +807,29 @@ double Simulation::max_speed() const {
     double v2 = 0.0;
     for (const Vec3& v : particles.v) v2 = std::max(v2, norm2(v));
     return std::sqrt(v2);
+}
+
+std::vector<double> solid_volume_weights(const Simulation& sim) {
+    const Particles& p = sim.particles;
+    std::vector<double> w(p.size(), 1.0);
+    for (const Clump& c : sim.clumps) {
+        double members = 0.0;
+        for (std::uint32_t i = c.first; i < c.first + c.count; ++i) members += p.radius_m[i] * p.radius_m[i] * p.radius_m[i];
+        members *= 4.0 / 3.0 * std::numbers::pi;
+        const double body = std::numbers::pi / 6.0 * c.diameter_m * c.diameter_m * c.diameter_m;
+        for (std::uint32_t i = c.first; i < c.first + c.count; ++i) w[i] = members > 0.0 ? body / members : 0.0;
+    }
+    return w;
+}
+
+double solid_volume_m3(const Simulation& sim) {
+    const std::vector<double> w = solid_volume_weights(sim);
+    double v = 0.0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        const double r = sim.particles.radius_m[i];
+        v += w[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    }
+    return v;
 }
 
 }  // namespace tabor::dem

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 #include "support/run_file.hpp"
@@ -476,4 +477,26 @@ TEST(ClumpScenario, ParaViewOutputAndRestartBitwise) {
     ASSERT_EQ(run_file(file, dir / "c", 1).status, dem::RunStatus::finished);
     EXPECT_TRUE(slurp(dir / "a" / "checkpoint.tabor") == slurp(dir / "c" / "checkpoint.tabor")) << "1 and 2 threads differ";
     std::filesystem::remove_all(dir);
+}
+
+// Solid volume of clumps: the members of a pair overlap, so Σ (4/3)π r³ over them exceeds the
+// body's volume π d³/6 (d: the volume-equivalent diameter); the weights of
+// dem::solid_volume_weights count the union once (uniaxial porosity, spreading packing). A free
+// sphere beside it keeps weight 1.
+TEST(ClumpEngine, SolidVolumeCountsTheUnionOnce) {
+    const double d = 60e-6;
+    auto sim = clump_sim(dem::make_clump_shape("pair", dem::pair_template(1.5)), d);
+    sim->species.push_back({"s", pa6(), dem::SizeDistribution::mono(d)});
+    sim->table = dem::InteractionTable({pa6(), pa6()}, {});
+    sim->add_clump(0, d, {0, 0, 0}, dem::axis_angle({0, 1, 0}, 0.3));
+    sim->add_particle(1, 0.5 * d, {3 * d, 0, 0});
+    double members = 0.0;
+    for (std::size_t i = 0; i < 2; ++i) members += 4.0 / 3.0 * std::numbers::pi * std::pow(sim->particles.radius_m[i], 3);
+    const double body = std::numbers::pi / 6.0 * d * d * d;
+    ASSERT_GT(members, 1.05 * body) << "the pair's members must overlap for this test to mean anything";
+    const std::vector<double> w = dem::solid_volume_weights(*sim);
+    ASSERT_EQ(w.size(), 3u);
+    EXPECT_NEAR(w[0], body / members, 1e-15);
+    EXPECT_EQ(w[2], 1.0);
+    EXPECT_NEAR(dem::solid_volume_m3(*sim), 2.0 * body, 1e-12 * body);
 }

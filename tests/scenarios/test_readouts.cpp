@@ -463,6 +463,14 @@ TEST(SpreadingReadout, SquareMonolayerHasAnalyticPacking) {
     const double seg = sc::sphere_slab_volume(kR, kR, 0, 1.5 * kR);
     EXPECT_NEAR(sc::measure_spreading(c.pos, c.rad, thin, o).packing_fraction_mean,
                 seg / (4 * kR * kR * 1.5 * kR), 1e-10);
+    // Volume weights (clump members, dem::solid_volume_weights) scale each sphere's solid volume:
+    // weight 0.8 on every sphere gives 0.8 π/6; a wrong-sized weight vector is refused.
+    const std::vector<double> w(c.pos.size(), 0.8);
+    EXPECT_NEAR(sc::measure_spreading(c.pos, c.rad, reg, o, &w).packing_fraction_mean, 0.8 * kPi / 6, 1e-10);
+    const std::vector<double> short_w(c.pos.size() - 1, 1.0);
+    const auto bad = sc::measure_spreading(c.pos, c.rad, reg, o, &short_w);
+    EXPECT_FALSE(bad.ok);
+    EXPECT_NE(bad.reason.find("weights"), std::string::npos) << bad.reason;
 }
 
 TEST(SpreadingReadout, PeriodicHexagonalMonolayerWithCellsCuttingSpheres) {

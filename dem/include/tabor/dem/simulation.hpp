@@ -204,4 +204,13 @@ private:
     std::vector<WallContact> wall_old_;
 };
 
+/// Per-particle weight of its sphere volume in a solid-volume sum: 1 for a free sphere; for a clump
+/// member, (clump volume π d³/6) / (Σ of its members' sphere volumes), so that Σ_i w_i (4/3)π r_i³
+/// counts each clump's union volume once (the members overlap). Used by the uniaxial porosity and
+/// the spreading packing fraction; within one clump the overlap is spread evenly over the members.
+std::vector<double> solid_volume_weights(const Simulation& sim);
+
+/// Σ_i w_i (4/3)π r_i³ with the weights above: the solid volume of all bodies (m³).
+double solid_volume_m3(const Simulation& sim);
+
 }  // namespace tabor::dem

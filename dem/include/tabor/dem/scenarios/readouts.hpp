@@ -251,10 +251,13 @@ struct SpreadingReadout {
 /// Packing fraction = solid volume / (cell area * thickness). Coverage, roughness (over covered
 /// cells), empty patches (4-connectivity, periodic where the region is) and masses as in the
 /// field comments.
+/// volume_weights (optional, one per sphere): multiplies each sphere's solid volume (clump
+/// members: dem::solid_volume_weights, so that overlapping members count once).
 SpreadingReadout measure_spreading(const std::vector<Vec3>& positions,
                                    const std::vector<double>& radii,
                                    const SpreadingRegion& region,
-                                   const SpreadingOptions& options);
+                                   const SpreadingOptions& options,
+                                   const std::vector<double>* volume_weights = nullptr);
 
 /// Exact area of the disc of radius rho centred at (cx, cy) intersected with the rectangle
 /// [x0, x1] x [y0, y1] (m^2).
