@@ -58,6 +58,7 @@ PairCoefficients make_coefficients(const Material& a, const Material& b, const I
     c.jkr_c = (in.work_of_adhesion_j_m2 > 0.0 && std::isfinite(c.e_star_pa) && c.e_star_pa > 0.0)
                   ? std::sqrt(2.0 * std::numbers::pi * in.work_of_adhesion_j_m2 / c.e_star_pa)
                   : 0.0;
+    c.tangential_damping_ratio = c.e_star_pa > 0.0 ? std::sqrt(4.0 * c.g_star_pa / c.e_star_pa) : 0.0;
     return c;
 }
 }  // namespace

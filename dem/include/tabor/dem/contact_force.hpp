@@ -224,14 +224,15 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
         const Vec3 vt = q.v_rel_contact - vn * n;
         // rotate the stored spring into the current tangent plane, keeping its length
         Vec3 xi = h.tangential_displacement_m;
-        const double len0 = norm(xi);
+        const double len0_sq = norm2(xi);
         xi -= dot(xi, n) * n;
-        const double len1 = norm(xi);
-        if (len1 > 0.0) xi *= len0 / len1;
+        const double len1_sq = norm2(xi);
+        if (len1_sq > 0.0) xi *= std::sqrt(len0_sq / len1_sq);
         const Vec3 vi = q.v_rel_increment;
         xi += (vi - dot(vi, n) * n) * dt;
         const double s_t = 8.0 * c.g_star_pa * a;
-        const double ct = damping_coefficient(c.damping_beta, s_t, q.m_star_kg);
+        // c_t ∝ √(S_t m*) = c_n √(S_t/S_n) = c_n √(4G*/E*) wherever S_n = 2E*a (all but EEPA)
+        const double ct = eepa ? damping_coefficient(c.damping_beta, s_t, q.m_star_kg) : cn * c.tangential_damping_ratio;
         ft = -s_t * xi - ct * vt;
         const double cap = in.sliding_friction * load;
         const double ftn = norm(ft);

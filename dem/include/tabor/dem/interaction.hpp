@@ -63,6 +63,7 @@ struct PairCoefficients {
     double g_star_pa = 0.0;  ///< G*
     double damping_beta = 0.0;  ///< EDEM's β = ln e/√(ln²e + π²) of `in.restitution` (≤ 0)
     double jkr_c = 0.0;         ///< √(2πw/E*) (m^{1/2}) of the JKR laws (contact::jkr_sqrt_radius_newton)
+    double tangential_damping_ratio = 0.0;  ///< √(4G*/E*) = √(S_t/S_n) for S_t = 8G*a, S_n = 2E*a: c_t = c_n × this
 };
 
 /// Interaction table: `species × species` and `species × geometry` entries.
