@@ -51,6 +51,7 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
 endif()
 
+add_subdirectory(coupling)
 add_subdirectory(dem)
 if(TABOR_WITH_FEM)
   add_subdirectory(fem_reference)

@@ -153,6 +153,12 @@ int cmd_contact(const ContactOptions& o) {
         fmt::print(stderr, "tabor contact: --law: {}\n", e.what());
         return 2;
     }
+    if (in.normal == NormalModel::tabulated) {
+        fmt::print(stderr, "tabor contact: --law tabulated: needs a table file and z0, which this command has no options for; use it in a "
+                           "DEM input ([[interactions]] normal_model = \"tabulated\", tabulated_law_file, equilibrium_distance_m) or see "
+                           "tabor verify --case tabulated_pull_off\n");
+        return 2;
+    }
     if (in.normal == NormalModel::thornton_ning || in.normal == NormalModel::eepa) {
         // their force depends on the contact's history (the largest overlap) and on parameters this
         // command has no options for; their loops are traced by `tabor verify --case plastic_*_loop`

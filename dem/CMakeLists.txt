@@ -10,7 +10,7 @@ target_include_directories(tabor_dem PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(tabor_dem PRIVATE ${TABOR_WARNINGS})
 target_compile_definitions(tabor_dem PUBLIC TABOR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(tabor_dem PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(tabor_dem PUBLIC tabor::coupling tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 if(TABOR_WITH_OPENMP)
   target_link_libraries(tabor_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()

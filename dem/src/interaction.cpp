@@ -15,8 +15,9 @@ NormalModel parse_normal_model(std::string_view name) {
     if (name == "dmt") return NormalModel::dmt;
     if (name == "thornton_ning") return NormalModel::thornton_ning;
     if (name == "eepa") return NormalModel::eepa;
+    if (name == "tabulated") return NormalModel::tabulated;
     throw std::invalid_argument("unknown normal model '" + std::string(name) +
-                                "' (expected one of: hertz, jkr_edem_v1, jkr_hysteretic, dmt, thornton_ning, eepa)");
+                                "' (expected one of: hertz, jkr_edem_v1, jkr_hysteretic, dmt, thornton_ning, eepa, tabulated)");
 }
 
 RollingModel parse_rolling_model(std::string_view name) {
@@ -35,6 +36,7 @@ std::string_view to_string(NormalModel m) {
         case NormalModel::dmt: return "dmt";
         case NormalModel::thornton_ning: return "thornton_ning";
         case NormalModel::eepa: return "eepa";
+        case NormalModel::tabulated: return "tabulated";
     }
     return "?";
 }

@@ -182,7 +182,22 @@ void read_interaction_fields(const TableReader& t, InteractionChange& c) {
         c.work_of_adhesion_j_m2 = contact::work_of_adhesion_from_edem_interfacial_energy(t.non_negative("edem_interfacial_energy_j_m2"));
     if (t.has("normal_model"))
         c.normal = parse_normal_model(
-            t.choice("normal_model", {"hertz", "jkr_edem_v1", "jkr_hysteretic", "dmt", "thornton_ning", "eepa"}));
+            t.choice("normal_model", {"hertz", "jkr_edem_v1", "jkr_hysteretic", "dmt", "thornton_ning", "eepa", "tabulated"}));
+    // tabulated (coupling/tabulated_law.hpp): the FEM table (path relative to this input file), the
+    // LJ range z0 of the pair, and the allowed relative difference of a contact's μ from the table's
+    if (t.has("tabulated_law_file")) {
+        std::filesystem::path file = t.string("tabulated_law_file");
+        if (file.is_relative()) file = std::filesystem::path(t.file()).parent_path() / file;
+        try {
+            c.tabulated = std::make_shared<const coupling::TabulatedLaw>(coupling::read_tabulated_law(file));
+        } catch (const coupling::TableError& e) {
+            throw ConfigError(t.file(), t.line_of("tabulated_law_file"), t.key_path("tabulated_law_file"),
+                              "a readable tabulated law (CSV written by `tabor fem`)", e.what());
+        }
+        c.tabulated_law_file = file.string();
+    }
+    if (t.has("equilibrium_distance_m")) c.equilibrium_distance_m = t.in_range("equilibrium_distance_m", 0.0, false, INFINITY, true);
+    if (t.has("tabulated_tabor_tolerance")) c.tabulated_tabor_tolerance = t.in_range("tabulated_tabor_tolerance", 0.0, false, INFINITY, true);
     if (t.has("rolling_model")) c.rolling = parse_rolling_model(t.choice("rolling_model", {"none", "type_a", "type_c"}));
     // Thornton–Ning: the limiting contact pressure (Pa)
     if (t.has("yield_pressure_pa")) c.yield_pressure_pa = t.in_range("yield_pressure_pa", 0.0, true, INFINITY, true);
@@ -197,7 +212,7 @@ void read_interaction_fields(const TableReader& t, InteractionChange& c) {
     for (const char* k : {"restitution", "sliding_friction", "rolling_friction", "rolling_damping_ratio", "work_of_adhesion_j_m2",
                           "edem_interfacial_energy_j_m2", "normal_model", "rolling_model", "yield_pressure_pa", "eepa_k1_n_per_m_pow_n",
                           "eepa_plasticity_ratio", "eepa_exponent", "eepa_constant_pull_off_n", "eepa_adhesion_stiffness_n_per_m_pow_chi",
-                          "eepa_adhesion_exponent"})
+                          "eepa_adhesion_exponent", "tabulated_law_file", "equilibrium_distance_m", "tabulated_tabor_tolerance"})
         (void)t.has(k);
 }
 
@@ -216,6 +231,22 @@ void check_law_keys(const TableReader& t, NormalModel law) {
                           "eepa_adhesion_stiffness_n_per_m_pow_chi", "eepa_adhesion_exponent"})
         if (!eepa && t.has(k))
             t.fail(k, "no EEPA parameter: it is used by normal_model = \"eepa\" only",
+                   std::string("normal_model = \"") + std::string(to_string(law)) + "\"");
+    const bool tab = law == NormalModel::tabulated;
+    if (tab) {
+        if (!t.has("tabulated_law_file"))
+            t.fail("tabulated_law_file", "the path of a tabulated law CSV (required by normal_model = \"tabulated\"; `tabor fem` writes "
+                   "tabulated_law.csv, data/fem_tables/ has some)", "nothing");
+        if (!t.has("equilibrium_distance_m"))
+            t.fail("equilibrium_distance_m", "the Lennard-Jones range z0 in m (required by normal_model = \"tabulated\": with w, R*, E* it "
+                   "gives each contact's Tabor parameter)", "nothing");
+        if (!t.has("work_of_adhesion_j_m2") && !t.has("edem_interfacial_energy_j_m2"))
+            t.fail("work_of_adhesion_j_m2", "a work of adhesion > 0 (required by normal_model = \"tabulated\": the table is in units of "
+                   "pi w R*)", "nothing");
+    }
+    for (const char* k : {"tabulated_law_file", "equilibrium_distance_m", "tabulated_tabor_tolerance"})
+        if (!tab && t.has(k))
+            t.fail(k, "no tabulated-law parameter: it is used by normal_model = \"tabulated\" only",
                    std::string("normal_model = \"") + std::string(to_string(law)) + "\"");
     if (eepa && (t.has("work_of_adhesion_j_m2") || t.has("edem_interfacial_energy_j_m2")))
         t.fail(t.has("work_of_adhesion_j_m2") ? "work_of_adhesion_j_m2" : "edem_interfacial_energy_j_m2",
@@ -569,6 +600,9 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         for (const TableReader& c : t.tables("interactions")) {
             InteractionChange fields;
             read_interaction_fields(c, fields);
+            if (fields.normal && *fields.normal == NormalModel::tabulated && !(fields.tabulated && fields.equilibrium_distance_m))
+                c.fail(fields.tabulated ? "equilibrium_distance_m" : "tabulated_law_file",
+                       "tabulated_law_file and equilibrium_distance_m with a stage's switch to normal_model = \"tabulated\"", "not both");
             for (InteractionChange e : resolve_between(c, names)) {
                 InteractionChange f = fields;
                 f.wall = e.wall;
@@ -617,6 +651,10 @@ Interaction InteractionChange::apply(Interaction in) const {
     if (eepa_constant_pull_off_n) in.eepa.constant_pull_off_n = *eepa_constant_pull_off_n;
     if (eepa_adhesion_stiffness) in.eepa.adhesion_stiffness = *eepa_adhesion_stiffness;
     if (eepa_adhesion_exponent) in.eepa.adhesion_exponent = *eepa_adhesion_exponent;
+    if (tabulated) in.tabulated = tabulated;
+    if (tabulated_law_file) in.tabulated_law_file = *tabulated_law_file;
+    if (equilibrium_distance_m) in.equilibrium_distance_m = *equilibrium_distance_m;
+    if (tabulated_tabor_tolerance) in.tabulated_tabor_tolerance = *tabulated_tabor_tolerance;
     return in;
 }
 

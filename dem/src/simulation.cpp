@@ -6,6 +6,7 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -300,6 +301,24 @@ void Simulation::kick_clumps() {
     }
 }
 
+namespace {
+/// The message for a contact that left the validity of the tabulated law (thrown after the force
+/// loop: exceptions do not cross the OpenMP region).
+std::string tabulated_law_error(const ContactResult& r, const PairCoefficients& c, const std::string& who, double rstar, double overlap) {
+    const auto& law = *c.in.tabulated;
+    if (r.law_error == ContactResult::LawError::above_table)
+        return fmt::format("tabulated law '{}': contact {} (R* = {:.4g} m, overlap {:.4g} m) reached delta_bar = {:.4g}, above the table's "
+                           "deepest state delta_max_bar = {:.4g} (table range [{:.4g}, {:.4g}]): extend the FEM path "
+                           "(tabor fem, [path] delta_max_maugis) or use another law",
+                           c.in.tabulated_law_file, who, rstar, overlap, r.law_error_value, law.delta_max(), law.delta_min(), law.delta_max());
+    return fmt::format("tabulated law '{}': contact {} (R* = {:.4g} m, E* = {:.4g} Pa, w = {:.4g} J/m², z0 = {:.4g} m) has Tabor "
+                       "parameter {:.4g}, but the table is for {:.4g} (allowed relative difference {:.3g}): a table serves one μ; "
+                       "make one for this μ with tabor fem",
+                       c.in.tabulated_law_file, who, rstar, c.e_star_pa, c.in.work_of_adhesion_j_m2, c.in.equilibrium_distance_m,
+                       r.law_error_value, law.tabor_parameter(), c.in.tabulated_tabor_tolerance);
+}
+}  // namespace
+
 void Simulation::compute_pair_forces() {
     const std::size_t np = neighbors.pair_count();
     pair_force_.resize(np);
@@ -346,6 +365,15 @@ void Simulation::compute_pair_forces() {
         q.omega_rel_increment = p.omega[i] - p.omega[j];
         const PairCoefficients& c = table.pair(static_cast<std::size_t>(p.species[i]), static_cast<std::size_t>(p.species[j]));
         const ContactResult r = evaluate_contact(c, q, hist, h);
+        if (r.law_error != ContactResult::LawError::none) {
+#pragma omp critical(tabor_law_error)
+            if (law_error_.empty())
+                law_error_ = tabulated_law_error(r, c,
+                                                 fmt::format("between particles {} and {} (species '{}' and '{}')", p.id[i], p.id[j],
+                                                             species[static_cast<std::size_t>(p.species[i])].name,
+                                                             species[static_cast<std::size_t>(p.species[j])].name),
+                                                 q.r_star_m, q.overlap_m);
+        }
         if (!r.active) {
             if (!hist.remembered) hist = ContactState{};
             pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
@@ -357,6 +385,7 @@ void Simulation::compute_pair_forces() {
         pair_torque_j_[k] = r.torque_j;
     }
     pair_contacts_ = active;
+    if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));
 }
 
 void Simulation::compute_wall_forces() {
@@ -446,6 +475,14 @@ void Simulation::compute_wall_forces() {
                     q.v_rel_increment = particles.v[i] + cross(particles.omega[i], -s.distance * s.normal) - vw;
                     q.omega_rel_increment = particles.omega[i] - q.omega_j;
                     const ContactResult r = evaluate_contact(c, q, wc.state, h);
+                    if (r.law_error != ContactResult::LawError::none) {
+#pragma omp critical(tabor_law_error)
+                        if (law_error_.empty())
+                            law_error_ = tabulated_law_error(r, c,
+                                                             fmt::format("of particle {} (species '{}') with geometry '{}'", particles.id[i],
+                                                                         species[static_cast<std::size_t>(sp)].name, geometries[g]->name()),
+                                                             q.r_star_m, q.overlap_m);
+                    }
                     if (!r.active) {
                         if (wc.state.remembered) out.push_back(wc);  // no force, but the record is kept
                         continue;
@@ -464,6 +501,7 @@ void Simulation::compute_wall_forces() {
         wall_contacts.insert(wall_contacts.end(), wall_scratch_[t].begin(), wall_scratch_[t].end());
         for (std::size_t g = 0; g < ng; ++g) geometries[g]->add_wrench(geo_force_scratch_[t][g], geo_torque_scratch_[t][g]);
     }
+    if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));
 }
 
 std::optional<Diagnosis> Simulation::advance() {
@@ -580,6 +618,26 @@ void write_interaction(BinaryWriter& w, const Interaction& in) {
     w.write(in.eepa.constant_pull_off_n);
     w.write(in.eepa.adhesion_stiffness);
     w.write(in.eepa.adhesion_exponent);
+    // checkpoint version 6: the tabulated law, its data included (a restart does not need the file)
+    w.write(in.tabulated_law_file);
+    w.write(in.equilibrium_distance_m);
+    w.write(in.tabulated_tabor_tolerance);
+    w.write(static_cast<std::uint64_t>(in.tabulated ? 1 : 0));
+    if (in.tabulated) {
+        const coupling::TabulatedLaw& t = *in.tabulated;
+        w.write(t.tabor_parameter());
+        auto radius = [&](coupling::Branch b, const std::vector<double>& x) {
+            std::vector<double> a;
+            for (double xi : x) a.push_back(t.on_branch(b, xi).contact_radius_bar);
+            return a;
+        };
+        w.write_vector(t.approach_force().x());
+        w.write_vector(t.approach_force().y());
+        w.write_vector(radius(coupling::Branch::approach, t.approach_force().x()));
+        w.write_vector(t.contact_force().x());
+        w.write_vector(t.contact_force().y());
+        w.write_vector(radius(coupling::Branch::contact, t.contact_force().x()));
+    }
 }
 Interaction read_interaction(BinaryReader& r) {
     Interaction in;
@@ -597,6 +655,17 @@ Interaction read_interaction(BinaryReader& r) {
     in.eepa.constant_pull_off_n = r.read<double>();
     in.eepa.adhesion_stiffness = r.read<double>();
     in.eepa.adhesion_exponent = r.read<double>();
+    in.tabulated_law_file = r.read<std::string>();
+    in.equilibrium_distance_m = r.read<double>();
+    in.tabulated_tabor_tolerance = r.read<double>();
+    if (r.read<std::uint64_t>() != 0) {
+        const double mu = r.read<double>();
+        auto ax = r.read_vector<double>(), af = r.read_vector<double>(), aa = r.read_vector<double>();
+        auto cx = r.read_vector<double>(), cf = r.read_vector<double>(), ca = r.read_vector<double>();
+        auto law = std::make_shared<coupling::TabulatedLaw>(mu, ax, af, aa, cx, cf, ca);
+        law->source_file = in.tabulated_law_file;
+        in.tabulated = std::move(law);
+    }
     return in;
 }
 }  // namespace

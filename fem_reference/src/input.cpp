@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "tabor/coupling/parameter_map.hpp"
 #include "tabor/dem/config.hpp"
 #include "tabor/dem/contact_laws.hpp"
 
@@ -230,6 +231,31 @@ nlohmann::json fem_summary_json(const FemRun& run, const FemResult& r) {
     return j;
 }
 
+coupling::TabulatedLaw tabulated_law_from_fem(const FemProblem& p, const FemResult& r, const std::string& source) {
+    if (p.law != SurfaceLaw::lennard_jones) throw std::invalid_argument("tabulated law: needs the Lennard-Jones surface law");
+    if (!r.completed) throw std::invalid_argument("tabulated law: the FEM path did not complete (" + r.message + ")");
+    const coupling::MaugisScales sc = coupling::maugis_scales(
+        {p.contact.effective_radius_m, p.contact.effective_modulus_pa, p.work_of_adhesion_j_m2, p.equilibrium_distance_m});
+    const double as = std::sqrt(sc.approach_m * p.contact.effective_radius_m);
+    std::vector<coupling::PathPoint> path;
+    for (const auto& pt : r.points)
+        path.push_back({pt.delta_m / sc.approach_m, pt.force_n / sc.force_n, pt.contact_radius_m / as, pt.branch, pt.after_jump});
+    std::map<std::string, std::string> meta;
+    auto num = [](double v) { return fmt::format("{:.10g}", v); };
+    meta["units"] = "delta_bar = overlap/(pi^2 w^2 R*/K^2)^(1/3), force_bar = F/(pi w R*), contact_radius_bar = a/(pi w R*^2/K)^(1/3), K = 4E*/3 (Maugis 1992)";
+    meta["approach_offset"] = "the LJ surfaces rest at gap z0: the half-space theories' approach is delta_bar + z0_over_delta_scale";
+    meta["z0_over_delta_scale"] = num(sc.z0_over_approach);
+    meta["fem_work_of_adhesion_j_m2"] = num(p.work_of_adhesion_j_m2);
+    meta["fem_equilibrium_distance_m"] = num(p.equilibrium_distance_m);
+    meta["fem_effective_radius_m"] = num(p.contact.effective_radius_m);
+    meta["fem_effective_modulus_pa"] = num(p.contact.effective_modulus_pa);
+    meta["fem_dofs"] = std::to_string(r.n_dofs);
+    meta["fem_band_cell_m"] = num(r.band_cell_m);
+    if (!source.empty()) meta["source"] = source;
+    coupling::TabulatedLaw law = coupling::tabulated_law_from_path(sc.tabor_parameter, path, meta);
+    return law;
+}
+
 void write_fem_outputs(const FemRun& run, const FemResult& r, const std::filesystem::path& out_dir) {
     std::filesystem::create_directories(out_dir);
     const auto csv = out_dir / "fem_curve.csv", js = out_dir / "fem_summary.json";
@@ -249,6 +275,40 @@ void write_fem_outputs(const FemRun& run, const FemResult& r, const std::filesys
     }
     std::filesystem::rename(csv_tmp, csv);
     std::filesystem::rename(js_tmp, js);
+    const FemProblem& p = run.problem;
+    if (p.law == SurfaceLaw::lennard_jones && r.completed && p.path.delta_end_m < p.path.delta_max_m) {
+        const coupling::TabulatedLaw law = tabulated_law_from_fem(p, r, "tabor fem " + run.file + " (run " + run.name + ")");
+        coupling::write_tabulated_law(out_dir / "tabulated_law.csv", law);
+        const coupling::MaugisScales sc = coupling::maugis_scales(
+            {p.contact.effective_radius_m, p.contact.effective_modulus_pa, p.work_of_adhesion_j_m2, p.equilibrium_distance_m});
+        nlohmann::json j;
+        j["format"] = "tabor tabulated normal law v1 (coupling/include/tabor/coupling/tabulated_law.hpp)";
+        j["table"] = "tabulated_law.csv";
+        j["source_input"] = run.file;
+        j["run_name"] = run.name;
+        j["tabor_parameter"] = law.tabor_parameter();
+        j["work_of_adhesion_j_m2"] = p.work_of_adhesion_j_m2;
+        j["equilibrium_distance_m"] = p.equilibrium_distance_m;
+        j["effective_radius_m"] = p.contact.effective_radius_m;
+        j["effective_modulus_pa"] = p.contact.effective_modulus_pa;
+        j["force_scale_n"] = sc.force_n;
+        j["delta_scale_m"] = sc.approach_m;
+        j["contact_radius_scale_m"] = sc.contact_radius_m;
+        j["z0_over_delta_scale"] = sc.z0_over_approach;
+        j["delta_min_bar"] = law.delta_min();
+        j["jump_in_delta_bar"] = law.jump_in_delta();
+        j["jump_out_delta_bar"] = law.jump_out_delta();
+        j["delta_max_bar"] = law.delta_max();
+        j["pull_off_force_bar"] = law.pull_off_force_bar();
+        j["force_bar_at_delta_min"] = law.approach_force().y().front();
+        j["rows"] = {{"approach", law.approach_force().x().size()}, {"contact", law.contact_force().x().size()}};
+        j["fem"] = {{"dofs", r.n_dofs}, {"cells", r.n_cells}, {"band_cell_m", r.band_cell_m}, {"wall_time_s", r.wall_time_s}};
+        std::ofstream f(out_dir / "tabulated_law.json.tmp");
+        f << j.dump(2) << "\n";
+        if (!f) throw std::runtime_error("cannot write tabulated_law.json");
+        f.close();
+        std::filesystem::rename(out_dir / "tabulated_law.json.tmp", out_dir / "tabulated_law.json");
+    }
 }
 
 }  // namespace tabor::fem

@@ -566,6 +566,9 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
     res.total_newton_iterations += its;
     record(d0, +1, its, false);
 
+    // The last state on the separated (approach) side before the jump-in: the starting guess for
+    // the state after a jump-out (see the jump below).
+    Vector<double> separated_state;
     // One branch from `from` to `to` (nominal steps), with step halving and jump handling.
     auto branch = [&](double from, double to, int sign, bool log_steps) -> bool {
         const int n = p.path.steps_per_branch;
@@ -592,7 +595,15 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 res.total_newton_iterations += it;
                 Vector<double> diff = trial;
                 diff -= u;
-                const bool small_change = !lj || solver.max_surface_dz(diff) <= 3.0 * std::abs(target - d) + s.z0;
+                // A step is on the same branch if the surface moved by little AND the force changed
+                // by less than the jump threshold (0.05 πwR*, the one below): at μ ≈ 1 the neck
+                // that forms at the jump-in lifts the surface by less than z0, so the displacement
+                // test alone let a full step straddle the jump-in (measured: μ = 1, a step of
+                // 0.05 Δ̄ took F from −0.56 to −1.41 πwR* with no jump recorded).
+                const double jump_force = std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m * 0.05;
+                const bool small_change =
+                    !lj || (solver.max_surface_dz(diff) <= 3.0 * std::abs(target - d) + s.z0 &&
+                            (!ok || std::abs(solver.surface(trial, target, nullptr, nullptr, false).force * Fs - res.points.back().force_n) < jump_force));
                 if (ok && small_change) {
                     u_prev = u;
                     d_prev = d;
@@ -616,14 +627,43 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 const double pi_before = solver.potential(u, d);
                 // energy at the new δ from the old state is what the system holds just after the imposed step
                 if (!ok) {
-                    trial = u;
-                    if (!solver.minimise(trial, target, tol, p.minimise_max_iterations, cap, it)) {
+                    // Jump-out (unloading): the neck snaps and the surfaces fall back to the separated
+                    // branch. Minimising Π from the fold state crawls here (measured: μ = 5, 18686
+                    // dofs, 400 iterations moved the surface by < 1e-3 z0): the convexified tangent is
+                    // dominated by the stiff repulsive core of the contact zone, so its descent
+                    // direction barely peels the neck. The separated equilibrium is instead found at
+                    // once by Newton from a separated state — the last one before the jump-in, or the
+                    // rigid far-field state u = 0 — and accepted if it converges below the fold's
+                    // energy Π(u_fold; δ_target) (a jump goes downhill) with a different force.
+                    bool found = false;
+                    if (sign < 0 && lj) {
+                        std::vector<Vector<double>> guesses;
+                        if (separated_state.size() == u.size()) guesses.push_back(separated_state);
+                        guesses.push_back(solver.zero());
+                        const double pi_fold = solver.potential(u, target);
+                        for (const auto& g : guesses) {
+                            trial = g;
+                            int itg = 0;
+                            const bool conv = solver.newton(trial, target, tol, p.newton_max_iterations, cap, itg);
+                            res.total_newton_iterations += itg;
+                            if (!conv) continue;
+                            const double f_g = solver.surface(trial, target, nullptr, nullptr, false).force * Fs;
+                            if (solver.potential(trial, target) < pi_fold &&
+                                std::abs(f_g - j.force_before_n) >= 0.05 * std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m) {
+                                found = true;
+                                it = itg;
+                                break;
+                            }
+                        }
+                    }
+                    if (!found) trial = u;
+                    if (!found && !solver.minimise(trial, target, tol, p.minimise_max_iterations, cap, it)) {
                         char buf[160];
                         std::snprintf(buf, sizeof buf, "no equilibrium found after a jump at delta = %.6e m", target * ell);
                         res.message = buf;
                         return false;
                     }
-                    res.total_newton_iterations += it;
+                    if (!found) res.total_newton_iterations += it;
                 }
                 const double pi_after = solver.potential(trial, target);
                 // A real jump changes the force by a finite amount; a "fold" whose new state is
@@ -644,6 +684,7 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 }
                 d_prev = std::numeric_limits<double>::quiet_NaN();  // no secant across a jump
                 last_step = std::numeric_limits<double>::quiet_NaN();
+                if (sign > 0) separated_state = u;  // the last separated state, before the jump-in
                 u = trial;
                 d = target;
                 const FemPoint pt = record(d, sign, it, true);

@@ -642,3 +642,42 @@ TEST_F(ConfigErrors, LognormalWithFinesDownToAStatedMinimum) {
     const std::string ln0 = replace(kBase, tg, "{ kind = \"lognormal\", d10_m = 25e-6, d50_m = 55e-6, d90_m = 95e-6, max_m = 95e-6 }");
     expect_refused(ln0, "species[0].size_distribution.min_m", line_of(ln0, "size_distribution ="), "a stated minimum diameter > 0", "nothing");
 }
+
+TEST_F(ConfigErrors, TabulatedLawKeysAndFile) {
+    // the tabulated law (coupling/tabulated_law.hpp): file relative to the input, z0 and w required,
+    // a missing or malformed file refused naming the file, its line and what was expected
+    const std::string pp = "normal_model = \"jkr_edem_v1\"\nrestitution = 0.5\nsliding_friction = 0.57";
+    write("# tabor tabulated normal law v1\n# tabor_parameter = 1.0\nbranch,delta_bar,force_bar,contact_radius_bar\n"
+          "approach,-3,-0.01,0\napproach,-1,-0.2,0\ncontact,-1,-0.5,0.5\ncontact,0,-0.9,0.8\ncontact,1,0.5,1\n",
+          "law.csv");
+    const std::string keys = "normal_model = \"tabulated\"\ntabulated_law_file = \"law.csv\"\nequilibrium_distance_m = 4e-10\n"
+                             "restitution = 0.5\nsliding_friction = 0.57";
+    const std::string ok = replace(kBase, pp, keys);
+    auto sc = accepted(ok);
+    ASSERT_TRUE(sc);
+    const Interaction& in = sc->sim.table.pair_interaction(0, 0);
+    EXPECT_EQ(in.normal, NormalModel::tabulated);
+    ASSERT_TRUE(in.tabulated);
+    EXPECT_DOUBLE_EQ(in.tabulated->tabor_parameter(), 1.0);
+    EXPECT_DOUBLE_EQ(in.equilibrium_distance_m, 4e-10);
+    EXPECT_DOUBLE_EQ(in.tabulated_tabor_tolerance, 0.10);
+    EXPECT_TRUE(contains(in.tabulated_law_file, "law.csv"));
+    // missing keys
+    const std::string nofile = replace(ok, "tabulated_law_file = \"law.csv\"\n", "");
+    expect_refused(nofile, "interactions[0].tabulated_law_file", line_of_nth(nofile, "[[interactions]]", 0), "tabulated law CSV", "nothing");
+    const std::string noz0 = replace(ok, "equilibrium_distance_m = 4e-10\n", "");
+    expect_refused(noz0, "interactions[0].equilibrium_distance_m", line_of_nth(noz0, "[[interactions]]", 0), "Lennard-Jones range z0", "nothing");
+    // a file that is not there, and one with a bad line: the key's line, and the file:line inside
+    const std::string missing = replace(ok, "law.csv", "nope.csv");
+    ConfigError e = refused(missing);
+    EXPECT_EQ(e.key, "interactions[0].tabulated_law_file");
+    EXPECT_EQ(e.line, line_of(missing, "tabulated_law_file"));
+    EXPECT_TRUE(contains(e.got, "nope.csv") && contains(e.got, "cannot open")) << e.what();
+    write("# tabor tabulated normal law v1\n# tabor_parameter = 1.0\nbranch,delta_bar,force_bar,contact_radius_bar\napproach,-3,x,0\n", "bad.csv");
+    const std::string bad = replace(ok, "law.csv", "bad.csv");
+    e = refused(bad);
+    EXPECT_TRUE(contains(e.got, "bad.csv:4: expected a finite number in column 3, got 'x'")) << e.what();
+    // a tabulated key with another law
+    const std::string stray = replace(kBase, pp, pp + "\nequilibrium_distance_m = 4e-10");
+    expect_refused(stray, "interactions[0].equilibrium_distance_m", line_of(stray, "equilibrium_distance_m"), "tabulated", "jkr_edem_v1");
+}

@@ -4,6 +4,7 @@
 #include <limits>
 #include <memory>
 
+#include "tabor/dem/contact_force.hpp"
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/simulation.hpp"
 
@@ -16,6 +17,18 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool is_wall(const ProbeBodies& b) { return !std::isfinite(b.radius_b_m); }
+
+/// How far beyond touching the law acts: |δ_c| of JKR for every adhesive law (as before), the
+/// table's far end for the tabulated law (dem::interaction_range_m).
+double probe_range(const dem::Interaction& law, double es, double rs) {
+    if (law.normal == dem::NormalModel::tabulated) {
+        dem::PairCoefficients c;
+        c.in = law;
+        c.e_star_pa = es;
+        return dem::interaction_range_m(c, rs);
+    }
+    return law.work_of_adhesion_j_m2 > 0 ? -contact::jkr_critical_overlap(law.work_of_adhesion_j_m2, es, rs) : 0.0;
+}
 
 /// A simulation holding sphere a (species 0) and either sphere b (species 1) or a plane z = 0.
 std::unique_ptr<dem::Simulation> make_probe(const ProbeBodies& b, const dem::Interaction& law, double timestep_fraction) {
@@ -54,7 +67,7 @@ ImpactOutcome dem_impact(const ImpactCase& c) {
     const double es = contact::effective_modulus(c.bodies.a.youngs_modulus_pa, c.bodies.a.poisson_ratio, c.bodies.b.youngs_modulus_pa,
                                                  c.bodies.b.poisson_ratio);
     const double rs = wall ? ra : contact::effective_radius(ra, rb);
-    const double range = c.law.work_of_adhesion_j_m2 > 0 ? -contact::jkr_critical_overlap(c.law.work_of_adhesion_j_m2, es, rs) : 0.0;
+    const double range = probe_range(c.law, es, rs);
     const double gap = range + 1e-4 * ra;
     if (wall) {
         sim->add_particle(0, ra, {0, 0, ra + gap}, {c.tangential_speed_m_s, 0, -c.normal_speed_m_s});
@@ -133,8 +146,7 @@ PullOffOutcome dem_pull_off(const ProbeBodies& bodies, const dem::Interaction& l
     auto sim = make_probe(b, law, timestep_fraction);
     const double ra = b.radius_a_m;
     const double es = contact::effective_modulus(b.a.youngs_modulus_pa, b.a.poisson_ratio, b.b.youngs_modulus_pa, b.b.poisson_ratio);
-    const double w = law.work_of_adhesion_j_m2;
-    const double range = w > 0 ? -contact::jkr_critical_overlap(w, es, ra) : 0.0;
+    const double range = probe_range(law, es, ra);
     const double start_gap = range + 0.02 * max_overlap_m + 1e-15;
     sim->add_particle(0, ra, {0, 0, ra + start_gap});
     // an immovable sphere: mass and inertia × 1e12

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cvode_runner.hpp"
+#include "tabor/coupling/parameter_map.hpp"
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 
@@ -235,6 +236,97 @@ NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s,
         res.captured = true;
         res.contact_duration = nan;
         res.dissipated_energy = E0;  // energy that must be lost for it to stay (relative to U(δ_end) = 0)
+    }
+    return res;
+}
+
+NormalImpactResult tabulated_normal_impact(const ContactPair& p, const TabulatedImpactSpec& s, double v_in, const OdeSettings& o) {
+    if (!(v_in > 0.0)) throw std::invalid_argument("tabulated_normal_impact: impact speed must be > 0");
+    if (!s.table) throw std::invalid_argument("tabulated_normal_impact: no table");
+    const coupling::TabulatedLaw& T = *s.table;
+    const coupling::MaugisScales sc = coupling::maugis_scales({p.r_star, p.e_star, s.work_of_adhesion, s.equilibrium_distance});
+    const double dsc = sc.approach_m, Fs = sc.force_n, as = std::sqrt(sc.approach_m * p.r_star), m = p.m_star;
+    const double C = s.damping ? -2.0 * std::sqrt(5.0 / 6.0) * ct::edem_damping_beta(s.restitution) * std::sqrt(2.0 * p.e_star * m) : 0.0;
+    const double d_min = T.delta_min() * dsc, d_in = T.jump_in_delta() * dsc, d_out = T.jump_out_delta() * dsc, d_max = T.delta_max() * dsc;
+    coupling::Branch branch = coupling::Branch::approach;
+    auto force = [&](double d, double v, double& a) {
+        const coupling::TablePoint tp = T.on_branch(branch, std::clamp(d / dsc, T.delta_min(), T.delta_max()));
+        a = tp.contact_radius_bar * as;
+        return tp.force_bar * Fs + C * std::sqrt(a) * v;
+    };
+    NormalImpactResult res;
+    res.impact_speed = v_in;
+    // time scale: the larger of the Hertz overlap and the table's range
+    const double ds = std::max(hertz_impact(v_in, p.e_star, p.r_star, m).peak_overlap, std::abs(d_min));
+    const double t_max = o.t_max > 0.0 ? o.t_max : 1000.0 * ds / v_in;
+    const double Es = 0.5 * m * v_in * v_in;
+    CvodeRunner cv(3, 5, o.rtol, {o.rtol * o.atol_scale * ds, o.rtol * o.atol_scale * v_in, o.rtol * o.atol_scale * Es});
+    cv.rhs = [&](double, const double* y, double* yd) {
+        double a;
+        const double Fn = force(y[0], y[1], a);
+        yd[0] = y[1];
+        yd[1] = -Fn / m;
+        yd[2] = C * std::sqrt(a) * y[1] * y[1];
+    };
+    cv.roots = [&](double, const double* y, double* g) {
+        const bool app = branch == coupling::Branch::approach;
+        g[0] = app ? (y[0] - d_in) / ds : -1.0;   // jump-in (increasing)
+        g[1] = app ? 1.0 : (y[0] - d_out) / ds;   // jump-out (decreasing)
+        g[2] = app ? (y[0] - d_min) / ds : 1.0;   // separation (decreasing)
+        g[3] = y[1] / v_in;                       // peak overlap (decreasing)
+        g[4] = (y[0] - d_max) / ds;               // beyond the table (increasing)
+    };
+    cv.set_directions({+1, -1, -1, -1, +1});
+    std::array<double, 3> y{d_min, v_in, 0.0};
+    // a hair inside the table so that the separation root is not found at t = 0
+    y[0] = d_min + 1e-12 * ds;
+    cv.start(0.0, y.data());
+    double t = 0.0, next_sample = 0.0;
+    auto record = [&](double tt, const double* yy) {
+        double a;
+        const double Fn = force(yy[0], yy[1], a);
+        res.samples.push_back({tt, yy[0], yy[1], Fn, Fn - C * std::sqrt(a) * yy[1]});
+    };
+    if (o.sample_dt > 0.0 || o.record_steps) { record(0.0, y.data()); next_sample = o.sample_dt; }
+    std::vector<int> found;
+    std::array<double, 3> yt{};
+    while (t < t_max) {
+        const double t_prev = t;
+        const bool root = cv.step(t_max, t, y.data(), found);
+        if (o.sample_dt > 0.0) {
+            while (next_sample <= t && next_sample > t_prev) {
+                cv.dense(next_sample, yt.data());
+                record(next_sample, yt.data());
+                next_sample += o.sample_dt;
+            }
+        } else if (o.record_steps) {
+            record(t, y.data());
+        }
+        {
+            double a;
+            res.peak_force = std::max(res.peak_force, force(y[0], y[1], a));
+        }
+        if (!root) continue;
+        if (found[4]) throw std::runtime_error("tabulated_normal_impact: the overlap went beyond the table's delta_max");
+        if (found[3] && y[0] > res.peak_overlap) {
+            res.peak_overlap = y[0];
+            double a;
+            res.peak_elastic_force = force(y[0], 0.0, a);
+        }
+        if (found[0] && branch == coupling::Branch::approach) { branch = coupling::Branch::contact; cv.start(t, y.data()); continue; }
+        if (found[1] && branch == coupling::Branch::contact) { branch = coupling::Branch::approach; cv.start(t, y.data()); continue; }
+        if (found[2] && branch == coupling::Branch::approach && y[1] < 0.0) { res.separated = true; break; }
+    }
+    res.steps = cv.steps;
+    res.damping_work = y[2];
+    if (res.separated) {
+        res.rebound_speed = -y[1];
+        res.restitution = res.rebound_speed / v_in;
+        res.contact_duration = t;
+        res.dissipated_energy = 0.5 * m * (v_in * v_in - y[1] * y[1]);
+    } else {
+        res.captured = true;
+        res.contact_duration = nan;
     }
     return res;
 }

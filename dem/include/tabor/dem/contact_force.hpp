@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "tabor/coupling/parameter_map.hpp"
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/interaction.hpp"
 #include "tabor/dem/vec3.hpp"
@@ -61,6 +62,9 @@ struct ContactResult {
     Vec3 torque_j{};
     double normal_force_n = 0.0;  ///< signed scalar along n (repulsive > 0), damping included
     double contact_radius_m = 0.0;
+    /// tabulated law only: the contact left the table's validity (the caller throws, naming it).
+    enum class LawError : std::uint8_t { none, above_table, tabor_parameter } law_error = LawError::none;
+    double law_error_value = 0.0;  ///< Δ̄ (above_table) or the contact's μ (tabor_parameter)
 };
 
 /// Overlap beyond which (in tension) the law can still act: 0 for Hertz/DMT/hysteretic-on-approach,
@@ -72,6 +76,9 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
     if (w <= 0.0) return 0.0;
     if (c.in.normal == NormalModel::jkr_edem_v1 || c.in.normal == NormalModel::jkr_hysteretic)
         return -contact::jkr_critical_overlap(w, c.e_star_pa, r_star_m);
+    if (c.in.normal == NormalModel::tabulated && c.in.tabulated && c.in.equilibrium_distance_m > 0.0)
+        return -c.in.tabulated->delta_min() *
+               coupling::maugis_scales({r_star_m, c.e_star_pa, w, c.in.equilibrium_distance_m}).approach_m;
     if (c.in.normal == NormalModel::thornton_ning && c.in.yield_pressure_pa > 0.0)
         return -contact::jkr_critical_overlap(
             w, c.e_star_pa, contact::thornton_ning_plastic_radius_bound(w, c.e_star_pa, r_star_m, c.in.yield_pressure_pa));
@@ -98,6 +105,17 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
 /// keeps its record (`remembered`): no force until δ ≥ δ_p again, where it re-forms on the R_p
 /// curve (jump to −(8/9)(3/2)πwR_p, as the JKR first touch); at δ ≤ 0 it is dropped. Without this
 /// a virgin contact would form at once at δ > 0 and kick the bodies apart with the plastic force.
+/// Tabulated (coupling/tabulated_law.hpp): F = P̄(Δ̄, branch)·πwR*, Δ̄ = δ/δ_s, δ_s =
+/// (π²w²R*/K²)^{1/3}, K = 4E*/3; the branch lives in `touching` (0 approach, 1 contact: jump-in at
+/// Δ̄_in, jump-out at Δ̄_out); δ_s of the contact is computed once and kept in
+/// `jkr_critical_overlap_m` (its role for the JKR laws: a per-contact constant), and at that first
+/// evaluation the contact's μ = (R*w²/(E*²z0³))^{1/3} is checked against the table's (relative
+/// tolerance `tabulated_tabor_tolerance`); Δ̄ > Δ̄_max is refused. Both errors are reported through
+/// ContactResult::law_error (the force loop throws, naming the particles and species). Damping and
+/// Mindlin use the FEM contact radius a = Ā·(πwR*²/K)^{1/3} (0 on the approach branch: no damping
+/// or friction before the neck forms); the Coulomb offset is 2|P̄_pull-off|πwR* (Thornton's rule
+/// μ|F + 2F_c| with the table's pull-off as F_c). No history layout change: checkpoint format
+/// unchanged for ContactState.
 /// An EEPA contact lasts while δ > 0. A dropped record is forgotten: touching again later is virgin.
 /// Rolling slot: type A τ_i = −μ_r N R_i ω̂_i (and τ_j likewise with the particle's own ω_j),
 /// each capped so that it cannot reverse the spin within one step (|τ| ≤ I|ω|/Δt; removes the
@@ -185,6 +203,36 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
             a = tp.contact_radius_m;
             f_el = tp.force_n;
             f_offset = 2.0 * contact::jkr_pull_off_force(w, tp.plastic_radius_m);
+            break;
+        }
+        case NormalModel::tabulated: {
+            const coupling::TabulatedLaw& law = *in.tabulated;
+            double ds = h.jkr_critical_overlap_m;
+            if (ds == 0.0) {
+                const coupling::MaugisScales sc = coupling::maugis_scales({rs, es, w, in.equilibrium_distance_m});
+                ds = sc.approach_m;
+                if (std::abs(sc.tabor_parameter / law.tabor_parameter() - 1.0) > in.tabulated_tabor_tolerance) {
+                    r.law_error = ContactResult::LawError::tabor_parameter;
+                    r.law_error_value = sc.tabor_parameter;
+                    return r;
+                }
+            }
+            const double x = d / ds;
+            const coupling::TabulatedEvaluation ev =
+                law.evaluate(x, h.touching ? coupling::Branch::contact : coupling::Branch::approach);
+            if (ev.status == coupling::TabulatedEvaluation::Status::above_table) {
+                r.law_error = ContactResult::LawError::above_table;
+                r.law_error_value = x;
+                return r;
+            }
+            if (ev.status == coupling::TabulatedEvaluation::Status::no_interaction) return r;
+            h.jkr_critical_overlap_m = ds;
+            h.touching = ev.branch == coupling::Branch::contact ? 1u : 0u;
+            const double fs = M_PI * w * rs;
+            // radius scale a_s = (πwR*²/K)^{1/3}; in Maugis units a_s² = δ_s R* exactly
+            a = ev.point.contact_radius_bar * std::sqrt(ds * rs);
+            f_el = ev.point.force_bar * fs;
+            f_offset = -2.0 * std::min(law.pull_off_force_bar(), 0.0) * fs;
             break;
         }
         case NormalModel::eepa: {

@@ -73,6 +73,10 @@ struct InteractionChange {
         eepa_adhesion_exponent;  ///< eepa (contact::EepaParameters)
     std::optional<NormalModel> normal;
     std::optional<RollingModel> rolling;
+    /// tabulated: the table read at set-up (file kept for messages), z0, tolerance on μ
+    std::shared_ptr<const coupling::TabulatedLaw> tabulated;
+    std::optional<std::string> tabulated_law_file;
+    std::optional<double> equilibrium_distance_m, tabulated_tabor_tolerance;
     Interaction apply(Interaction in) const;
 };
 

@@ -157,6 +157,7 @@ private:
     bool dirty_ = true;
     bool initialized_ = false;
     double range_pp_ = 0.0, range_pw_ = 0.0;
+    std::string law_error_;  ///< first tabulated-law error of a force evaluation (thrown after the loop)
     std::size_t pair_contacts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
     std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;

@@ -20,12 +20,18 @@
 // at the quadrature points, so there is no chord sag on the (straight) surface at all; the
 // spherical manifold and the MappingQ2 only shape the far boundary.
 //
-// Displacement control with jump detection: a step is accepted when Newton converges and the
-// surface moved by no more than 3|Δδ| + z0; otherwise the step is halved, down to
-// min_step_fraction of the nominal step. Below that the path has no nearby equilibrium (a fold:
-// jump-in on loading, jump-out on unloading) and the state is carried to the other branch by
-// minimising Π at the new δ (Newton with the convexified tangent K + ∫ max(p',0) and an Armijo
-// line search on Π), then polished by full Newton. Both states are recorded at (almost) the same δ.
+// Displacement control with jump detection: a step is accepted when Newton converges, the
+// surface moved by no more than 3|Δδ| + z0 and the force changed by less than 0.05 πwR*;
+// otherwise the step is halved, down to min_step_fraction of the nominal step. Below that the
+// path has no nearby equilibrium on its branch (a fold: jump-in on loading, jump-out on
+// unloading) and the state is carried to the other branch: on loading by minimising Π at the new
+// δ (Newton with the convexified tangent K + ∫ max(p',0) and an Armijo line search on Π, then
+// polished by full Newton), or by the converged Newton state when it already lies on the other
+// branch; on unloading (jump-out) by Newton from a separated state (the last one before the
+// jump-in, else u = 0), accepted if it converges below the fold's energy — the minimisation
+// crawls there (solver.cpp says why) — with the minimisation as the fallback. Both states are
+// recorded at (almost) the same δ; a "jump" whose force change is below 0.05 πwR* is recorded as
+// an ordinary point.
 #pragma once
 
 #include <functional>

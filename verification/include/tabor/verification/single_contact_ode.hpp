@@ -13,8 +13,11 @@
 // which the contact-point velocity of body i is u_i − l_i ω_i (positive ω rolls in +x).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "tabor/coupling/tabulated_law.hpp"
 
 #include "tabor/dem/interaction.hpp"
 
@@ -99,6 +102,25 @@ struct NormalImpactResult {
 };
 NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s, double v_in,
                                  const OdeSettings& o = {});
+
+/// Normal impact with the `tabulated` law (coupling/tabulated_law.hpp): the same ODE,
+/// m* δ̈ = −F_el(δ, branch) − c(a) δ̇, with F_el = P̄(δ/δ_s, branch)·πwR* and the contact radius
+/// a = Ā·(πwR*²/K)^{1/3} from the table (δ_s = (π²w²R*/K²)^{1/3}, K = 4E*/3; parameter_map.hpp),
+/// c = −2√(5/6)β√(2E*a m*) (EDEM, as for the other laws; a = 0 on the approach branch). The branch is
+/// the ODE's discrete state, switched at CVODE roots: approach → contact at δ = Δ̄_in δ_s (δ̇ > 0),
+/// contact → approach at δ = Δ̄_out δ_s (δ̇ < 0); it starts at δ_min = Δ̄_min δ_s with v_in and
+/// separates when δ falls back to δ_min. The force is the table's monotone cubic (C¹ within a
+/// branch), evaluated by the same TabulatedLaw as the DEM: what is verified is the DEM's
+/// integration, scaling and branch switching, not the table. contact_duration is δ_min → δ_min;
+/// max_energy_error is not computed (0). Throws if the contact goes deeper than the table.
+struct TabulatedImpactSpec {
+    std::shared_ptr<const coupling::TabulatedLaw> table;
+    double work_of_adhesion = 0.0;      ///< w (J/m²)
+    double equilibrium_distance = 0.0;  ///< z0 (m): only to check μ against the table's
+    bool damping = false;
+    double restitution = 1.0;
+};
+NormalImpactResult tabulated_normal_impact(const ContactPair& p, const TabulatedImpactSpec& s, double v_in, const OdeSettings& o = {});
 
 /// Elastic potential U(δ) = ∫_{δ_end}^{δ} F_el dδ' of the law (closed form in a), so that
 /// ½m*δ̇² + U + W_damp is conserved. Hertz (8/15)E*√R*δ^{5/2}; DMT minus 2πwR*δ; JKR
