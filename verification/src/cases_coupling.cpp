@@ -140,36 +140,35 @@ CaseResult tabulated_pull_off(bool quick) {
     double worst_app = 0, worst_app_at = 0, worst_con = 0, worst_con_at = 0;
     int n_app = 0, n_con = 0;
     const double margin = 3 * step_bar;  // FEM points this close to a jump are not compared (the DEM sample straddles it)
-    bool jumped = false;
+    bool jumped_in = false, jumped_out = false;  // past the FEM's first jump on loading / on unloading
     std::vector<double> cx, cy_fem, cy_dem;
+    // DEM samples on each branch (approach: wall advancing, below the jump-in; contact: withdrawing, above the jump-out)
+    std::vector<double> sax, saf, scx, scf;
+    for (std::size_t s = 0; s < ax.size(); ++s)
+        if (ax[s] < law->jump_in_delta()) { sax.push_back(ax[s]); saf.push_back(af[s]); }
+    for (std::size_t s = 0; s < wx.size(); ++s)
+        if (wx[s] >= law->jump_out_delta()) { scx.push_back(wx[s]); scf.push_back(wf[s]); }
     for (std::size_t k = 0; k < fem.delta_m.size(); ++k) {
         const double x = fem.delta_m[k] / fem.scales.approach_m, F = fem.force_n[k] / fem.scales.force_n;
-        if (fem.after_jump[k]) jumped = true;
-        if (fem.branch[k] > 0 && !jumped) {  // approach branch
+        const bool loading = fem.branch[k] > 0;
+        if (fem.after_jump[k]) (loading ? jumped_in : jumped_out) = true;
+        if (loading && !jumped_in) {  // approach branch
             if (x < law->delta_min() + margin || x > law->jump_in_delta() - margin) continue;
-            // DEM approach samples below the jump-in only
-            std::vector<double> sx, sy;
-            for (std::size_t s = 0; s < ax.size(); ++s)
-                if (ax[s] < law->jump_in_delta()) { sx.push_back(ax[s]); sy.push_back(af[s]); }
-            const double Fd = interp(sx, sy, x);
+            const double Fd = interp(sax, saf, x);
             if (std::isnan(Fd)) continue;
             const double e = std::abs(Fd - F) / fem_pull_off;
             ++n_app;
             if (e > worst_app) { worst_app = e; worst_app_at = x; }
             cx.push_back(x); cy_fem.push_back(F); cy_dem.push_back(Fd);
         }
-        if (fem.branch[k] < 0 && !jumped) {  // contact branch while unloading
+        if (!loading && !jumped_out) {  // contact branch while unloading
             if (x < law->jump_out_delta() + margin || x > law->delta_max() - margin) continue;
-            std::vector<double> sx, sy;
-            for (std::size_t s = 0; s < wx.size(); ++s)
-                if (wx[s] >= law->jump_out_delta()) { sx.push_back(wx[s]); sy.push_back(wf[s]); }
-            const double Fd = interp(sx, sy, x);
+            const double Fd = interp(scx, scf, x);
             if (std::isnan(Fd)) continue;
             const double e = std::abs(Fd - F) / fem_pull_off;
             ++n_con;
             if (e > worst_con) { worst_con = e; worst_con_at = x; }
         }
-        if (fem.branch[k] < 0 && fem.after_jump[k]) break;
     }
     const double dem_pull_off_bar = d.pull_off_force_n / sc.force_n;
     r.checks.push_back(make_check("tabulated_pull_off", "pull_off_force_over_pi_w_rstar", dem_pull_off_bar, fem_pull_off, kCpl.fem_curve, kFemSrc, fraction,
@@ -184,7 +183,7 @@ CaseResult tabulated_pull_off(bool quick) {
                                            fem_pull_off, kCpl.fem_curve, kFemSrc, fraction,
                                            fmt::format("largest |F_DEM − F_FEM| / pull-off over {} FEM unloading points before the jump-out, at Δ̄ = {:.3f}",
                                                        n_con, worst_con_at)));
-    // where the DEM jumped: the first withdrawal sample on the approach branch, and the first approach sample on the contact branch
+    // where the DEM jumped: its first approach sample at or past Δ̄_in, and its last withdrawal sample on the contact branch
     double dem_jump_in = std::nan(""), dem_jump_out = std::nan("");
     for (std::size_t k = 1; k < ax.size(); ++k)
         if (std::isnan(dem_jump_in) && ax[k] >= law->jump_in_delta()) dem_jump_in = ax[k];
@@ -205,23 +204,33 @@ CaseResult tabulated_pull_off(bool quick) {
 
 CaseResult tabulated_impact(bool quick) {
     CaseResult r;
+    constexpr double kRestitution = 0.9;
     const auto law = load_table();
     const double mu = law->tabor_parameter();
-    // PA6 pair (data/pa6_sls_powder.toml), d = 55 µm, w = 2 × Γ_Rumpf = 4e-3 J/m², e = 0.5, at 20 JKR sticking velocities
-    // (as adhesive_impact_* in cases.cpp); z0 for the table's μ
+    // PA6 pair (data/pa6_sls_powder.toml), d = 55 µm, w = 2 × Γ_Rumpf = 4e-3 J/m², z0 for the table's μ, EDEM damping
+    // of e = 0.9 (with the study's e = 0.5 both DEM and ODE stay captured, at 10 and at 25 πwR*δ_s). Impact energy
+    // ½m*v² = 25 πwR*δ_s: undamped it would reach Δ̄ = 5.4, inside the table (Δ̄_max = 6); a faster impact leaves the
+    // table and the law refuses, by design.
     const double r0 = 27.5e-6, rho = 1140.0, E = 3.4e9, nu = 0.35, w = 4e-3;
     const ContactPair pair = make_pair(sphere(r0, rho), E, nu, sphere(r0, rho), E, nu);
     const double z0 = coupling::equilibrium_distance_for_tabor(pair.r_star, pair.e_star, w, mu);
-    const double v = 20.0 * jkr_sticking_velocity(w, pair.e_star, pair.r_star, pair.m_star);
-    TabulatedImpactSpec spec{law, w, z0, true, 0.5};
+    const coupling::MaugisScales sc0 = coupling::maugis_scales({pair.r_star, pair.e_star, w, z0});
+    const double v = std::sqrt(2.0 * 25.0 * sc0.energy_j / pair.m_star);
+    TabulatedImpactSpec spec{law, w, z0, true, kRestitution};
     OdeSettings o;
     o.record_steps = true;
-    const NormalImpactResult ref = tabulated_normal_impact(pair, spec, v, o);
+    NormalImpactResult ref;
+    try {
+        ref = tabulated_normal_impact(pair, spec, v, o);
+    } catch (const std::exception& e) {  // e.g. deeper than the table: a failed check, not a crash
+        r.checks.push_back(make_check("tabulated_impact", "reference_completed", 0.0, 1.0, 0.0, kOdeTab, 0.0, e.what()));
+        return r;
+    }
     double ref_tension = 0.0;
     for (const Sample& s : ref.samples) ref_tension = std::max(ref_tension, -s.force);
     dem::Interaction in;
     in.normal = dem::NormalModel::tabulated;
-    in.restitution = 0.5;
+    in.restitution = kRestitution;
     in.sliding_friction = 0.0;
     in.work_of_adhesion_j_m2 = w;
     in.tabulated = law;
@@ -240,12 +249,18 @@ CaseResult tabulated_impact(bool quick) {
         c.timestep_fraction = f;
         c.start_overlap_m = law->delta_min() * sc.approach_m;
         c.end_overlap_m = law->delta_min() * sc.approach_m;
-        const ImpactOutcome d = dem_impact(c);
+        ImpactOutcome d;
+        try {
+            d = dem_impact(c);
+        } catch (const std::exception& e) {
+            r.checks.push_back(make_check("tabulated_impact", "dem_completed", 0.0, 1.0, 0.0, kOdeTab, f, e.what()));
+            continue;
+        }
         if (!ref.separated || !d.separated) {
             r.checks.push_back(make_check("tabulated_impact", "separated", d.separated ? 1.0 : 0.0, ref.separated ? 1.0 : 0.0, 0.0, kOdeTab, f));
             continue;
         }
-        auto rel = [](double v, double ref) { return std::abs(v - ref) / std::abs(ref); };
+        auto rel = [](double value, double reference) { return std::abs(value - reference) / std::abs(reference); };
         e_res.push_back(rel(d.normal_restitution, ref.restitution));
         e_ov.push_back(rel(d.peak_overlap_m, ref.peak_overlap));
         e_dur.push_back(rel(d.contact_duration_s, ref.contact_duration));
