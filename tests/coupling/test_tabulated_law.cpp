@@ -9,6 +9,8 @@
 #include "tabor/coupling/parameter_map.hpp"
 #include "tabor/coupling/tabulated_law.hpp"
 #include "tabor/dem/contact_force.hpp"
+#include "tabor/dem/binary_io.hpp"
+#include "tabor/dem/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -29,14 +31,14 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-coupling::TabulatedLaw jkr_table(int n = 60) {
+coupling::TabulatedLaw jkr_table(int n = 120) {
     std::vector<double> ax, af, cx, cf, ca;
     for (int k = 0; k <= 30; ++k) {
         const double x = -3.0 + 3.0 * k / 30.0;
         ax.push_back(x);
         af.push_back(-0.2 / (1.0 + x * x));
     }
-    const double a0 = std::pow(6.0, -1.0 / 3.0), a1 = 1.5;
+    const double a0 = std::pow(6.0, -1.0 / 3.0), a1 = 3.0;  // Δ̄_max = 9 − (2/3)√18 = 6.17
     for (int k = 0; k <= n; ++k) {
         const double A = a0 + (a1 - a0) * k / n;
         cx.push_back(A * A - 2.0 / 3.0 * std::sqrt(6.0 * A));
@@ -238,4 +240,96 @@ TEST(TabulatedLaw, InTheDemForceLoopWithBranchHistory) {
     r = dem::evaluate_contact(c, q, fresh, 1e-9);
     EXPECT_EQ(r.law_error, dem::ContactResult::LawError::tabor_parameter);
     EXPECT_NEAR(r.law_error_value, 10.0, 1e-9);
+}
+
+TEST(TabulatedLaw, ForceLoopNamesTheContactThatLeavesTheTable) {
+    // two PA6 spheres through the real engine: a contact whose μ differs from the table's is an
+    // error naming the particles, the species, μ and the file; so is an overlap above Δ̄_max
+    auto law = std::make_shared<const coupling::TabulatedLaw>(jkr_table());
+    auto run = [&](double z0, double speed) -> std::string {
+        dem::Simulation sim;
+        const dem::Material pa6{"pa6", 3.4e9, 0.35, 1140.0};
+        sim.species.push_back({"powder", pa6, dem::SizeDistribution::mono(55e-6)});
+        sim.domain.lo = {-1e-3, -1e-3, -1e-3};
+        sim.domain.hi = {1e-3, 1e-3, 1e-3};
+        sim.table = dem::InteractionTable({pa6}, {});
+        dem::Interaction in;
+        in.normal = dem::NormalModel::tabulated;
+        in.work_of_adhesion_j_m2 = 4e-3;
+        in.sliding_friction = 0.0;
+        in.tabulated = law;
+        in.tabulated_law_file = "synthetic.csv";
+        in.equilibrium_distance_m = z0;
+        sim.table.set_pair(0, 0, in);
+        sim.timestep_fraction = 0.1;
+        const double R = 27.5e-6;
+        sim.add_particle(0, R, {-R - 0.25e-9, 0, 0}, {speed, 0, 0});  // gap 0.5 nm: inside the range 3δ_s = 2.1 nm
+        sim.add_particle(0, R, {R + 0.25e-9, 0, 0}, {-speed, 0, 0});
+        try {
+            sim.initialize();
+            for (int k = 0; k < 20000; ++k) sim.advance();
+        } catch (const std::runtime_error& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    const double Rs = 13.75e-6, Es = 3.4e9 / (2 * (1 - 0.35 * 0.35));
+    const double z0_ok = coupling::equilibrium_distance_for_tabor(Rs, Es, 4e-3, 5.0);
+    // μ = 2.5 instead of 5 (z0 twice as large): refused at the first evaluation
+    std::string m = run(2.0 * z0_ok, 0.0);
+    EXPECT_TRUE(contains(m, "synthetic.csv") && contains(m, "species 'powder' and 'powder'") && contains(m, "Tabor parameter 2.5") &&
+                contains(m, "table is for 5"))
+        << m;
+    // the right μ, driven into each other at 1 m/s: deeper than Δ̄_max = 6.17 of the synthetic table
+    m = run(z0_ok, 1.0);
+    EXPECT_TRUE(contains(m, "above the table's deepest state") && contains(m, "between particles")) << m;
+}
+
+TEST(TabulatedLaw, CheckpointCarriesTheTableAndTheBranch) {
+    // checkpoint version 6: the table travels in the interaction table (a restart needs no file),
+    // the branch in ContactState.touching; a restored run continues bit for bit
+    auto law = std::make_shared<const coupling::TabulatedLaw>(jkr_table());
+    auto make = [&] {
+        auto sim = std::make_unique<dem::Simulation>();
+        const dem::Material pa6{"pa6", 3.4e9, 0.35, 1140.0};
+        sim->species.push_back({"powder", pa6, dem::SizeDistribution::mono(55e-6)});
+        sim->domain.lo = {-1e-3, -1e-3, -1e-3};
+        sim->domain.hi = {1e-3, 1e-3, 1e-3};
+        sim->table = dem::InteractionTable({pa6}, {});
+        dem::Interaction in;
+        in.normal = dem::NormalModel::tabulated;
+        in.work_of_adhesion_j_m2 = 4e-3;
+        in.restitution = 0.9;
+        in.tabulated = law;
+        in.tabulated_law_file = "synthetic.csv";
+        const double Rs = 13.75e-6, Es = 3.4e9 / (2 * (1 - 0.35 * 0.35));
+        in.equilibrium_distance_m = coupling::equilibrium_distance_for_tabor(Rs, Es, 4e-3, 5.0);
+        sim->table.set_pair(0, 0, in);
+        sim->timestep_fraction = 0.1;
+        return sim;
+    };
+    auto a = make();
+    const double R = 27.5e-6;
+    a->add_particle(0, R, {-R - 0.25e-9, 0, 0}, {1e-3, 0, 0});
+    a->add_particle(0, R, {R + 0.25e-9, 0, 0}, {-1e-3, 0, 0});
+    a->initialize();
+    for (int k = 0; k < 200; ++k) a->advance();
+    ASSERT_EQ(a->pair_contacts(), 1u);
+    dem::BinaryWriter w;
+    a->save_state(w);
+    auto b = make();
+    b->table.set_pair(0, 0, dem::Interaction{});  // load_state must bring the tabulated law back
+    dem::BinaryReader r = dem::BinaryReader::from_image(w.file_image("t", 1), "memory", "t", 1);
+    b->load_state(r);
+    const dem::Interaction& in = b->table.pair_interaction(0, 0);
+    ASSERT_EQ(in.normal, dem::NormalModel::tabulated);
+    ASSERT_TRUE(in.tabulated);
+    EXPECT_EQ(in.tabulated_law_file, "synthetic.csv");
+    EXPECT_EQ(in.tabulated->contact_force().y(), law->contact_force().y());
+    for (int k = 0; k < 300; ++k) {
+        a->advance();
+        b->advance();
+    }
+    EXPECT_EQ(a->particles.x[0].x, b->particles.x[0].x);
+    EXPECT_EQ(a->particles.v[1].x, b->particles.v[1].x);
 }

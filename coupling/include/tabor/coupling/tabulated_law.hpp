@@ -147,9 +147,11 @@ TabulatedLaw read_tabulated_law(const std::filesystem::path& file);
 /// Writes to a temporary first, then renames.
 void write_tabulated_law(const std::filesystem::path& file, const TabulatedLaw& law);
 
-/// The relative tolerance on μ within which a contact may use a table of another μ by default:
-/// the FEM pull-off changes by ≈ 4 % between μ = 1 and μ = 2 (fem_maugis trend, issue4 notes),
-/// so ±10 % in μ moves the pull-off by < 1 % in the PA6 range μ ≈ 0.75–1.2.
+/// The relative tolerance on μ within which a contact may use a table of another μ by default.
+/// The FEM pull-off is 1.787, 1.670, 1.583 πwR* at μ = 0.5, 1, 2 (fem_maugis, README), i.e.
+/// d ln P/d ln μ ≈ −0.08 … −0.10: a contact 10 % off the table's μ has a pull-off ≈ 1 % off the
+/// table's. The jump positions move more with μ (not quantified here): a tighter tolerance
+/// (interaction key `tabulated_tabor_tolerance`) or one table per size class is the remedy.
 constexpr double kDefaultTaborTolerance = 0.10;
 
 }  // namespace tabor::coupling
