@@ -595,15 +595,24 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 res.total_newton_iterations += it;
                 Vector<double> diff = trial;
                 diff -= u;
-                // A step is on the same branch if the surface moved by little AND the force changed
-                // by less than the jump threshold (0.05 πwR*, the one below): at μ ≈ 1 the neck
-                // that forms at the jump-in lifts the surface by less than z0, so the displacement
-                // test alone let a full step straddle the jump-in (measured: μ = 1, a step of
-                // 0.05 Δ̄ took F from −0.56 to −1.41 πwR* with no jump recorded).
+                // A step is on the same branch if the surface moved by little AND the force is where
+                // the branch leads: within the jump threshold (0.05 πwR*, the one below) of the
+                // secant extrapolation of the last two states (of the last state when there is no
+                // secant, e.g. after a jump). At μ ≈ 1 the neck that forms at the jump-in lifts the
+                // surface by less than z0, so the displacement test alone let a full step straddle
+                // the jump-in (measured: μ = 1, a step of 0.05 Δ̄ took F from −0.56 to −1.41 πwR*
+                // with no jump recorded). Against the secant, not the last force: on a steep but
+                // smooth branch (μ = 0.1) a test on |ΔF| alone cut every step to ~1/8.
                 const double jump_force = std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m * 0.05;
+                double f_pred = res.points.back().force_n;
+                if (std::isfinite(d_prev) && res.points.size() >= 2) {
+                    const FemPoint& p1 = res.points[res.points.size() - 1];
+                    const FemPoint& p0 = res.points[res.points.size() - 2];
+                    f_pred = p1.force_n + (p1.force_n - p0.force_n) * (target - d) / (d - d_prev);
+                }
                 const bool small_change =
                     !lj || (solver.max_surface_dz(diff) <= 3.0 * std::abs(target - d) + s.z0 &&
-                            (!ok || std::abs(solver.surface(trial, target, nullptr, nullptr, false).force * Fs - res.points.back().force_n) < jump_force));
+                            (!ok || std::abs(solver.surface(trial, target, nullptr, nullptr, false).force * Fs - f_pred) < jump_force));
                 if (ok && small_change) {
                     u_prev = u;
                     d_prev = d;

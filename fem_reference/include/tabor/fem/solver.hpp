@@ -21,7 +21,8 @@
 // spherical manifold and the MappingQ2 only shape the far boundary.
 //
 // Displacement control with jump detection: a step is accepted when Newton converges, the
-// surface moved by no more than 3|Δδ| + z0 and the force changed by less than 0.05 πwR*;
+// surface moved by no more than 3|Δδ| + z0 and the force lies within 0.05 πwR* of the secant
+// extrapolation of the last two states (of the last state right after a jump);
 // otherwise the step is halved, down to min_step_fraction of the nominal step. Below that the
 // path has no nearby equilibrium on its branch (a fold: jump-in on loading, jump-out on
 // unloading) and the state is carried to the other branch: on loading by minimising Π at the new
