@@ -612,7 +612,8 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 }
                 const bool small_change =
                     !lj || (solver.max_surface_dz(diff) <= 3.0 * std::abs(target - d) + s.z0 &&
-                            (!ok || std::abs(solver.surface(trial, target, nullptr, nullptr, false).force * Fs - f_pred) < jump_force));
+                            (!ok || !p.path.force_jump_test ||
+                             std::abs(solver.surface(trial, target, nullptr, nullptr, false).force * Fs - f_pred) < jump_force));
                 if (ok && small_change) {
                     u_prev = u;
                     d_prev = d;

@@ -60,6 +60,10 @@ tf::FemProblem adhesive_problem(double mu, int offset, int steps) {
     p.path.delta_max_m = 1.0 * ds + z0;
     p.path.delta_end_m = -(1.5 * ds + 3.0 * z0);
     p.path.steps_per_branch = steps;
+    // The force jump test (solver.hpp) is for the μ ≈ 1 jump-in. On the DMT side the path has no
+    // jump the displacement test misses (session 2: μ = 0.1 passed with it alone, pull-off 1.966
+    // πwR*), and the test halved every quick step of the curved μ = 0.1 branch (> 17 min instead of ~1).
+    p.path.force_jump_test = mu >= 0.3;
     p.mesh.refinement_offset = offset;
     return p;
 }

@@ -70,6 +70,11 @@ struct PathSpec {
     int steps_per_branch = 100;   ///< nominal steps of each branch
     bool log_spacing = false;     ///< loading in geometric steps (needs 0 < delta_start < delta_max; Hertz)
     double min_step_fraction = 1.0 / 32.0;   ///< smallest step (of the nominal) before a jump is declared
+    /// Also refuse (halve) a step whose force lands ≥ 0.05 πwR* off the secant extrapolation of the
+    /// last two states (solver.cpp): catches the μ ≈ 1 jump-in, whose neck lifts the surface by
+    /// less than z0 so that the displacement test misses it. Off for the curved, jump-free DMT-side
+    /// paths (μ < 0.3 in verification/src/cases_fem.cpp), where it halves every coarse step.
+    bool force_jump_test = true;
 };
 
 struct FemProblem {
