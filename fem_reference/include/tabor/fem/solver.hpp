@@ -20,12 +20,19 @@
 // at the quadrature points, so there is no chord sag on the (straight) surface at all; the
 // spherical manifold and the MappingQ2 only shape the far boundary.
 //
-// Displacement control with jump detection: a step is accepted when Newton converges and the
-// surface moved by no more than 3|Δδ| + z0; otherwise the step is halved, down to
-// min_step_fraction of the nominal step. Below that the path has no nearby equilibrium (a fold:
-// jump-in on loading, jump-out on unloading) and the state is carried to the other branch by
-// minimising Π at the new δ (Newton with the convexified tangent K + ∫ max(p',0) and an Armijo
-// line search on Π), then polished by full Newton. Both states are recorded at (almost) the same δ.
+// Displacement control with jump detection: a step is accepted when Newton converges, the
+// surface moved by no more than 3|Δδ| + z0 and the force lies within 0.05 πwR* of the secant
+// extrapolation of the last two states (of the last state right after a jump);
+// otherwise the step is halved, down to min_step_fraction of the nominal step. Below that the
+// path has no nearby equilibrium on its branch (a fold: jump-in on loading, jump-out on
+// unloading) and the state is carried to the other branch: on loading by minimising Π at the new
+// δ (Newton with the convexified tangent K + ∫ max(p',0) and an Armijo line search on Π, then
+// polished by full Newton), or by the converged Newton state when it already lies on the other
+// branch; on unloading (jump-out) by Newton from a separated state (the last one before the
+// jump-in, else u = 0), accepted if it converges below the fold's energy — the minimisation
+// crawls there (solver.cpp says why) — with the minimisation as the fallback. Both states are
+// recorded at (almost) the same δ; a "jump" whose force change is below 0.05 πwR* is recorded as
+// an ordinary point.
 #pragma once
 
 #include <functional>
@@ -63,6 +70,11 @@ struct PathSpec {
     int steps_per_branch = 100;   ///< nominal steps of each branch
     bool log_spacing = false;     ///< loading in geometric steps (needs 0 < delta_start < delta_max; Hertz)
     double min_step_fraction = 1.0 / 32.0;   ///< smallest step (of the nominal) before a jump is declared
+    /// Also refuse (halve) a step whose force lands ≥ 0.05 πwR* off the secant extrapolation of the
+    /// last two states (solver.cpp): catches the μ ≈ 1 jump-in, whose neck lifts the surface by
+    /// less than z0 so that the displacement test misses it. Off for the curved, jump-free DMT-side
+    /// paths (μ < 0.3 in verification/src/cases_fem.cpp), where it halves every coarse step.
+    bool force_jump_test = true;
 };
 
 struct FemProblem {
