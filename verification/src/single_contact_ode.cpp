@@ -24,6 +24,27 @@ constexpr double pi = std::numbers::pi;
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 double sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+/// One CVODE step of a normal impact towards t_max, recording the samples the settings ask for:
+/// dense output every o.sample_dt (next_sample: the next sample time), or every step
+/// (o.record_steps). Returns whether a root was found at the new t.
+template <class Record>
+bool step_and_sample(CvodeRunner& cv, double t_max, double& t, std::array<double, 3>& y, std::vector<int>& found,
+                     const OdeSettings& o, double& next_sample, Record& record) {
+    const double t_prev = t;
+    const bool root = cv.step(t_max, t, y.data(), found);
+    if (o.sample_dt > 0.0) {
+        std::array<double, 3> yt{};
+        while (next_sample <= t && next_sample > t_prev) {
+            cv.dense(next_sample, yt.data());
+            record(next_sample, yt.data());
+            next_sample += o.sample_dt;
+        }
+    } else if (o.record_steps) {
+        record(t, y.data());
+    }
+    return root;
+}
 }  // namespace
 
 bool Body::wall() const { return std::isinf(mass); }
@@ -196,19 +217,8 @@ NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s,
     };
     if (o.sample_dt > 0.0 || o.record_steps) { record(0.0, y.data()); next_sample = o.sample_dt; }
     std::vector<int> found;
-    std::array<double, 3> yt{};
     while (t < t_max) {
-        const double t_prev = t;
-        const bool root = cv.step(t_max, t, y.data(), found);
-        if (o.sample_dt > 0.0) {
-            while (next_sample <= t && next_sample > t_prev) {
-                cv.dense(next_sample, yt.data());
-                record(next_sample, yt.data());
-                next_sample += o.sample_dt;
-            }
-        } else if (o.record_steps) {
-            record(t, y.data());
-        }
+        const bool root = step_and_sample(cv, t_max, t, y, found, o, next_sample, record);
         res.max_energy_error = std::max(res.max_energy_error, energy_err(y.data()));
         if (!root) continue;
         if (found[1]) {  // peak overlap
@@ -289,19 +299,8 @@ NormalImpactResult tabulated_normal_impact(const ContactPair& p, const Tabulated
     };
     if (o.sample_dt > 0.0 || o.record_steps) { record(0.0, y.data()); next_sample = o.sample_dt; }
     std::vector<int> found;
-    std::array<double, 3> yt{};
     while (t < t_max) {
-        const double t_prev = t;
-        const bool root = cv.step(t_max, t, y.data(), found);
-        if (o.sample_dt > 0.0) {
-            while (next_sample <= t && next_sample > t_prev) {
-                cv.dense(next_sample, yt.data());
-                record(next_sample, yt.data());
-                next_sample += o.sample_dt;
-            }
-        } else if (o.record_steps) {
-            record(t, y.data());
-        }
+        const bool root = step_and_sample(cv, t_max, t, y, found, o, next_sample, record);
         {
             double a;
             res.peak_force = std::max(res.peak_force, force(y[0], y[1], a));
