@@ -230,16 +230,8 @@ NormalImpactResult plastic_normal_impact(const ContactPair& p, const dem::Intera
         }
     }
     res.steps = cv.steps;
-    if (res.separated) {
-        res.rebound_speed = -y[1];
-        res.restitution = res.rebound_speed / v_in;
-        res.contact_duration = t;
-        res.dissipated_energy = 0.5 * m * (v_in * v_in - y[1] * y[1]);
-    } else {
-        res.captured = true;
-        res.contact_duration = nan;
-        res.dissipated_energy = K;
-    }
+    res.finish(t, y[1], m);
+    if (!res.separated) res.dissipated_energy = K;
     return res;
 }
 

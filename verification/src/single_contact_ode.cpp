@@ -318,15 +318,7 @@ NormalImpactResult tabulated_normal_impact(const ContactPair& p, const Tabulated
     }
     res.steps = cv.steps;
     res.damping_work = y[2];
-    if (res.separated) {
-        res.rebound_speed = -y[1];
-        res.restitution = res.rebound_speed / v_in;
-        res.contact_duration = t;
-        res.dissipated_energy = 0.5 * m * (v_in * v_in - y[1] * y[1]);
-    } else {
-        res.captured = true;
-        res.contact_duration = nan;
-    }
+    res.finish(t, y[1], m);
     return res;
 }
 

@@ -15,6 +15,7 @@
 
 #include <memory>
 #include <string>
+#include <limits>
 #include <vector>
 
 #include "tabor/coupling/tabulated_law.hpp"
@@ -99,6 +100,21 @@ struct NormalImpactResult {
     double max_energy_error = 0.0;    ///< max |½m*δ̇² + U(δ) + W_damp − E0| / (½m*v_in² + |U(δ_start)|)
     long steps = 0;
     std::vector<Sample> samples;
+
+    /// The end of an impact integration at time t with δ̇ = v_end: if `separated`, the rebound
+    /// speed −v_end, e, the duration t and ½m*(v_in² − v_end²); otherwise captured, with a NaN
+    /// duration (the captured dissipated energy is the caller's: it depends on the law).
+    void finish(double t, double v_end, double m_star) {
+        if (separated) {
+            rebound_speed = -v_end;
+            restitution = rebound_speed / impact_speed;
+            contact_duration = t;
+            dissipated_energy = 0.5 * m_star * (impact_speed * impact_speed - v_end * v_end);
+        } else {
+            captured = true;
+            contact_duration = std::numeric_limits<double>::quiet_NaN();
+        }
+    }
 };
 NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s, double v_in,
                                  const OdeSettings& o = {});
