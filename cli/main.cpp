@@ -9,6 +9,7 @@
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
 // --max-steps), continue with --restart.
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -26,6 +27,7 @@
 #include "tabor/dem/contact_laws.hpp"
 #include "tabor/dem/report_scripts.hpp"
 #include "tabor/dem/scenario.hpp"
+#include "tabor/dem/stderr_log.hpp"
 #include "tabor/dem/vtk_output.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
@@ -44,26 +46,26 @@ int run_one(Scenario& sc, const RunOptions& opt) {
     try {
         r = run_scenario(sc, opt);
     } catch (const CheckpointError& e) {
-        fmt::print(stderr, "tabor: cannot restart: {}\n", e.what());
+        eprint("tabor: cannot restart: {}\n", e.what());
         return 2;
     } catch (const ConfigError& e) {
-        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+        eprint("tabor: bad input: {}\n", e.what());
         return 2;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "tabor: {}\n", e.what());
+        eprint("tabor: {}\n", e.what());
         return 2;
     }
     switch (r.status) {
         case RunStatus::finished:
-            fmt::print(stderr, "tabor: {}\ntabor: results in {}\n", r.message, opt.out_dir.string());
+            eprint("tabor: {}\ntabor: results in {}\n", r.message, opt.out_dir.string());
             return 0;
         case RunStatus::failed:
-            fmt::print(stderr, "tabor: run failed: {}\ntabor: state written to {}/failed_state.tabor; last good checkpoint (if any) {}\n",
+            eprint("tabor: run failed: {}\ntabor: state written to {}/failed_state.tabor; last good checkpoint (if any) {}\n",
                        r.message, opt.out_dir.string(), (opt.out_dir / "checkpoint.tabor").string());
             return 1;
         case RunStatus::interrupted:
         case RunStatus::step_limit:
-            fmt::print(stderr, "tabor: {}\n", r.message);
+            eprint("tabor: {}\n", r.message);
             return 3;
     }
     return 1;
@@ -71,11 +73,13 @@ int run_one(Scenario& sc, const RunOptions& opt) {
 
 int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int threads,
             const std::string& restart, std::uint64_t max_steps, bool quiet, bool strict, int seeds) {
+    // A closed stderr pipe must not end a run (or a --seeds series) by SIGPIPE: see stderr_log.hpp.
+    std::signal(SIGPIPE, SIG_IGN);
     std::unique_ptr<Scenario> sc;
     try {
         sc = load_scenario(file, sets);
     } catch (const ConfigError& e) {
-        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+        eprint("tabor: bad input: {}\n", e.what());
         return 2;
     }
     RunOptions opt;
@@ -89,7 +93,7 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
 
     // ---- --seeds K: the same input with seeds s0, s0+1, …, each in OUT/seed_<s>/ ----------------
     if (!restart.empty() || max_steps > 0) {
-        fmt::print(stderr, "tabor: bad input: --seeds cannot be combined with --restart or --max-steps (restart one seed's run instead)\n");
+        eprint("tabor: bad input: --seeds cannot be combined with --restart or --max-steps (restart one seed's run instead)\n");
         return 2;
     }
     const std::uint64_t seed0 = sc->seed;
@@ -103,15 +107,15 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
         try {
             one = load_scenario(file, sk);
         } catch (const ConfigError& e) {
-            fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+            eprint("tabor: bad input: {}\n", e.what());
             return 2;
         }
         RunOptions o = opt;
         o.out_dir = opt.out_dir / fmt::format("seed_{}", seed);
-        fmt::print(stderr, "tabor: seed {} ({} of {}) -> {}\n", seed, k + 1, seeds, o.out_dir.string());
+        eprint("tabor: seed {} ({} of {}) -> {}\n", seed, k + 1, seeds, o.out_dir.string());
         const int rc = run_one(*one, o);
         if (rc != 0) {
-            fmt::print(stderr, "tabor: the run with seed {} did not finish (exit {}); the runs before it are kept in {}\n", seed, rc,
+            eprint("tabor: the run with seed {} did not finish (exit {}); the runs before it are kept in {}\n", seed, rc,
                        opt.out_dir.string());
             return rc;
         }
@@ -127,10 +131,10 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
     j["runs"] = runs;
     j["verification"] = summaries.front().value("verification", nlohmann::json::object());
     write_text_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
-    fmt::print(stderr, "tabor: {} seeds, mean ± standard deviation:\n", seeds);
+    eprint("tabor: {} seeds, mean ± standard deviation:\n", seeds);
     for (const auto& [k, v] : j["observables"].items())
-        fmt::print(stderr, "  {:40s} {:.6g} ± {:.3g}\n", k, v["mean"].get<double>(), v["std"].get<double>());
-    fmt::print(stderr, "tabor: summary in {}\n", (opt.out_dir / "summary.json").string());
+        eprint("  {:40s} {:.6g} ± {:.3g}\n", k, v["mean"].get<double>(), v["std"].get<double>());
+    eprint("tabor: summary in {}\n", (opt.out_dir / "summary.json").string());
     return 0;
 }
 
@@ -243,11 +247,12 @@ int cmd_contact(const ContactOptions& o) {
 int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const std::string& out, bool quiet) {
 #ifdef TABOR_HAVE_FEM
     namespace tf = tabor::fem;
+    std::signal(SIGPIPE, SIG_IGN);  // a long FEM path must not die with its stderr reader (stderr_log.hpp)
     tf::FemRun run;
     try {
         run = tf::load_fem_input(file, sets);
     } catch (const ConfigError& e) {
-        fmt::print(stderr, "tabor: bad input: {}\n", e.what());
+        eprint("tabor: bad input: {}\n", e.what());
         return 2;
     }
     const std::filesystem::path dir = out.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(out);
@@ -255,19 +260,19 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
     try {
         r = tf::solve_fem(run.problem, [&](const tf::FemPoint& p) {
             if (!quiet)
-                fmt::print(stderr, "tabor fem: {} delta = {:+.6e} m  F = {:+.6e} N  a = {:.4e} m  ({} Newton){}\n", p.branch > 0 ? "load  " : "unload",
+                eprint("tabor fem: {} delta = {:+.6e} m  F = {:+.6e} N  a = {:.4e} m  ({} Newton){}\n", p.branch > 0 ? "load  " : "unload",
                            p.delta_m, p.force_n, p.contact_radius_m, p.newton_iterations, p.after_jump ? "  after a jump" : "");
         });
     } catch (const std::invalid_argument& e) {
-        fmt::print(stderr, "tabor: bad input: {}: {}\n", file, e.what());
+        eprint("tabor: bad input: {}: {}\n", file, e.what());
         return 2;
     }
     tf::write_fem_outputs(run, r, dir);
-    fmt::print(stderr, "tabor fem: {} ({} cells, {} dofs, {:.1f} s); results in {}\n", r.message, r.n_cells, r.n_dofs, r.wall_time_s, dir.string());
+    eprint("tabor fem: {} ({} cells, {} dofs, {:.1f} s); results in {}\n", r.message, r.n_cells, r.n_dofs, r.wall_time_s, dir.string());
     return r.completed ? 0 : 1;
 #else
     (void)file; (void)sets; (void)out; (void)quiet;
-    fmt::print(stderr, "tabor fem: this tabor was built without the FEM reference. Install deal.II (Debian 12: "
+    eprint("tabor fem: this tabor was built without the FEM reference. Install deal.II (Debian 12: "
                        "apt-get install libdeal.ii-dev, or scripts/install_deps.sh) and reconfigure with -DTABOR_WITH_FEM=ON.\n");
     return 2;
 #endif

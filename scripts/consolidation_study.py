@@ -3,7 +3,7 @@
 elastic JKR, Thornton-Ning and EEPA, compacted to several consolidation stresses.
 
     /usr/bin/python3 scripts/consolidation_study.py [--fidelity quick|medium] [--stresses 988,4000,12000]
-        [--seeds 1] [--tabor build/cli/tabor] [--out DIR] [--reuse]
+        [--seeds 1] [--tabor build/cli/tabor] [--out DIR] [--reuse] [--set KEY=VALUE]...
 
 Fidelity `quick` runs examples/uniaxial/quick*.toml as they are. Fidelity `medium` overrides them
 (said here, applied with --set) towards the study's particles:
@@ -52,6 +52,8 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", default="consolidation_study")
     ap.add_argument("--reuse", action="store_true", help="keep a run whose OUT/<law>_<stress>_s<seed>/summary.json exists")
+    ap.add_argument("--set", action="append", default=[], dest="extra_sets", metavar="KEY=VALUE",
+                    help="one more override for every run (repeatable), e.g. interactions.0.yield_pressure_pa=4.64e6")
     a = ap.parse_args()
     stresses = [float(s) for s in a.stresses.split(",")]
     laws = [l for l in LAWS if l[0] in a.laws.split(",")]
@@ -66,6 +68,7 @@ def main():
                 sets = [f"stages.0.stop.0.above_pa={p:g}", f"run.seed={seed}"]
                 if a.fidelity == "medium":
                     sets += MEDIUM["all"] + MEDIUM.get(name, [])
+                sets += a.extra_sets
                 cmd = [a.tabor, "run", preset, "--quiet", "--threads", str(a.threads), "--out", out]
                 for s in sets:
                     cmd += ["--set", s]
@@ -98,6 +101,7 @@ def fmt(x, spec):
 
 def write_table(rows, stresses, laws, a):
     lines = [f"# Consolidation dependence ({a.fidelity} fidelity, seeds 1..{a.seeds})", "",
+             *([f"Extra overrides: {' '.join(a.extra_sets)}", ""] if a.extra_sets else []),
              "Strength = plateau strength where the readout found a plateau (P), else the peak lid stress (pk). "
              "Cells: strength Pa [kind] / porosity at consolidation / stiffness bound max omega*dt / wall s.", "",
              "| law | " + " | ".join(f"{p:g} Pa" for p in stresses) + " |", "|---|" + "---|" * len(stresses)]

@@ -90,12 +90,33 @@ def main():
             cmd = [a.tabor, "run", f"examples/{sc}/paper.toml", "--quiet", "--threads", str(a.threads), "--max-steps", str(a.cost_steps),
                    "--out", out]
             p, wall = run(cmd)
+            open(out + ".stderr", "w").write(p.stderr)
             c = {"scenario": sc, "steps": a.cost_steps, "wall_s": wall, "rc": p.returncode, "command": " ".join(cmd),
                  "message": (p.stderr.strip().splitlines() or [""])[-1]}
+            c.update(paper_cost(p.stderr, f"examples/{sc}/paper.toml", wall))
             result["cost"].append(c)
             print(json.dumps(c), flush=True)
             save()
     write_md(result, a)
+
+
+def paper_cost(log, preset, wall):
+    """Simulated time reached (the message 'stopped after N steps at t = T s'), the cost per simulated
+    second, and the sum of the stages' max_duration_s: the projected wall time of the whole paper run
+    at that rate (an upper bound on stage durations; a lower bound on the late, dense rate)."""
+    import re
+    import tomllib
+    r = {}
+    m = re.search(r"stopped after (\d+) steps at t = ([0-9.eE+-]+) s", log)
+    if not m:
+        return {"cost_error": "no 'stopped after N steps at t = T s' line (did the run fail?)"}
+    t = float(m.group(2))
+    stages = tomllib.load(open(preset, "rb")).get("stages", [])
+    total = sum(float(st.get("max_duration_s", 0.0)) for st in stages)
+    r.update({"simulated_s": t, "wall_s_per_simulated_s": wall / t if t > 0 else None,
+              "stages_max_duration_sum_s": total,
+              "projected_wall_h_at_this_rate": wall / t * total / 3600.0 if t > 0 else None})
+    return r
 
 
 def cell(o):
@@ -115,11 +136,22 @@ def write_md(result, a):
                   "|---|---|" + "---|" * (len(keys) + 2)]
         for p in [p for p in result["points"] if p["scenario"] == sc]:
             o = p.get("observables", {})
-            w = o.get("wall_time_s", {}).get("mean")
+            w = o.get("wall_time_s", {}).get("mean") or p["wall_s_all_seeds"] / max(1, len(p["seed_status"]))
             st = ", ".join(f"{k}: {'ok' if v == 'finished' else 'FAILED'}" for k, v in p["seed_status"].items())
             lines.append(f"| {p['gamma_j_m2']:g} | {p['rolling_friction']:g} | " + " | ".join(cell(o.get(k)) for k in keys) +
                          f" | {w:.0f} | {st} |" if w else f"| {p['gamma_j_m2']:g} | {p['rolling_friction']:g} | " +
                          " | ".join(cell(o.get(k)) for k in keys) + f" | — | {st} |")
+        lines.append("")
+    if result["cost"]:
+        lines += ["## Cost of the paper presets (first steps)", "",
+                  "| scenario | steps | simulated s | wall s | wall s per simulated s | Σ max_duration_s | projected wall h |",
+                  "|---|---|---|---|---|---|---|"]
+        for c in result["cost"]:
+            if "simulated_s" in c:
+                lines.append(f"| {c['scenario']} | {c['steps']} | {c['simulated_s']:.4g} | {c['wall_s']:.0f} | "
+                             f"{c['wall_s_per_simulated_s']:.4g} | {c['stages_max_duration_sum_s']:.4g} | {c['projected_wall_h_at_this_rate']:.3g} |")
+            else:
+                lines.append(f"| {c['scenario']} | {c['steps']} | — | {c['wall_s']:.0f} | {c.get('cost_error', c['message'])} | | |")
         lines.append("")
     open(os.path.join(a.out, "grid.md"), "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))

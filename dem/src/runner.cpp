@@ -21,6 +21,7 @@
 #include "tabor/dem/binary_io.hpp"
 #include "tabor/dem/config.hpp"
 #include "tabor/dem/scenario.hpp"
+#include "tabor/dem/stderr_log.hpp"
 #include "tabor/dem/verified_range.hpp"
 #include "tabor/dem/vtk_output.hpp"
 
@@ -376,10 +377,13 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     g_stop.store(false);
     auto old_int = std::signal(SIGINT, on_signal);
     auto old_term = std::signal(SIGTERM, on_signal);
+    // A reader of stderr that goes away (a closed pipe) must not kill the run: the write fails
+    // with EPIPE instead, and eprint drops the message (stderr_log.hpp).
+    auto old_pipe = std::signal(SIGPIPE, SIG_IGN);
     struct Restore {
-        decltype(old_int) a, b;
-        ~Restore() { std::signal(SIGINT, a); std::signal(SIGTERM, b); }
-    } restore{old_int, old_term};
+        decltype(old_int) a, b, c;
+        ~Restore() { std::signal(SIGINT, a); std::signal(SIGTERM, b); std::signal(SIGPIPE, c); }
+    } restore{old_int, old_term, old_pipe};
 
     Simulation& sim = sc.sim;
     RunnerState st;
@@ -397,7 +401,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     std::vector<std::string> verification_warnings;
     const nlohmann::json verification = scenario_verification(sc, verification_warnings);
     for (const std::string& w : verification_warnings)
-        fmt::print(stderr, "tabor: WARNING: outside the verified range: {}\n", w);
+        eprint("tabor: WARNING: outside the verified range: {}\n", w);
     if (opt.strict && !verification_warnings.empty())
         throw ConfigError(fmt::format("{}: --strict: the run is outside the verified range ({}); lower run.timestep_fraction_of_rayleigh "
                                       "or run without --strict",
@@ -471,7 +475,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
             open_outputs();
             add_row();
             if (vtk_every || st.vtk_entries.empty()) write_snapshot(out, sim, st);
-            if (!opt.quiet) fmt::print(stderr, "tabor: stage {}/{} '{}' started at t = {:.6g} s with {} particles\n", st.stage + 1, sc.stages.size(), S.name, sim.time, sim.particles.size());
+            if (!opt.quiet) eprint("tabor: stage {}/{} '{}' started at t = {:.6g} s with {} particles\n", st.stage + 1, sc.stages.size(), S.name, sim.time, sim.particles.size());
         }
         open_outputs();
         std::string reason;
@@ -495,7 +499,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
             if (!stiffness_warned && sim.stiffness_check.last_step == sim.step &&
                 sim.stiffness_check.last_omega_dt > Simulation::kStiffnessWarnAbove) {
                 stiffness_warned = true;
-                fmt::print(stderr,
+                eprint(
                            "tabor: WARNING: stiffness check at t = {:.6g} s (stage '{}'): the contact springs bound ω_max Δt by {:.3g} "
                            "(particle {}), above {:g}; velocity Verlet is unstable above 2 (1.62 at e = 0.5). The Rayleigh step does "
                            "not bound this stiffness: lower run.timestep_fraction_of_rayleigh (--strict makes this an error)\n",
@@ -520,7 +524,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
             if (!reason.empty()) {
                 st.records.push_back({S.name, reason, st.stage_start_time, sim.time, st.stage_start_step, sim.step});
                 if (sim.step % ts_every != 0) add_row();
-                if (!opt.quiet) fmt::print(stderr, "tabor: stage '{}' ended at t = {:.6g} s: {}\n", S.name, sim.time, reason);
+                if (!opt.quiet) eprint("tabor: stage '{}' ended at t = {:.6g} s: {}\n", S.name, sim.time, reason);
                 ++st.stage;
                 st.stage_started = false;
             }
@@ -543,7 +547,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
                 const double frac = std::min(1.0, elapsed / S.max_duration_s);
                 const double sps = steps_this_run / std::max(wall, 1e-9);
                 const double eta = (S.max_duration_s - elapsed) / sim.dt / std::max(sps, 1e-9);
-                fmt::print(stderr, "tabor: stage {}/{} '{}' {:5.1f}% t = {:.6g} s, {} particles, {:.0f} steps/s, stage ETA <= {}\n",
+                eprint("tabor: stage {}/{} '{}' {:5.1f}% t = {:.6g} s, {} particles, {:.0f} steps/s, stage ETA <= {}\n",
                            st.stage + 1, sc.stages.size(), S.name, 100.0 * frac, sim.time, sim.particles.size(), sps, format_duration(eta));
             }
         }
@@ -626,7 +630,7 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
         } catch (const std::exception& e) {
             // the run itself is kept: its summary, series and checkpoint are still written
             j["readout_error"] = e.what();
-            if (!opt.quiet) fmt::print(stderr, "tabor: readout of the '{}' scenario failed: {}\n", sc.driver->kind(), e.what());
+            if (!opt.quiet) eprint("tabor: readout of the '{}' scenario failed: {}\n", sc.driver->kind(), e.what());
         }
     }
     j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"paraview_geometry", "geometry.pvd"}, {"checkpoint", "checkpoint.tabor"}};

@@ -22,6 +22,10 @@ const VerifiedLaw kTable[] = {
     // from a run at 5 % or less of the Rayleigh step.
     {NormalModel::thornton_ning, {0.0002, 0.0012, 0.0011, 0.0054, 0.1884}, 0.4, "plastic_thornton_ning_impact", "peak_tension_n"},
     {NormalModel::eepa, {0.0004, 0.0003, 0.0042, 0.0078, 0.0788}, 0.4, "plastic_eepa_impact", "peak_tension_n"},
+    // The tabulated FEM law (data/fem_tables/pa6_mu1, μ = 1): the damped PA6 impact at e = 0.9 and
+    // 25 πwR*δ_s against CVODE with the same table (measured 2026-12-13, session 4; the worst
+    // quantity is the dissipated energy at every fraction). Verified for that table's μ only.
+    {NormalModel::tabulated, {0.0029, 0.0026, 0.014, 0.018, 0.071}, 0.1, "tabulated_impact"},
 };
 }  // namespace
 

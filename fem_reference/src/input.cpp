@@ -111,6 +111,11 @@ FemRun load_fem_input(const std::string& file, const std::vector<std::string>& o
             t.fail("delta_start_*", "delta_start > 0 for the repulsive (Hertz) law: it sets the smallest contact the mesh resolves",
                    fmt::format("{:g} m", p.path.delta_start_m));
         p.path.min_step_fraction = t.in_range("min_step_fraction", 0.0, true, 1.0, false, 1.0 / 32.0);
+        // The secant force test (solver.hpp, PathSpec::force_jump_test) catches the μ ≈ 1 jump-in
+        // but halves every coarse step of a curved, jump-free DMT-side path: by default it is on
+        // from μ = 0.3 up (the rule of the verification cases), and the key overrides it.
+        const bool transition_side = p.law == SurfaceLaw::lennard_jones && tabor_parameter(R, E, w, z0) >= 0.3;
+        p.path.force_jump_test = t.boolean("force_jump_test", transition_side);
         t.finish();
     }
     if (const auto m = root.optional_table("mesh")) {

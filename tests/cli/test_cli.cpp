@@ -128,6 +128,37 @@ TEST(Cli, SigintWritesCheckpointAndRestartFinishes) {
     std::filesystem::remove_all(dir);
 }
 
+// A closed stderr pipe (the reader of `tabor run ... 2>&1 | tee` went away) must not kill the run:
+// tabor ignores SIGPIPE and drops the lost progress lines. Before the fix the run died of SIGPIPE
+// at its first progress line, without summary or checkpoint.
+TEST(Cli, ClosedStderrPipeDoesNotKillTheRun) {
+    const auto dir = temp_dir("sigpipe");
+    const std::string scenario = std::string(TABOR_SOURCE_DIR) + "/examples/demo/settle_pa6.toml";
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const std::string out = (dir / "out").string();
+        std::signal(SIGPIPE, SIG_DFL);  // the default a shell gives; not inherited from the test runner
+        close(fds[0]);
+        dup2(fds[1], 2);
+        std::freopen("/dev/null", "w", stdout);
+        execl(TABOR_CLI, TABOR_CLI, "run", scenario.c_str(), "--out", out.c_str(), "--threads", "1", "--set",
+              "stages.0.max_duration_s=2e-4", static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    close(fds[1]);
+    close(fds[0]);  // the reader is gone before the first line
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_FALSE(WIFSIGNALED(status)) << "killed by signal " << WTERMSIG(status);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+    std::filesystem::remove_all(dir);
+}
+
 // Verified parameters: the demo runs hysteresis-free JKR V1 (verified within 1 % up to 20 % of the
 // Rayleigh step, dem/verified_range.hpp). At 40 % `--strict` refuses it before anything is written;
 // without `--strict` the run warns on stderr and records it in summary.json.

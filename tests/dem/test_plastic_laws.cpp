@@ -146,6 +146,42 @@ TEST(ThorntonNing, SmallSpheresYieldAtFirstTouchContinuously) {
     EXPECT_LT(rel(p0.force_n, -8.0 / 9.0 * tc::jkr_pull_off_force(w, r)), 1e-9);
 }
 
+// Softening the modulus (the quick presets' E/s) keeps the Thornton–Ning law the same function of
+// force when p_y is scaled by s^(-2/3), with overlaps stretched by s^(2/3):
+//   F_soft(δ; E*/s, p_y s^(-2/3)) = F(δ s^(-2/3); E*, p_y).
+// Derivation (block comment of contact_laws.hpp): a_y = πp_yR*/(2E*) grows by s^(1/3), so E*a_y³ and
+// √(8πwE*a_y³), hence F_y, are unchanged, and δ_y = a_y²/R* − √(2πwa_y/E*) grows by s^(2/3); on the
+// plastic branch πp_yR*(δ − δ_y) is unchanged; a_p grows by s^(1/3), so R_p = 4E*a_p³/(3(F_max +
+// √(8πwE*a_p³))) and the pull-off 1.5πwR_p are unchanged. Scaling p_y with E* instead (p_y/E* fixed,
+// as the uniaxial quick presets do) lowers F_y by s (w = 0; more with adhesion, whose term falls by √s
+// only): the softened bed yields at loads s times smaller.
+TEST(ThorntonNing, SoftenedModulusMapsWithYieldPressureScaledByTwoThirdsPower) {
+    for (const double s : {10.0, 100.0}) {
+        const double Es = E / s, pys = py * std::pow(s, -2.0 / 3.0), stretch = std::pow(s, 2.0 / 3.0);
+        const tc::ThorntonNingYield y = tc::thornton_ning_yield(w, E, R, py), ys = tc::thornton_ning_yield(w, Es, R, pys);
+        EXPECT_LT(rel(ys.force_n, y.force_n), 1e-12) << s;
+        EXPECT_LT(rel(ys.overlap_m, y.overlap_m * stretch), 1e-12) << s;
+        // p_y/E* fixed: a_y unchanged, F_y = 4E*a_y³/(3R*) (w = 0) falls by s
+        EXPECT_LT(rel(tc::thornton_ning_yield(0.0, Es, R, py / s).force_n, tc::thornton_ning_yield(0.0, E, R, py).force_n / s), 1e-12);
+        for (const double dmax_over_dy : {0.5, 3.0, 30.0}) {
+            const double dmax = dmax_over_dy * y.overlap_m;
+            const tc::ThorntonNingUnloading u = tc::thornton_ning_unloading(dmax, w, E, R, py);
+            const tc::ThorntonNingUnloading us = tc::thornton_ning_unloading(dmax * stretch, w, Es, R, pys);
+            EXPECT_LT(rel(us.max_force_n, u.max_force_n), 1e-10) << s << " " << dmax_over_dy;
+            EXPECT_LT(rel(us.plastic_radius_m, u.plastic_radius_m), 1e-10) << s << " " << dmax_over_dy;
+            EXPECT_LT(rel(us.pull_off_force_n, u.pull_off_force_n), 1e-10) << s << " " << dmax_over_dy;
+            EXPECT_LT(rel(us.separation_overlap_m, u.separation_overlap_m * stretch), 1e-10) << s << " " << dmax_over_dy;
+            for (const double f : {1.0, 0.7, 0.2, -0.1}) {  // along the unloading curve, into tension
+                const double d = u.plastic_overlap_m + f * (dmax - u.plastic_overlap_m);
+                const tc::ThorntonNingPoint p = tc::thornton_ning_force(d, dmax, w, E, R, py);
+                const tc::ThorntonNingPoint ps = tc::thornton_ning_force(d * stretch, dmax * stretch, w, Es, R, pys);
+                ASSERT_EQ(ps.in_contact, p.in_contact);
+                if (p.in_contact) EXPECT_NEAR(ps.force_n, p.force_n, 1e-9 * u.max_force_n) << s << " " << dmax_over_dy << " " << f;
+            }
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // EEPA
 // ---------------------------------------------------------------------------------------------

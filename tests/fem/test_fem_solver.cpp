@@ -127,6 +127,18 @@ TEST(FemInput, ReadsPresetStyleInputAndConvertsGammaAndUnits) {
     EXPECT_EQ(run.problem.law, tf::SurfaceLaw::lennard_jones);
 }
 
+// [path] force_jump_test: by default on from μ = 0.3 (the rule of verification/src/cases_fem.cpp),
+// off below; the key overrides either way. kGood: R* = 13.75 µm, E* = 3.4e9/(2(1−0.35²)) =
+// 1.937e9 Pa, w = 2e-3 J/m², z0 = 0.4 nm, so μ = (R* w²/(E*² z0³))^{1/3} = 0.61; z0 = 4 nm gives 0.061.
+TEST(FemInput, ForceJumpTestFollowsTheTaborParameterUnlessSet) {
+    const auto path = write_temp("tabor_fem_jump_test.toml", kGood);
+    EXPECT_TRUE(tf::load_fem_input(path).problem.path.force_jump_test);
+    EXPECT_FALSE(tf::load_fem_input(path, {"surface.equilibrium_distance_m=4e-9"}).problem.path.force_jump_test);
+    EXPECT_TRUE(tf::load_fem_input(path, {"surface.equilibrium_distance_m=4e-9", "path.force_jump_test=true"}).problem.path.force_jump_test);
+    EXPECT_FALSE(tf::load_fem_input(path, {"path.force_jump_test=false"}).problem.path.force_jump_test);
+    EXPECT_THROW(tf::load_fem_input(path, {"path.force_jump_test=2"}), tabor::dem::ConfigError);
+}
+
 TEST(FemInput, BadInputNamesFileLineKeyAndExpectation) {
     std::string bad = kGood;
     bad.replace(bad.find("\"lennard_jones\""), 15, "\"lennard\"");

@@ -60,7 +60,7 @@ bool finite_number(const nlohmann::json& v) { return v.is_number() && std::isfin
 // Heap: a reduced quick heap (150 base + 200 poured, 4 sectors, 3 fit points per sector). Bounds: the angle of a pile of frictional
 // spheres lies between ~10 deg (frictionless-like slumping) and 80 deg (a near-vertical cohesive
 // column would fail the fit); the measured PA6 value is 37 +- 2.5 deg. Height and base radius must
-// be positive and inside the domain (height < 1.7 mm, radius < half the 2.4 mm period).
+// be positive and inside the domain (height below the 0.9 mm outlet, radius < half the 2.4 mm period).
 TEST(ScenarioDrivers, HeapQuickReadout) {
     const fs::path out = temp_dir("heap");
     const auto s = run_preset("heap/quick.toml",
@@ -78,7 +78,7 @@ TEST(ScenarioDrivers, HeapQuickReadout) {
     EXPECT_LT(a, 80.0);
     EXPECT_GE(s.at("angle_of_repose_std_deg").get<double>(), 0.0);
     EXPECT_GT(s.at("heap_height_m").get<double>(), 0.0);
-    EXPECT_LT(s.at("heap_height_m").get<double>(), 1.7e-3);
+    EXPECT_LT(s.at("heap_height_m").get<double>(), 0.9e-3);
     EXPECT_GT(s.at("heap_base_radius_m").get<double>(), 0.0);
     EXPECT_LT(s.at("heap_base_radius_m").get<double>(), 1.2e-3);
     EXPECT_GT(s.at("particles").get<int>(), 0);

@@ -60,7 +60,8 @@ TEST_P(VerifiedRange, TableMatchesTheVerification) {
 
 INSTANTIATE_TEST_SUITE_P(Laws, VerifiedRange,
                          ::testing::Values(dem::NormalModel::hertz, dem::NormalModel::jkr_hysteretic, dem::NormalModel::jkr_edem_v1,
-                                           dem::NormalModel::dmt, dem::NormalModel::thornton_ning, dem::NormalModel::eepa),
+                                           dem::NormalModel::dmt, dem::NormalModel::thornton_ning, dem::NormalModel::eepa,
+                                           dem::NormalModel::tabulated),
                          [](const ::testing::TestParamInfo<dem::NormalModel>& p) { return std::string(dem::to_string(p.param)); });
 
 TEST(VerificationBlock, FlagsARunOutsideTheRange) {

@@ -238,7 +238,8 @@ CaseResult tabulated_impact(bool quick) {
     in.equilibrium_distance_m = z0;
     const coupling::MaugisScales sc = coupling::maugis_scales({pair.r_star, pair.e_star, w, z0});
     ProbeBodies b{{"pa6", E, nu, rho}, {"pa6", E, nu, rho}, r0, r0};
-    const std::vector<double> fr = quick ? std::vector<double>{0.1} : std::vector<double>{0.02, 0.05, 0.1, 0.2};
+    // full: the fractions of dem::kVerifiedFractions (the verified-range record, dem/verified_range.hpp) and 0.02
+    const std::vector<double> fr = quick ? std::vector<double>{0.1} : std::vector<double>{0.02, 0.05, 0.1, 0.2, 0.4, 1.0};
     std::vector<double> e_res, e_ov, e_dur, e_en, e_ten;
     nlohmann::json errs = nlohmann::json::array();
     for (double f : fr) {
