@@ -13,9 +13,10 @@ Fidelity `quick` runs examples/uniaxial/quick*.toml as they are. Fidelity `mediu
   * 25 % of the Rayleigh step (quick: 40 %), so that the stiffness check's bound of omega_max dt stays
     below 1 at 12 kPa (quick JKR at 40 %: 1.45);
   * EEPA k1 = (4/3) E* sqrt(R*) and f0 = a quarter of 1.5 pi w R* rescaled to the smaller R*
-    (13.75 um instead of 22.5 um): k1 = 9.62e4 N/m^1.5, f0 = -1.22e-7 N.
-Everything else (softened E = 3.4e7 Pa, lid speeds, Gamma = 4e-3 J/m2, p_y = 1 MPa) is as in the
-quick presets, whose headers say why.
+    (13.75 um instead of 22.5 um): k1 = 9.58e5 N/m^1.5, f0 = -1.22e-7 N.
+Everything else (softened E = 3.4e8 Pa, lid speeds, Gamma = 4e-3 J/m2, p_y = 21.5 MPa) is as in the
+quick presets, whose headers say why. (Session 3's medium runs used E = 3.4e7 Pa, k1 = 9.62e4 and
+p_y = 1 MPa, the presets of then.)
 
 Writes OUT/<law>_<stress>_s<seed>/ (each a tabor run), OUT/consolidation.json and
 OUT/consolidation.md (strength per law and stress: the plateau strength where the readout found a
@@ -37,8 +38,8 @@ LAWS = [("jkr", "examples/uniaxial/quick.toml"),
 MEDIUM = {
     "all": ['species.0.size_distribution={kind = "truncated_gaussian", mean_m = 55e-6, sigma_m = 10e-6, min_m = 35e-6, max_m = 75e-6}',
             "run.timestep_fraction_of_rayleigh=0.25"],
-    # k1 = (4/3) E* sqrt(R*), E* = 3.4e7/(2(1-0.35^2)) = 1.937e7 Pa, R* = 13.75e-6 m
-    "eepa": ["interactions.0.eepa_k1_n_per_m_pow_n=9.62e4", "interactions.0.eepa_constant_pull_off_n=-1.22e-7"],
+    # k1 = (4/3) E* sqrt(R*), E* = 3.4e8/(2(1-0.35^2)) = 1.937e8 Pa, R* = 13.75e-6 m
+    "eepa": ["interactions.0.eepa_k1_n_per_m_pow_n=9.58e5", "interactions.0.eepa_constant_pull_off_n=-1.22e-7"],
 }
 
 
@@ -84,6 +85,7 @@ def main():
                               "porosity_at_consolidation", "particles"):
                         row[k] = j.get(k)
                     row["stiffness_max_omega_dt"] = j.get("stiffness_check", {}).get("max_omega_dt")
+                    row.update(curve_maximum(out))
                     row["status"] = "finished"
                 else:
                     row["status"] = "failed"
@@ -95,6 +97,21 @@ def main():
     write_table(rows, stresses, laws, a)
 
 
+def curve_maximum(out):
+    """The largest moving-median lid stress of the unconfined stage (uniaxial_curve.json), for runs whose
+    readout finds neither a plateau nor a peak (a curve still rising at the end of the travel, or noise).
+    `max_at_end_of_travel`: the maximum is in the last 2 % of the travel, so the strength is a lower bound."""
+    f = os.path.join(out, "uniaxial_curve.json")
+    if not os.path.exists(f):
+        return {}
+    c = json.load(open(f))
+    sm, x, area = c.get("smoothed_force_n") or [], c.get("displacement_m") or [], c.get("area_m2")
+    if not sm or not area:
+        return {}
+    k = max(range(len(sm)), key=lambda i: sm[i])
+    return {"max_smoothed_stress_pa": sm[k] / area, "max_at_end_of_travel": x[k] >= 0.98 * x[-1]}
+
+
 def fmt(x, spec):
     return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, spec)
 
@@ -102,7 +119,8 @@ def fmt(x, spec):
 def write_table(rows, stresses, laws, a):
     lines = [f"# Consolidation dependence ({a.fidelity} fidelity, seeds 1..{a.seeds})", "",
              *([f"Extra overrides: {' '.join(a.extra_sets)}", ""] if a.extra_sets else []),
-             "Strength = plateau strength where the readout found a plateau (P), else the peak lid stress (pk). "
+             "Strength = plateau strength where the readout found a plateau (P), else the peak lid stress (pk), else the "
+             "largest moving-median lid stress (max; a lower bound where the curve still rises at the end of the travel). "
              "Cells: strength Pa [kind] / porosity at consolidation / stiffness bound max omega*dt / wall s.", "",
              "| law | " + " | ".join(f"{p:g} Pa" for p in stresses) + " |", "|---|" + "---|" * len(stresses)]
     for name, _ in laws:
@@ -114,8 +132,13 @@ def write_table(rows, stresses, laws, a):
                 if r["status"] != "finished":
                     parts.append("failed")
                     continue
-                uys = r.get("unconfined_yield_strength_pa")
-                s, kind = (uys, "P") if uys is not None else (r.get("peak_strength_pa"), "pk")
+                uys, pk = r.get("unconfined_yield_strength_pa"), r.get("peak_strength_pa")
+                if uys is not None:
+                    s, kind = uys, "P"
+                elif pk is not None:
+                    s, kind = pk, "pk"
+                else:  # neither: the curve's maximum, '≥' where it is still rising at the end of the travel
+                    s, kind = r.get("max_smoothed_stress_pa"), ("max, ≥: rising at end" if r.get("max_at_end_of_travel") else "max")
                 parts.append(f"{fmt(s, '.1f')} [{kind}] / {fmt(r.get('porosity_at_consolidation'), '.3f')} / "
                              f"{fmt(r.get('stiffness_max_omega_dt'), '.2f')} / {r['wall_s']:.0f}")
             cells.append("; ".join(parts))

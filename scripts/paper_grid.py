@@ -5,7 +5,7 @@ rolling friction mu_r in {0.01, 0.1, 0.3}, K seeds each, plus the cost of the pa
 
     /usr/bin/python3 scripts/paper_grid.py [--presets quick|paper] [--scenarios heap,uniaxial]
         [--gammas 1e-3,1e-2] [--rolling 0.01,0.1,0.3] [--seeds 2] [--tabor build/cli/tabor]
-        [--threads 1] [--out DIR] [--cost-steps 20000]
+        [--threads 1] [--out DIR] [--cost-steps 20000] [--cost-only]
 
 Each grid point is one `tabor run PRESET --seeds K --set interactions.0.edem_interfacial_energy_j_m2=G
 --set interactions.0.rolling_friction=MU` (interactions.0 is the powder-powder entry in every preset;
@@ -50,6 +50,7 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", default="paper_grid")
     ap.add_argument("--cost-steps", type=int, default=0)
+    ap.add_argument("--cost-only", action="store_true", help="skip the grid, only measure the paper presets' cost")
     a = ap.parse_args()
     if not os.access(a.tabor, os.X_OK):
         sys.exit(f"paper_grid: {a.tabor} is not an executable tabor (build first: make build)")
@@ -62,7 +63,7 @@ def main():
 
     for sc in scenarios:
         preset = f"examples/{sc}/{a.presets}.toml"
-        for g in [float(x) for x in a.gammas.split(",")]:
+        for g in ([] if a.cost_only else [float(x) for x in a.gammas.split(",")]):
             for mu in [float(x) for x in a.rolling.split(",")]:
                 out = os.path.join(a.out, f"{sc}_G{g:g}_mu{mu:g}")
                 cmd = [a.tabor, "run", preset, "--quiet", "--threads", str(a.threads), "--seeds", str(a.seeds), "--out", out,

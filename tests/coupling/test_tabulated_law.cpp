@@ -21,6 +21,8 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 using namespace tabor;
 using coupling::Branch;
@@ -332,4 +334,25 @@ TEST(TabulatedLaw, CheckpointCarriesTheTableAndTheBranch) {
     }
     EXPECT_EQ(a->particles.x[0].x, b->particles.x[0].x);
     EXPECT_EQ(a->particles.v[1].x, b->particles.v[1].x);
+}
+
+// The shipped FEM tables (data/fem_tables/pa6_mu*/, made by `tabor fem examples/fem/tabulated_pa6_mu*.toml`):
+// each is read by the DEM reader, carries the Tabor parameter its folder names, and their pull-offs
+// follow the Lennard-Jones/Maugis trend: between the JKR (1.5 πwR*) and DMT (2 πwR*) limits and
+// falling as μ grows (Maugis 1992; Greenwood 1997; the FEM's own trend is checked by fem_maugis).
+TEST(ShippedTables, PullOffLiesBetweenJkrAndDmtAndFallsWithTheTaborParameter) {
+    const std::vector<std::pair<std::string, double>> tables = {{"pa6_mu0.75", 0.75}, {"pa6_mu1", 1.0}, {"pa6_mu1.2", 1.2}};
+    double previous = 2.0;
+    for (const auto& [dir, mu] : tables) {
+        const coupling::TabulatedLaw law =
+            coupling::read_tabulated_law(fs::path(TABOR_SOURCE_DIR) / "data" / "fem_tables" / dir / "tabulated_law.csv");
+        EXPECT_NEAR(law.tabor_parameter(), mu, 1e-6 * mu) << dir;
+        const double p = std::abs(law.pull_off_force_bar());
+        EXPECT_GT(p, 1.5) << dir;
+        EXPECT_LT(p, 2.0) << dir;
+        EXPECT_LT(p, previous) << dir;
+        previous = p;
+        EXPECT_LT(law.jump_in_delta(), 0.0) << dir;   // the jump-in happens before contact (negative approach)
+        EXPECT_GT(law.delta_max(), 5.0) << dir;       // deep enough for the impacts of tabulated_impact (Δ̄ ≤ 5.4)
+    }
 }
