@@ -18,7 +18,10 @@ simulated time reached and the wall time, and reports the cost per simulated sec
 simulated time each stage needs at most (its max_duration_s), i.e. an upper bound of the paper run's
 wall time on this machine (stages usually end earlier, on their stop conditions). The paper runs'
 start (fill, first contacts) is cheaper than their dense end, so the projection is a lower bound
-of the cost per simulated second late in the run; it says so in the table.
+of the cost per simulated second late in the run; it says so in the table. A second projection
+multiplies all the steps of the stages' maxima (Σ max_duration_s / Δt) by the final particle count
+and divides by a dense bed's rate (--dense-rate, default: the mean particle-steps/s of this
+invocation's quick runs of the same scenario).
 """
 import argparse
 import json
@@ -51,6 +54,8 @@ def main():
     ap.add_argument("--out", default="paper_grid")
     ap.add_argument("--cost-steps", type=int, default=0)
     ap.add_argument("--cost-only", action="store_true", help="skip the grid, only measure the paper presets' cost")
+    ap.add_argument("--dense-rate", type=float, default=None,
+                    help="particle-steps/s of a dense bed for the second cost projection (default: the mean of this run's quick grid)")
     a = ap.parse_args()
     if not os.access(a.tabor, os.X_OK):
         sys.exit(f"paper_grid: {a.tabor} is not an executable tabor (build first: make build)")
@@ -94,14 +99,21 @@ def main():
             open(out + ".stderr", "w").write(p.stderr)
             c = {"scenario": sc, "steps": a.cost_steps, "wall_s": wall, "rc": p.returncode, "command": " ".join(cmd),
                  "message": (p.stderr.strip().splitlines() or [""])[-1]}
-            c.update(paper_cost(p.stderr, f"examples/{sc}/paper.toml", wall))
+            created = None
+            ts = os.path.join(out, "timeseries.csv")
+            if os.path.exists(ts):
+                rows = open(ts).read().strip().splitlines()
+                head, last = rows[0].split(","), rows[-1].split(",")
+                created = int(float(last[head.index("particles")]))
+            rate = a.dense_rate or quick_rate(result, sc, a)
+            c.update(paper_cost(p.stderr, f"examples/{sc}/paper.toml", wall, rate, created))
             result["cost"].append(c)
             print(json.dumps(c), flush=True)
             save()
     write_md(result, a)
 
 
-def paper_cost(log, preset, wall):
+def paper_cost(log, preset, wall, dense_rate=None, created=None):
     """Simulated time reached (the message 'stopped after N steps at t = T s'), the cost per simulated
     second, and the sum of the stages' max_duration_s: the projected wall time of the whole paper run
     at that rate (an upper bound on stage durations; a lower bound on the late, dense rate)."""
@@ -111,13 +123,37 @@ def paper_cost(log, preset, wall):
     m = re.search(r"stopped after (\d+) steps at t = ([0-9.eE+-]+) s", log)
     if not m:
         return {"cost_error": "no 'stopped after N steps at t = T s' line (did the run fail?)"}
-    t = float(m.group(2))
-    stages = tomllib.load(open(preset, "rb")).get("stages", [])
-    total = sum(float(st.get("max_duration_s", 0.0)) for st in stages)
+    steps, t = int(m.group(1)), float(m.group(2))
+    cfg = tomllib.load(open(preset, "rb"))
+    total = sum(float(st.get("max_duration_s", 0.0)) for st in cfg.get("stages", []))
     r.update({"simulated_s": t, "wall_s_per_simulated_s": wall / t if t > 0 else None,
               "stages_max_duration_sum_s": total,
               "projected_wall_h_at_this_rate": wall / t * total / 3600.0 if t > 0 else None})
+    # The first steps (a fill falling apart, no contacts) are far cheaper than the dense end. A second
+    # projection: all steps of the stages' maxima (Σ max_duration / Δt) times the final particle count
+    # (the factories' counts; a mass-based factory: the count created so far) at a dense bed's rate.
+    if dense_rate and t > 0:
+        counts = [f.get("count") for f in cfg.get("factories", [])]
+        n_final = sum(counts) if counts and all(c is not None for c in counts) else created
+        dt = t / steps
+        r.update({"time_step_s": dt, "particles_final": n_final, "dense_rate_particle_steps_per_s": dense_rate,
+                  "projected_wall_h_dense": total / dt * n_final / dense_rate / 3600.0})
     return r
+
+
+def quick_rate(result, sc, a):
+    """Mean particle-steps/s of this invocation's quick runs of scenario `sc` (their seeds' summary.json)."""
+    rates = []
+    for pt in result["points"]:
+        if pt["scenario"] != sc:
+            continue
+        out = os.path.join(a.out, f"{sc}_G{pt['gamma_j_m2']:g}_mu{pt['rolling_friction']:g}")
+        for s in range(1, a.seeds + 1):
+            f = os.path.join(out, f"seed_{s}", "summary.json")
+            if os.path.exists(f):
+                rates.append(json.load(open(f)).get("particle_steps_per_second", 0.0))
+    rates = [x for x in rates if x > 0]
+    return sum(rates) / len(rates) if rates else None
 
 
 def cell(o):
@@ -145,12 +181,14 @@ def write_md(result, a):
         lines.append("")
     if result["cost"]:
         lines += ["## Cost of the paper presets (first steps)", "",
-                  "| scenario | steps | simulated s | wall s | wall s per simulated s | Σ max_duration_s | projected wall h |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| scenario | steps | simulated s | wall s | wall s per simulated s | Σ max_duration_s | projected wall h (first steps' rate) | Δt s | final particles | dense rate (particle-steps/s) | projected wall h (dense) |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
         for c in result["cost"]:
             if "simulated_s" in c:
                 lines.append(f"| {c['scenario']} | {c['steps']} | {c['simulated_s']:.4g} | {c['wall_s']:.0f} | "
-                             f"{c['wall_s_per_simulated_s']:.4g} | {c['stages_max_duration_sum_s']:.4g} | {c['projected_wall_h_at_this_rate']:.3g} |")
+                             f"{c['wall_s_per_simulated_s']:.4g} | {c['stages_max_duration_sum_s']:.4g} | {c['projected_wall_h_at_this_rate']:.3g} | " +
+                             (f"{c['time_step_s']:.3g} | {c['particles_final']} | {c['dense_rate_particle_steps_per_s']:.3g} | {c['projected_wall_h_dense']:.3g} |"
+                              if "projected_wall_h_dense" in c else "— | — | — | — |"))
             else:
                 lines.append(f"| {c['scenario']} | {c['steps']} | — | {c['wall_s']:.0f} | {c.get('cost_error', c['message'])} | | |")
         lines.append("")
