@@ -15,12 +15,16 @@ struct Domain {
 
     double length(int k) const { return hi[k] - lo[k]; }
 
-    /// Minimum-image separation vector.
+    /// Minimum-image separation vector: d − l·nearbyint(d/l) along each periodic axis.
+    /// For |d| < l/2 the rounded quotient is at most 1/2 in magnitude and rounds to ±0, so the
+    /// result is d − (±0) = d + 0 (−0 becomes +0, as in the full formula): that case, which is
+    /// nearly every pair, is taken without the division and the libm call, bitwise the same.
     Vec3 min_image(Vec3 d) const {
         for (int k = 0; k < 3; ++k)
             if (periodic[k]) {
                 const double l = length(k);
-                d[k] -= l * std::nearbyint(d[k] / l);
+                if (std::abs(d[k]) < 0.5 * l) d[k] += 0.0;
+                else d[k] -= l * std::nearbyint(d[k] / l);
             }
         return d;
     }
