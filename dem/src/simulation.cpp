@@ -215,14 +215,18 @@ void Simulation::compute_forces_at(bool) {
         // a clump member carries the body's mass: gravity goes onto the clump once (sum_clump_forces)
         Vec3 f = particles.clump[i] < 0 ? particles.mass_kg[i] * gravity : Vec3{};
         Vec3 t{};
+        // pairs without force are skipped: adding their zeros changes no sum (but the sign of a zero one)
         for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
             const std::int32_t e = ent[k];
+            const std::size_t pair = static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1);
+            if (!pair_active_[pair]) continue;
+            const PairWrench& w = pair_wrench_[pair];
             if (e > 0) {
-                f += pair_force_[e - 1];
-                t += pair_torque_i_[e - 1];
+                f += w.force_on_i;
+                t += w.torque_i;
             } else {
-                f -= pair_force_[-e - 1];
-                t += pair_torque_j_[-e - 1];
+                f -= w.force_on_i;
+                t += w.torque_j;
             }
         }
         particles.force[i] = f;
@@ -358,9 +362,8 @@ std::string tabulated_law_error(const ContactResult& r, const PairCoefficients& 
 
 void Simulation::compute_pair_forces() {
     const std::size_t np = neighbors.pair_count();
-    pair_force_.resize(np);
-    pair_torque_i_.resize(np);
-    pair_torque_j_.resize(np);
+    pair_wrench_.resize(np);
+    pair_active_.resize(np);
     const Particles& p = particles;
     const double range = range_pp_;
     const double h = dt;
@@ -378,7 +381,7 @@ void Simulation::compute_pair_forces() {
         ContactState& hist = neighbors.history[k];
         if (dist2 >= reach * reach) {
             hist = ContactState{};
-            pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
+            pair_active_[k] = 0;
             continue;
         }
         const double dist = std::sqrt(dist2);
@@ -415,14 +418,13 @@ void Simulation::compute_pair_forces() {
         }
         if (!r.active) {
             if (!hist.remembered) hist = ContactState{};
-            pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
+            pair_active_[k] = 0;
             continue;
         }
         ++active;
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
-        pair_force_[k] = r.force_on_i;
-        pair_torque_i_[k] = r.torque_i;
-        pair_torque_j_[k] = r.torque_j;
+        pair_active_[k] = 1;
+        pair_wrench_[k] = {r.force_on_i, r.torque_i, r.torque_j};
     }
     pair_contacts_ = active;
     if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));

@@ -193,7 +193,12 @@ private:
     std::string law_error_;  ///< first tabulated-law error of a force evaluation (thrown after the loop)
     std::size_t pair_contacts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
-    std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    /// per neighbour pair: force on i and the torques on i and j (valid where pair_active_ is 1)
+    struct PairWrench {
+        Vec3 force_on_i, torque_i, torque_j;
+    };
+    std::vector<PairWrench> pair_wrench_;
+    std::vector<std::uint8_t> pair_active_;  ///< per neighbour pair: 1 if it carried a force this evaluation
     bool monitor_ = false;                 ///< this force evaluation feeds the stiffness check
     std::vector<double> pair_stiffness_;   ///< per neighbour pair: normal tangent stiffness (N/m)
     std::vector<double> wall_stiffness_;   ///< per particle: Σ of its wall contacts' stiffness (N/m)
