@@ -79,6 +79,7 @@ void Simulation::initialize(bool recompute_forces) {
     refresh_interaction_ranges();
     initialized_ = true;
     dirty_ = true;
+    inner_dirty_ = true;
     if (recompute_forces) {
         compute_forces();
     }
@@ -189,11 +190,55 @@ void Simulation::remove_particles(const std::vector<char>& keep_in) {
 }
 
 void Simulation::ensure_neighbors() {
+    // The neighbour list is rebuilt on the same steps as without inner pairs (its check is
+    // skipped only where it cannot fire), so its checkpointed state does not depend on them.
+    bool inner_stale = dirty_ || inner_dirty_ || inner_pairs_stale();
     // A stage may have switched to a law with a longer range: recompute ranges cheaply.
-    if (dirty_ || neighbors.needs_rebuild(particles, domain)) {
+    if (dirty_ || ((inner_stale || !list_safe_while_inner_valid_) && neighbors.needs_rebuild(particles, domain))) {
         neighbors.build(particles, domain, range_pp_, skin_m);
         dirty_ = false;
+        inner_stale = true;
     }
+    if (inner_stale) build_inner_pairs();
+}
+
+void Simulation::build_inner_pairs() {
+    // A pair outside range + inner skin is out of range now: the force loop would drop its
+    // history and give it no force, and so it stays while no particle moves inner_skin/2.
+    const std::size_t np = neighbors.pair_count();
+    const Particles& p = particles;
+    inner_skin_m_ = kInnerSkinFraction * neighbors.skin_m();
+    inner_pairs_.clear();
+    pair_active_.assign(np, 0);
+    for (std::size_t k = 0; k < np; ++k) {
+        const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
+        const double reach = p.radius_m[i] + p.radius_m[j] + range_pp_ + inner_skin_m_;
+        if (norm2(domain.min_image(p.x[i] - p.x[j])) < reach * reach) inner_pairs_.push_back(static_cast<std::uint32_t>(k));
+        else neighbors.history[k] = ContactState{};
+    }
+    inner_x_ref_ = p.x;
+    inner_dirty_ = false;
+    // While no particle moves inner_skin/2 from here, none is farther than D + inner_skin/2 from
+    // its position at the list build (D: the largest distance now); if that stays below skin/2
+    // (with a 1 % margin for rounding), the list's own displacement check cannot fire.
+    double d2 = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) d2 = std::max(d2, norm2(domain.min_image(p.x[i] - neighbors.x_ref[i])));
+    list_safe_while_inner_valid_ = std::sqrt(d2) + 0.5 * inner_skin_m_ <= 0.99 * 0.5 * neighbors.skin_m();
+}
+
+bool Simulation::inner_pairs_stale() const {
+    const Particles& p = particles;
+    const std::size_t n = p.size();
+    if (inner_x_ref_.size() != n || pair_active_.size() != neighbors.pair_count() || neighbors.x_ref.size() != n ||
+        neighbors.ids_ref.size() != n)
+        return true;
+    if (n && (p.id.front() != neighbors.ids_ref.front() || p.id.back() != neighbors.ids_ref.back())) return true;
+    const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
+    int flag = 0;
+#pragma omp parallel for schedule(static) reduction(| : flag) if (static_cast<long>(n) > kParallelMin)
+    for (long i = 0; i < static_cast<long>(n); ++i)
+        if (norm2(domain.min_image(p.x[static_cast<std::size_t>(i)] - inner_x_ref_[static_cast<std::size_t>(i)])) > lim2) flag = 1;
+    return flag != 0;
 }
 
 void Simulation::compute_forces() {
@@ -363,16 +408,17 @@ std::string tabulated_law_error(const ContactResult& r, const PairCoefficients& 
 void Simulation::compute_pair_forces() {
     const std::size_t np = neighbors.pair_count();
     pair_wrench_.resize(np);
-    pair_active_.resize(np);
+    pair_active_.resize(np);  // 0 outside the inner pairs (build_inner_pairs)
+    const std::size_t ninner = inner_pairs_.size();
     const Particles& p = particles;
     const double range = range_pp_;
     const double h = dt;
     std::size_t active = 0;
     const bool monitor = monitor_;
     if (monitor) pair_stiffness_.assign(np, 0.0);
-#pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(np) > kParallelMin)
-    for (long kk = 0; kk < static_cast<long>(np); ++kk) {
-        const std::size_t k = static_cast<std::size_t>(kk);
+#pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(ninner) > kParallelMin)
+    for (long kk = 0; kk < static_cast<long>(ninner); ++kk) {
+        const std::size_t k = inner_pairs_[static_cast<std::size_t>(kk)];
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
         const Vec3 dx = domain.min_image(p.x[i] - p.x[j]);
         const double ri = p.radius_m[i], rj = p.radius_m[j];

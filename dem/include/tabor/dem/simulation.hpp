@@ -178,6 +178,8 @@ public:
 
 private:
     void ensure_neighbors();
+    void build_inner_pairs();
+    bool inner_pairs_stale() const;
     void sum_clump_forces();
     void kick_drift_clumps();
     void kick_clumps();
@@ -199,6 +201,17 @@ private:
     };
     std::vector<PairWrench> pair_wrench_;
     std::vector<std::uint8_t> pair_active_;  ///< per neighbour pair: 1 if it carried a force this evaluation
+    /// Inner pairs: the neighbour pairs (indices into the list) whose surfaces were closer than
+    /// range + inner skin at inner_x_ref_. Until some particle has moved more than half the inner
+    /// skin from there, no other pair can come within range, so the force loop visits only these;
+    /// the others keep no history and no force, as the loop would have left them. Remade after
+    /// every neighbour-list build; derived state, not in checkpoints.
+    static constexpr double kInnerSkinFraction = 0.1;  ///< inner skin / neighbour-list skin
+    std::vector<std::uint32_t> inner_pairs_;
+    std::vector<Vec3> inner_x_ref_;
+    double inner_skin_m_ = 0.0;
+    bool inner_dirty_ = true;
+    bool list_safe_while_inner_valid_ = false;  ///< the neighbour list's check cannot fire before the inner pairs' (build_inner_pairs)
     bool monitor_ = false;                 ///< this force evaluation feeds the stiffness check
     std::vector<double> pair_stiffness_;   ///< per neighbour pair: normal tangent stiffness (N/m)
     std::vector<double> wall_stiffness_;   ///< per particle: Σ of its wall contacts' stiffness (N/m)
