@@ -209,13 +209,29 @@ void Simulation::build_inner_pairs() {
     const Particles& p = particles;
     inner_skin_m_ = kInnerSkinFraction * neighbors.skin_m();
     inner_pairs_.clear();
-    pair_active_.assign(np, 0);
+    pair_active_.assign(np, 0);  // here: 1 marks an inner pair
     for (std::size_t k = 0; k < np; ++k) {
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
         const double reach = p.radius_m[i] + p.radius_m[j] + range_pp_ + inner_skin_m_;
-        if (norm2(domain.min_image(p.x[i] - p.x[j])) < reach * reach) inner_pairs_.push_back(static_cast<std::uint32_t>(k));
-        else neighbors.history[k] = ContactState{};
+        if (norm2(domain.min_image(p.x[i] - p.x[j])) < reach * reach) {
+            inner_pairs_.push_back(static_cast<std::uint32_t>(k));
+            pair_active_[k] = 1;
+        } else {
+            neighbors.history[k] = ContactState{};
+        }
     }
+    // the gather's CSR: each particle's entries of inner pairs, in the neighbour list's order
+    const std::size_t n = p.size();
+    inner_offsets_.assign(n + 1, 0);
+    inner_entries_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::uint32_t k = neighbors.offsets[i]; k < neighbors.offsets[i + 1]; ++k) {
+            const std::int32_t e = neighbors.entries[k];
+            if (pair_active_[static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1)]) inner_entries_.push_back(e);
+        }
+        inner_offsets_[i + 1] = static_cast<std::uint32_t>(inner_entries_.size());
+    }
+    pair_active_.assign(np, 0);
     inner_x_ref_ = p.x;
     inner_dirty_ = false;
     // While no particle moves inner_skin/2 from here, none is farther than D + inner_skin/2 from
@@ -230,7 +246,7 @@ bool Simulation::inner_pairs_stale() const {
     const Particles& p = particles;
     const std::size_t n = p.size();
     if (inner_x_ref_.size() != n || pair_active_.size() != neighbors.pair_count() || neighbors.x_ref.size() != n ||
-        neighbors.ids_ref.size() != n)
+        neighbors.ids_ref.size() != n || inner_offsets_.size() != n + 1)
         return true;
     if (n && (p.id.front() != neighbors.ids_ref.front() || p.id.back() != neighbors.ids_ref.back())) return true;
     const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
@@ -251,9 +267,9 @@ void Simulation::compute_forces_at(bool) {
     ensure_neighbors();
     const std::size_t n = particles.size();
     compute_pair_forces();
-    // gather pair forces in the fixed CSR order, add gravity
-    const auto& off = neighbors.offsets;
-    const auto& ent = neighbors.entries;
+    // gather pair forces in the fixed CSR order (of the inner pairs: the others carry no force), add gravity
+    const auto& off = inner_offsets_;
+    const auto& ent = inner_entries_;
 #pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);

@@ -208,6 +208,9 @@ private:
     /// every neighbour-list build; derived state, not in checkpoints.
     static constexpr double kInnerSkinFraction = 0.1;  ///< inner skin / neighbour-list skin
     std::vector<std::uint32_t> inner_pairs_;
+    /// the neighbour list's CSR (offsets/entries) restricted to the inner pairs, in the same order
+    std::vector<std::uint32_t> inner_offsets_;
+    std::vector<std::int32_t> inner_entries_;
     std::vector<Vec3> inner_x_ref_;
     double inner_skin_m_ = 0.0;
     bool inner_dirty_ = true;
