@@ -207,7 +207,11 @@ void Simulation::build_inner_pairs() {
     // history and give it no force, and so it stays while no particle moves inner_skin/2.
     const std::size_t np = neighbors.pair_count();
     const Particles& p = particles;
-    inner_skin_m_ = kInnerSkinFraction * neighbors.skin_m();
+    {
+        const double lo = kInnerSkinMin * neighbors.skin_m(), hi = kInnerSkinMax * neighbors.skin_m();
+        const double s = 2.0 * kInnerSkinSteps * max_speed() * dt;
+        inner_skin_m_ = s >= lo ? std::min(s, hi) : lo;  // (a non-finite speed: the minimum)
+    }
     inner_pairs_.clear();
     pair_active_.assign(np, 0);  // here: 1 marks an inner pair
     for (std::size_t k = 0; k < np; ++k) {

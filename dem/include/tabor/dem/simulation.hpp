@@ -205,8 +205,11 @@ private:
     /// range + inner skin at inner_x_ref_. Until some particle has moved more than half the inner
     /// skin from there, no other pair can come within range, so the force loop visits only these;
     /// the others keep no history and no force, as the loop would have left them. Remade after
-    /// every neighbour-list build; derived state, not in checkpoints.
-    static constexpr double kInnerSkinFraction = 0.1;  ///< inner skin / neighbour-list skin
+    /// every neighbour-list build; derived state, not in checkpoints. The inner skin is chosen at
+    /// each remake so that the fastest particle needs kInnerSkinSteps steps to cross half of it,
+    /// within [kInnerSkinMin, kInnerSkinMax] × the list's skin (a bed at rest: the minimum).
+    static constexpr double kInnerSkinMin = 0.01, kInnerSkinMax = 0.1;
+    static constexpr double kInnerSkinSteps = 100.0;
     std::vector<std::uint32_t> inner_pairs_;
     /// the neighbour list's CSR (offsets/entries) restricted to the inner pairs, in the same order
     std::vector<std::uint32_t> inner_offsets_;
