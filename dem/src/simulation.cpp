@@ -213,29 +213,32 @@ void Simulation::build_inner_pairs() {
         inner_skin_m_ = s >= lo ? std::min(s, hi) : lo;  // (a non-finite speed: the minimum)
     }
     inner_pairs_.clear();
-    pair_active_.assign(np, 0);  // here: 1 marks an inner pair
+    std::vector<std::int32_t> slot(np, -1);  // inner slot of each neighbour pair (−1: not inner)
     for (std::size_t k = 0; k < np; ++k) {
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
         const double reach = p.radius_m[i] + p.radius_m[j] + range_pp_ + inner_skin_m_;
         if (norm2(domain.min_image(p.x[i] - p.x[j])) < reach * reach) {
+            slot[k] = static_cast<std::int32_t>(inner_pairs_.size());
             inner_pairs_.push_back(static_cast<std::uint32_t>(k));
-            pair_active_[k] = 1;
         } else {
             neighbors.history[k] = ContactState{};
         }
     }
-    // the gather's CSR: each particle's entries of inner pairs, in the neighbour list's order
+    // the gather's CSR: each particle's entries of inner pairs, in the neighbour list's order, as
+    // inner slot + 1 (negated where the particle is the pair's j)
     const std::size_t n = p.size();
     inner_offsets_.assign(n + 1, 0);
     inner_entries_.clear();
     for (std::size_t i = 0; i < n; ++i) {
         for (std::uint32_t k = neighbors.offsets[i]; k < neighbors.offsets[i + 1]; ++k) {
             const std::int32_t e = neighbors.entries[k];
-            if (pair_active_[static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1)]) inner_entries_.push_back(e);
+            const std::int32_t sl = slot[static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1)];
+            if (sl >= 0) inner_entries_.push_back(e > 0 ? sl + 1 : -(sl + 1));
         }
         inner_offsets_[i + 1] = static_cast<std::uint32_t>(inner_entries_.size());
     }
-    pair_active_.assign(np, 0);
+    pair_wrench_.resize(inner_pairs_.size());
+    pair_active_.assign(inner_pairs_.size(), 0);
     inner_x_ref_ = p.x;
     inner_dirty_ = false;
     // While no particle moves inner_skin/2 from here, none is farther than D + inner_skin/2 from
@@ -249,7 +252,7 @@ void Simulation::build_inner_pairs() {
 bool Simulation::inner_pairs_stale() const {
     const Particles& p = particles;
     const std::size_t n = p.size();
-    if (inner_x_ref_.size() != n || pair_active_.size() != neighbors.pair_count() || neighbors.x_ref.size() != n ||
+    if (inner_x_ref_.size() != n || pair_active_.size() != inner_pairs_.size() || neighbors.x_ref.size() != n ||
         neighbors.ids_ref.size() != n || inner_offsets_.size() != n + 1)
         return true;
     if (n && (p.id.front() != neighbors.ids_ref.front() || p.id.back() != neighbors.ids_ref.back())) return true;
@@ -283,9 +286,9 @@ void Simulation::compute_forces_at(bool) {
         // pairs without force are skipped: adding their zeros changes no sum (but the sign of a zero one)
         for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
             const std::int32_t e = ent[k];
-            const std::size_t pair = static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1);
-            if (!pair_active_[pair]) continue;
-            const PairWrench& w = pair_wrench_[pair];
+            const std::size_t sl = static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1);
+            if (!pair_active_[sl]) continue;
+            const PairWrench& w = pair_wrench_[sl];
             if (e > 0) {
                 f += w.force_on_i;
                 t += w.torque_i;
@@ -427,9 +430,7 @@ std::string tabulated_law_error(const ContactResult& r, const PairCoefficients& 
 
 void Simulation::compute_pair_forces() {
     const std::size_t np = neighbors.pair_count();
-    pair_wrench_.resize(np);
-    pair_active_.resize(np);  // 0 outside the inner pairs (build_inner_pairs)
-    const std::size_t ninner = inner_pairs_.size();
+    const std::size_t ninner = inner_pairs_.size();  // pair_wrench_ and pair_active_ have this size (build_inner_pairs)
     const Particles& p = particles;
     const double range = range_pp_;
     const double h = dt;
@@ -438,7 +439,8 @@ void Simulation::compute_pair_forces() {
     if (monitor) pair_stiffness_.assign(np, 0.0);
 #pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(ninner) > kParallelMin)
     for (long kk = 0; kk < static_cast<long>(ninner); ++kk) {
-        const std::size_t k = inner_pairs_[static_cast<std::size_t>(kk)];
+        const std::size_t sl = static_cast<std::size_t>(kk);
+        const std::size_t k = inner_pairs_[sl];
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
         const Vec3 dx = domain.min_image(p.x[i] - p.x[j]);
         const double ri = p.radius_m[i], rj = p.radius_m[j];
@@ -447,7 +449,7 @@ void Simulation::compute_pair_forces() {
         ContactState& hist = neighbors.history[k];
         if (dist2 >= reach * reach) {
             hist = ContactState{};
-            pair_active_[k] = 0;
+            pair_active_[sl] = 0;
             continue;
         }
         const double dist = std::sqrt(dist2);
@@ -484,13 +486,13 @@ void Simulation::compute_pair_forces() {
         }
         if (!r.active) {
             if (!hist.remembered) hist = ContactState{};
-            pair_active_[k] = 0;
+            pair_active_[sl] = 0;
             continue;
         }
         ++active;
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
-        pair_active_[k] = 1;
-        pair_wrench_[k] = {r.force_on_i, r.torque_i, r.torque_j};
+        pair_active_[sl] = 1;
+        pair_wrench_[sl] = {r.force_on_i, r.torque_i, r.torque_j};
     }
     pair_contacts_ = active;
     if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));

@@ -195,12 +195,12 @@ private:
     std::string law_error_;  ///< first tabulated-law error of a force evaluation (thrown after the loop)
     std::size_t pair_contacts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
-    /// per neighbour pair: force on i and the torques on i and j (valid where pair_active_ is 1)
+    /// per inner pair (indexed as inner_pairs_): force on i and the torques on i and j (valid where pair_active_ is 1)
     struct PairWrench {
         Vec3 force_on_i, torque_i, torque_j;
     };
     std::vector<PairWrench> pair_wrench_;
-    std::vector<std::uint8_t> pair_active_;  ///< per neighbour pair: 1 if it carried a force this evaluation
+    std::vector<std::uint8_t> pair_active_;  ///< per inner pair: 1 if it carried a force this evaluation
     /// Inner pairs: the neighbour pairs (indices into the list) whose surfaces were closer than
     /// range + inner skin at inner_x_ref_. Until some particle has moved more than half the inner
     /// skin from there, no other pair can come within range, so the force loop visits only these;
@@ -211,7 +211,8 @@ private:
     static constexpr double kInnerSkinMin = 0.01, kInnerSkinMax = 0.1;
     static constexpr double kInnerSkinSteps = 100.0;
     std::vector<std::uint32_t> inner_pairs_;
-    /// the neighbour list's CSR (offsets/entries) restricted to the inner pairs, in the same order
+    /// the neighbour list's CSR (offsets/entries) restricted to the inner pairs, in the same order,
+    /// with inner slots (index into inner_pairs_) + 1 for pair indices + 1
     std::vector<std::uint32_t> inner_offsets_;
     std::vector<std::int32_t> inner_entries_;
     std::vector<Vec3> inner_x_ref_;
