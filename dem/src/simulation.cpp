@@ -79,6 +79,7 @@ void Simulation::initialize(bool recompute_forces) {
     refresh_interaction_ranges();
     initialized_ = true;
     dirty_ = true;
+    inner_dirty_ = true;
     if (recompute_forces) {
         compute_forces();
     }
@@ -189,11 +190,78 @@ void Simulation::remove_particles(const std::vector<char>& keep_in) {
 }
 
 void Simulation::ensure_neighbors() {
+    // The neighbour list is rebuilt on the same steps as without inner pairs (its check is
+    // skipped only where it cannot fire), so its checkpointed state does not depend on them.
+    bool inner_stale = dirty_ || inner_dirty_ || inner_pairs_stale();
     // A stage may have switched to a law with a longer range: recompute ranges cheaply.
-    if (dirty_ || neighbors.needs_rebuild(particles, domain)) {
+    if (dirty_ || ((inner_stale || !list_safe_while_inner_valid_) && neighbors.needs_rebuild(particles, domain))) {
         neighbors.build(particles, domain, range_pp_, skin_m);
         dirty_ = false;
+        inner_stale = true;
     }
+    if (inner_stale) build_inner_pairs();
+}
+
+void Simulation::build_inner_pairs() {
+    // A pair outside range + inner skin is out of range now: the force loop would drop its
+    // history and give it no force, and so it stays while no particle moves inner_skin/2.
+    const std::size_t np = neighbors.pair_count();
+    const Particles& p = particles;
+    {
+        const double lo = kInnerSkinMin * neighbors.skin_m(), hi = kInnerSkinMax * neighbors.skin_m();
+        const double s = 2.0 * kInnerSkinSteps * max_speed() * dt;
+        inner_skin_m_ = s >= lo ? std::min(s, hi) : lo;  // (a non-finite speed: the minimum)
+    }
+    inner_pairs_.clear();
+    std::vector<std::int32_t> slot(np, -1);  // inner slot of each neighbour pair (−1: not inner)
+    for (std::size_t k = 0; k < np; ++k) {
+        const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
+        const double reach = p.radius_m[i] + p.radius_m[j] + range_pp_ + inner_skin_m_;
+        if (norm2(domain.min_image(p.x[i] - p.x[j])) < reach * reach) {
+            slot[k] = static_cast<std::int32_t>(inner_pairs_.size());
+            inner_pairs_.push_back(static_cast<std::uint32_t>(k));
+        } else {
+            neighbors.history[k] = ContactState{};
+        }
+    }
+    // the gather's CSR: each particle's entries of inner pairs, in the neighbour list's order, as
+    // inner slot + 1 (negated where the particle is the pair's j)
+    const std::size_t n = p.size();
+    inner_offsets_.assign(n + 1, 0);
+    inner_entries_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::uint32_t k = neighbors.offsets[i]; k < neighbors.offsets[i + 1]; ++k) {
+            const std::int32_t e = neighbors.entries[k];
+            const std::int32_t sl = slot[static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1)];
+            if (sl >= 0) inner_entries_.push_back(e > 0 ? sl + 1 : -(sl + 1));
+        }
+        inner_offsets_[i + 1] = static_cast<std::uint32_t>(inner_entries_.size());
+    }
+    pair_wrench_.resize(inner_pairs_.size());
+    pair_active_.assign(inner_pairs_.size(), 0);
+    inner_x_ref_ = p.x;
+    inner_dirty_ = false;
+    // While no particle moves inner_skin/2 from here, none is farther than D + inner_skin/2 from
+    // its position at the list build (D: the largest distance now); if that stays below skin/2
+    // (with a 1 % margin for rounding), the list's own displacement check cannot fire.
+    double d2 = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) d2 = std::max(d2, norm2(domain.min_image(p.x[i] - neighbors.x_ref[i])));
+    list_safe_while_inner_valid_ = std::sqrt(d2) + 0.5 * inner_skin_m_ <= 0.99 * 0.5 * neighbors.skin_m();
+}
+
+bool Simulation::inner_pairs_stale() const {
+    const Particles& p = particles;
+    const std::size_t n = p.size();
+    if (inner_x_ref_.size() != n || pair_active_.size() != inner_pairs_.size() || neighbors.x_ref.size() != n ||
+        neighbors.ids_ref.size() != n || inner_offsets_.size() != n + 1)
+        return true;
+    if (n && (p.id.front() != neighbors.ids_ref.front() || p.id.back() != neighbors.ids_ref.back())) return true;
+    const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
+    int flag = 0;
+#pragma omp parallel for schedule(static) reduction(| : flag) if (static_cast<long>(n) > kParallelMin)
+    for (long i = 0; i < static_cast<long>(n); ++i)
+        if (norm2(domain.min_image(p.x[static_cast<std::size_t>(i)] - inner_x_ref_[static_cast<std::size_t>(i)])) > lim2) flag = 1;
+    return flag != 0;
 }
 
 void Simulation::compute_forces() {
@@ -206,23 +274,27 @@ void Simulation::compute_forces_at(bool) {
     ensure_neighbors();
     const std::size_t n = particles.size();
     compute_pair_forces();
-    // gather pair forces in the fixed CSR order, add gravity
-    const auto& off = neighbors.offsets;
-    const auto& ent = neighbors.entries;
+    // gather pair forces in the fixed CSR order (of the inner pairs: the others carry no force), add gravity
+    const auto& off = inner_offsets_;
+    const auto& ent = inner_entries_;
 #pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         // a clump member carries the body's mass: gravity goes onto the clump once (sum_clump_forces)
         Vec3 f = particles.clump[i] < 0 ? particles.mass_kg[i] * gravity : Vec3{};
         Vec3 t{};
+        // pairs without force are skipped: adding their zeros changes no sum (but the sign of a zero one)
         for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
             const std::int32_t e = ent[k];
+            const std::size_t sl = static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1);
+            if (!pair_active_[sl]) continue;
+            const PairWrench& w = pair_wrench_[sl];
             if (e > 0) {
-                f += pair_force_[e - 1];
-                t += pair_torque_i_[e - 1];
+                f += w.force_on_i;
+                t += w.torque_i;
             } else {
-                f -= pair_force_[-e - 1];
-                t += pair_torque_j_[-e - 1];
+                f -= w.force_on_i;
+                t += w.torque_j;
             }
         }
         particles.force[i] = f;
@@ -358,18 +430,17 @@ std::string tabulated_law_error(const ContactResult& r, const PairCoefficients& 
 
 void Simulation::compute_pair_forces() {
     const std::size_t np = neighbors.pair_count();
-    pair_force_.resize(np);
-    pair_torque_i_.resize(np);
-    pair_torque_j_.resize(np);
+    const std::size_t ninner = inner_pairs_.size();  // pair_wrench_ and pair_active_ have this size (build_inner_pairs)
     const Particles& p = particles;
     const double range = range_pp_;
     const double h = dt;
     std::size_t active = 0;
     const bool monitor = monitor_;
     if (monitor) pair_stiffness_.assign(np, 0.0);
-#pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(np) > kParallelMin)
-    for (long kk = 0; kk < static_cast<long>(np); ++kk) {
-        const std::size_t k = static_cast<std::size_t>(kk);
+#pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(ninner) > kParallelMin)
+    for (long kk = 0; kk < static_cast<long>(ninner); ++kk) {
+        const std::size_t sl = static_cast<std::size_t>(kk);
+        const std::size_t k = inner_pairs_[sl];
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
         const Vec3 dx = domain.min_image(p.x[i] - p.x[j]);
         const double ri = p.radius_m[i], rj = p.radius_m[j];
@@ -378,7 +449,7 @@ void Simulation::compute_pair_forces() {
         ContactState& hist = neighbors.history[k];
         if (dist2 >= reach * reach) {
             hist = ContactState{};
-            pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
+            pair_active_[sl] = 0;
             continue;
         }
         const double dist = std::sqrt(dist2);
@@ -415,14 +486,13 @@ void Simulation::compute_pair_forces() {
         }
         if (!r.active) {
             if (!hist.remembered) hist = ContactState{};
-            pair_force_[k] = pair_torque_i_[k] = pair_torque_j_[k] = Vec3{};
+            pair_active_[sl] = 0;
             continue;
         }
         ++active;
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
-        pair_force_[k] = r.force_on_i;
-        pair_torque_i_[k] = r.torque_i;
-        pair_torque_j_[k] = r.torque_j;
+        pair_active_[sl] = 1;
+        pair_wrench_[sl] = {r.force_on_i, r.torque_i, r.torque_j};
     }
     pair_contacts_ = active;
     if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));

@@ -178,6 +178,8 @@ public:
 
 private:
     void ensure_neighbors();
+    void build_inner_pairs();
+    bool inner_pairs_stale() const;
     void sum_clump_forces();
     void kick_drift_clumps();
     void kick_clumps();
@@ -193,7 +195,30 @@ private:
     std::string law_error_;  ///< first tabulated-law error of a force evaluation (thrown after the loop)
     std::size_t pair_contacts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
-    std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    /// per inner pair (indexed as inner_pairs_): force on i and the torques on i and j (valid where pair_active_ is 1)
+    struct PairWrench {
+        Vec3 force_on_i, torque_i, torque_j;
+    };
+    std::vector<PairWrench> pair_wrench_;
+    std::vector<std::uint8_t> pair_active_;  ///< per inner pair: 1 if it carried a force this evaluation
+    /// Inner pairs: the neighbour pairs (indices into the list) whose surfaces were closer than
+    /// range + inner skin at inner_x_ref_. Until some particle has moved more than half the inner
+    /// skin from there, no other pair can come within range, so the force loop visits only these;
+    /// the others keep no history and no force, as the loop would have left them. Remade after
+    /// every neighbour-list build; derived state, not in checkpoints. The inner skin is chosen at
+    /// each remake so that the fastest particle needs kInnerSkinSteps steps to cross half of it,
+    /// within [kInnerSkinMin, kInnerSkinMax] × the list's skin (a bed at rest: the minimum).
+    static constexpr double kInnerSkinMin = 0.01, kInnerSkinMax = 0.1;
+    static constexpr double kInnerSkinSteps = 100.0;
+    std::vector<std::uint32_t> inner_pairs_;
+    /// the neighbour list's CSR (offsets/entries) restricted to the inner pairs, in the same order,
+    /// with inner slots (index into inner_pairs_) + 1 for pair indices + 1
+    std::vector<std::uint32_t> inner_offsets_;
+    std::vector<std::int32_t> inner_entries_;
+    std::vector<Vec3> inner_x_ref_;
+    double inner_skin_m_ = 0.0;
+    bool inner_dirty_ = true;
+    bool list_safe_while_inner_valid_ = false;  ///< the neighbour list's check cannot fire before the inner pairs' (build_inner_pairs)
     bool monitor_ = false;                 ///< this force evaluation feeds the stiffness check
     std::vector<double> pair_stiffness_;   ///< per neighbour pair: normal tangent stiffness (N/m)
     std::vector<double> wall_stiffness_;   ///< per particle: Σ of its wall contacts' stiffness (N/m)
