@@ -176,7 +176,9 @@ TEST(ThorntonNing, SoftenedModulusMapsWithYieldPressureScaledByTwoThirdsPower) {
                 const tc::ThorntonNingPoint p = tc::thornton_ning_force(d, dmax, w, E, R, py);
                 const tc::ThorntonNingPoint ps = tc::thornton_ning_force(d * stretch, dmax * stretch, w, Es, R, pys);
                 ASSERT_EQ(ps.in_contact, p.in_contact);
-                if (p.in_contact) EXPECT_NEAR(ps.force_n, p.force_n, 1e-9 * u.max_force_n) << s << " " << dmax_over_dy << " " << f;
+                if (p.in_contact) {
+                    EXPECT_NEAR(ps.force_n, p.force_n, 1e-9 * u.max_force_n) << s << " " << dmax_over_dy << " " << f;
+                }
             }
         }
     }
@@ -413,7 +415,11 @@ TEST(PlasticExamples, UniaxialQuickPresetsLoad) {
     const std::string dir = std::string(TABOR_SOURCE_DIR) + "/examples/uniaxial/";
     auto tn = dem::load_scenario(dir + "quick_thornton_ning.toml", {});
     EXPECT_EQ(tn->sim.table.pair_interaction(0, 0).normal, dem::NormalModel::thornton_ning);
-    EXPECT_EQ(tn->sim.table.pair_interaction(0, 0).yield_pressure_pa, 1e6);
+    // the preset's p_y stands for 100 MPa at the real E = 3.4 GPa, scaled to its softened E as
+    // p_y s^(-2/3) (its header; test SoftenedModulusMapsWithYieldPressureScaledByTwoThirdsPower);
+    // the file writes 4 digits
+    const double s_soft = 3.4e9 / 3.4e8;
+    EXPECT_NEAR(tn->sim.table.pair_interaction(0, 0).yield_pressure_pa, py * std::pow(s_soft, -2.0 / 3.0), 1e-3 * py * std::pow(s_soft, -2.0 / 3.0));
     auto ee = dem::load_scenario(dir + "quick_eepa.toml", {});
     EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).normal, dem::NormalModel::eepa);
     EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).eepa.exponent, 1.5);
