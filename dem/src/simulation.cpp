@@ -213,7 +213,8 @@ void Simulation::build_inner_pairs() {
         inner_skin_m_ = s >= lo ? std::min(s, hi) : lo;  // (a non-finite speed: the minimum)
     }
     inner_pairs_.clear();
-    std::vector<std::int32_t> slot(np, -1);  // inner slot of each neighbour pair (−1: not inner)
+    std::vector<std::int32_t>& slot = inner_slot_;  // inner slot of each neighbour pair (−1: not inner)
+    slot.assign(np, -1);
     for (std::size_t k = 0; k < np; ++k) {
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
         const double reach = p.radius_m[i] + p.radius_m[j] + range_pp_ + inner_skin_m_;

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -244,26 +245,37 @@ TEST(TabulatedLaw, InTheDemForceLoopWithBranchHistory) {
     EXPECT_NEAR(r.law_error_value, 10.0, 1e-9);
 }
 
+namespace {
+/// An empty engine for two 55 µm PA6 spheres ("powder") whose contact is the tabulated `law`
+/// (w = 4e-3 J/m², file name "synthetic.csv") with the rest of `in` (damping, friction, z0) as given;
+/// 10 % of the Rayleigh step. The caller adds the particles.
+std::unique_ptr<dem::Simulation> tabulated_pa6_pair(std::shared_ptr<const coupling::TabulatedLaw> law, dem::Interaction in) {
+    auto sim = std::make_unique<dem::Simulation>();
+    const dem::Material pa6{"pa6", 3.4e9, 0.35, 1140.0};
+    sim->species.push_back({"powder", pa6, dem::SizeDistribution::mono(55e-6)});
+    sim->domain.lo = {-1e-3, -1e-3, -1e-3};
+    sim->domain.hi = {1e-3, 1e-3, 1e-3};
+    sim->table = dem::InteractionTable({pa6}, {});
+    in.normal = dem::NormalModel::tabulated;
+    in.work_of_adhesion_j_m2 = 4e-3;
+    in.tabulated = std::move(law);
+    in.tabulated_law_file = "synthetic.csv";
+    sim->table.set_pair(0, 0, in);
+    sim->timestep_fraction = 0.1;
+    return sim;
+}
+}  // namespace
+
 TEST(TabulatedLaw, ForceLoopNamesTheContactThatLeavesTheTable) {
     // two PA6 spheres through the real engine: a contact whose μ differs from the table's is an
     // error naming the particles, the species, μ and the file; so is an overlap above Δ̄_max
     auto law = std::make_shared<const coupling::TabulatedLaw>(jkr_table());
     auto run = [&](double z0, double speed) -> std::string {
-        dem::Simulation sim;
-        const dem::Material pa6{"pa6", 3.4e9, 0.35, 1140.0};
-        sim.species.push_back({"powder", pa6, dem::SizeDistribution::mono(55e-6)});
-        sim.domain.lo = {-1e-3, -1e-3, -1e-3};
-        sim.domain.hi = {1e-3, 1e-3, 1e-3};
-        sim.table = dem::InteractionTable({pa6}, {});
         dem::Interaction in;
-        in.normal = dem::NormalModel::tabulated;
-        in.work_of_adhesion_j_m2 = 4e-3;
         in.sliding_friction = 0.0;
-        in.tabulated = law;
-        in.tabulated_law_file = "synthetic.csv";
         in.equilibrium_distance_m = z0;
-        sim.table.set_pair(0, 0, in);
-        sim.timestep_fraction = 0.1;
+        auto made = tabulated_pa6_pair(law, in);
+        dem::Simulation& sim = *made;
         const double R = 27.5e-6;
         sim.add_particle(0, R, {-R - 0.25e-9, 0, 0}, {speed, 0, 0});  // gap 0.5 nm: inside the range 3δ_s = 2.1 nm
         sim.add_particle(0, R, {R + 0.25e-9, 0, 0}, {-speed, 0, 0});
@@ -292,23 +304,11 @@ TEST(TabulatedLaw, CheckpointCarriesTheTableAndTheBranch) {
     // the branch in ContactState.touching; a restored run continues bit for bit
     auto law = std::make_shared<const coupling::TabulatedLaw>(jkr_table());
     auto make = [&] {
-        auto sim = std::make_unique<dem::Simulation>();
-        const dem::Material pa6{"pa6", 3.4e9, 0.35, 1140.0};
-        sim->species.push_back({"powder", pa6, dem::SizeDistribution::mono(55e-6)});
-        sim->domain.lo = {-1e-3, -1e-3, -1e-3};
-        sim->domain.hi = {1e-3, 1e-3, 1e-3};
-        sim->table = dem::InteractionTable({pa6}, {});
         dem::Interaction in;
-        in.normal = dem::NormalModel::tabulated;
-        in.work_of_adhesion_j_m2 = 4e-3;
         in.restitution = 0.9;
-        in.tabulated = law;
-        in.tabulated_law_file = "synthetic.csv";
         const double Rs = 13.75e-6, Es = 3.4e9 / (2 * (1 - 0.35 * 0.35));
         in.equilibrium_distance_m = coupling::equilibrium_distance_for_tabor(Rs, Es, 4e-3, 5.0);
-        sim->table.set_pair(0, 0, in);
-        sim->timestep_fraction = 0.1;
-        return sim;
+        return tabulated_pa6_pair(law, in);
     };
     auto a = make();
     const double R = 27.5e-6;

@@ -215,6 +215,7 @@ private:
     /// with inner slots (index into inner_pairs_) + 1 for pair indices + 1
     std::vector<std::uint32_t> inner_offsets_;
     std::vector<std::int32_t> inner_entries_;
+    std::vector<std::int32_t> inner_slot_;  ///< build_inner_pairs' scratch: inner slot of each neighbour pair (−1: none)
     std::vector<Vec3> inner_x_ref_;
     double inner_skin_m_ = 0.0;
     bool inner_dirty_ = true;
