@@ -4,6 +4,14 @@
 //
 //   bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]
 //                [--export DIR] [--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000]
+//                [--tiles 1,2,3,5,7] [--warmup STEPS] [--morton]
+//
+// --tiles K1,K2,... (with one --n): the cost against N. The settled N bed is repeated K × K times
+// across its periodic footprint (N K² particles, each tile an exact image, so the contacts and list
+// pairs per particle are the same at every K); the contact history is not copied, so every K (1
+// included) runs the same untimed warm-up (--warmup, default 2000 steps) before the timed steps.
+// --morton creates the tiled particles in Z-order of space instead (what-if: the gain a spatial
+// reordering of the particle arrays would bring; Tabor does not reorder particles itself).
 //
 // --shape pair makes the bed of rigid pair clumps (aspect ratio --aspect) with N member spheres
 // (N/2 clumps) whose member spheres have the sphere bed's size distribution (the volume-
@@ -17,13 +25,15 @@
 // The bed is prepared once per N (RSA fill of a periodic box, settled under a temporarily raised
 // gravity, then relaxed at 9.81 m/s²) and cached as a state file; preparation is not timed. Each
 // measurement restores that state and times `steps` steps; the median of `repeats` runs is printed
-// with the contacts per particle, because a speed figure means nothing without it.
+// with the contacts per particle, because a speed figure means nothing without it. A cache that
+// cannot be read (older checkpoint layout) is replaced by a freshly prepared bed.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -62,24 +72,17 @@ std::vector<long> parse_list(const std::string& s) {
     return out;
 }
 
-/// The benchmark system: PA6 (data/pa6_sls_powder.toml), study PSD, JKR with EDEM Γ = 2e-3 J/m²
-/// (Rumpf estimate, w = 4e-3), μ = 0.57, μ_r = 0.1 (type A), e = 0.5; aluminium floor μ = 0.33.
-std::unique_ptr<Simulation> make_bed(std::size_t n, const ClumpShape& shape = {}) {
+/// The benchmark system without particles: PA6 (data/pa6_sls_powder.toml), JKR with EDEM Γ = 2e-3
+/// J/m² (Rumpf estimate, w = 4e-3), μ = 0.57, μ_r = 0.1 (type A), e = 0.5; aluminium floor
+/// μ = 0.33; a footprint side_x × side_y periodic in x and y, open up to `top` (m).
+std::unique_ptr<Simulation> make_system(double side_x, double side_y, double top, const ClumpShape& shape) {
     auto sim = std::make_unique<Simulation>();
     Material pa6{"pa6", 3.4e9, 0.35, 1140.0}, al{"aluminium", 69e9, 0.33, 0.0};
     // clumps: volume-equivalent diameters scaled so that member spheres have the sphere bed's sizes
     const double sc = shape.is_clump() ? 0.5 / shape.max_radius_ratio() : 1.0;
-    const std::size_t bodies = shape.is_clump() ? n / shape.members.size() : n;
     sim->species.push_back({"powder", pa6, SizeDistribution::truncated_gaussian(55e-6 * sc, 10e-6 * sc, 25e-6 * sc, 95e-6 * sc), shape});
-    // square periodic footprint holding a bed ~12 mean sphere diameters deep at solid fraction ~0.55
-    // (E[d³] = μ³ + 3μσ² for the untruncated Gaussian)
-    const double vp = M_PI / 6.0 * sc * sc * sc * (55e-6 * 55e-6 * 55e-6 + 3 * 55e-6 * 10e-6 * 10e-6);
-    const double solid = bodies * vp;
-    const double depth = 12 * 55e-6;
-    const double side = std::max(std::sqrt(solid / 0.55 / depth), 6 * 95e-6);
-    const double fill_h = solid / (0.18 * side * side);
     sim->domain.lo = {0, 0, -0.1e-3};
-    sim->domain.hi = {side, side, fill_h + 0.3e-3};
+    sim->domain.hi = {side_x, side_y, top};
     sim->domain.periodic[0] = sim->domain.periodic[1] = true;
     sim->geometries.push_back(std::make_unique<Plane>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, "floor", 0));
     sim->table = InteractionTable({pa6}, {al});
@@ -97,6 +100,22 @@ std::unique_ptr<Simulation> make_bed(std::size_t n, const ClumpShape& shape = {}
     sim->table.set_pair(0, 0, pp);
     sim->table.set_wall(0, 0, pw);
     sim->timestep_fraction = 0.4;
+    return sim;
+}
+
+/// The benchmark bed: the study PSD (truncated Gaussian, 55 ± 10 µm, 25–95 µm) RSA-filled into
+/// the system above, before preparation.
+std::unique_ptr<Simulation> make_bed(std::size_t n, const ClumpShape& shape = {}) {
+    const double sc = shape.is_clump() ? 0.5 / shape.max_radius_ratio() : 1.0;
+    const std::size_t bodies = shape.is_clump() ? n / shape.members.size() : n;
+    // square periodic footprint holding a bed ~12 mean sphere diameters deep at solid fraction ~0.55
+    // (E[d³] = μ³ + 3μσ² for the untruncated Gaussian)
+    const double vp = M_PI / 6.0 * sc * sc * sc * (55e-6 * 55e-6 * 55e-6 + 3 * 55e-6 * 10e-6 * 10e-6);
+    const double solid = bodies * vp;
+    const double depth = 12 * 55e-6;
+    const double side = std::max(std::sqrt(solid / 0.55 / depth), 6 * 95e-6);
+    const double fill_h = solid / (0.18 * side * side);
+    auto sim = make_system(side, side, fill_h + 0.3e-3, shape);
     Factory f;
     f.name = "fill";
     f.species = 0;
@@ -110,6 +129,58 @@ std::unique_ptr<Simulation> make_bed(std::size_t n, const ClumpShape& shape = {}
     run_static_factory(*sim, f, rng);
     sim->initialize();
     return sim;
+}
+
+/// The sphere bed `src` repeated k × k times across its periodic footprint: every particle's
+/// position (shifted by whole periods), velocity and spin are copied, so each tile is an exact
+/// periodic image of the settled bed and the local structure (contacts per particle, list pairs
+/// per particle) is the same at every N = k² N_src. The contact history (tangential springs, JKR
+/// radius caches) is not copied; the caller runs the same untimed warm-up for every k.
+/// Particles are created tile by tile in the source's order (the RSA fill's: random in space
+/// within a tile), or, with `morton_order`, in the Z-order of cells of the largest diameter over
+/// the whole tiled box: a what-if measurement of memory locality (Tabor itself does not reorder).
+std::unique_ptr<Simulation> tile_bed(const Simulation& src, int k, bool morton_order) {
+    const double lx = src.domain.length(0), ly = src.domain.length(1);
+    auto t = make_system(k * lx, k * ly, src.domain.hi.z, {});
+    const Particles& p = src.particles;
+    struct Item {
+        std::uint64_t key;
+        std::size_t i;
+        Vec3 x;
+    };
+    std::vector<Item> items;
+    items.reserve(p.size() * k * k);
+    double rmax = 0.0;
+    for (double r : p.radius_m) rmax = std::max(rmax, r);
+    const double cell = 2.0 * rmax;
+    auto spread = [](std::uint64_t v) {  // bits of a 21-bit integer to every third bit
+        v &= 0x1fffff;
+        v = (v | v << 32) & 0x1f00000000ffffULL;
+        v = (v | v << 16) & 0x1f0000ff0000ffULL;
+        v = (v | v << 8) & 0x100f00f00f00f00fULL;
+        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+        v = (v | v << 2) & 0x1249249249249249ULL;
+        return v;
+    };
+    for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b)
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                Vec3 x = p.x[i];
+                src.domain.wrap(x);
+                x += Vec3{a * lx, b * ly, 0.0};
+                const auto c = [&](double v, double lo) { return static_cast<std::uint64_t>(std::max(0.0, (v - lo) / cell)); };
+                const std::uint64_t key = spread(c(x.x, 0.0)) | spread(c(x.y, 0.0)) << 1 | spread(c(x.z, src.domain.lo.z)) << 2;
+                items.push_back({key, i, x});
+            }
+    if (morton_order)
+        std::stable_sort(items.begin(), items.end(), [](const Item& u, const Item& v) { return u.key < v.key; });
+    for (const Item& it : items) {
+        t->add_particle(0, p.radius_m[it.i], it.x, p.v[it.i]);
+        t->particles.omega.back() = p.omega[it.i];
+    }
+    t->gravity = src.gravity;
+    t->initialize();
+    return t;
 }
 
 /// Write the bed as a LAMMPS data file (atom_style sphere: id type diameter density x y z, then
@@ -209,15 +280,64 @@ void prepare(Simulation& sim) {
                  2.0 * sim.pair_contacts() / n, sim.max_speed());
 }
 
+
+/// Time `steps` steps of the bed in `image` (after `warmup` untimed steps) `repeats` times for
+/// each thread count and print the median rate with contacts and list pairs per particle; returns
+/// the median rate at the first thread count.
+double measure(const std::vector<std::byte>& image, const std::function<std::unique_ptr<Simulation>()>& make, long n,
+             const std::vector<long>& threads, long steps, long repeats, long warmup, const std::string& what,
+             const ClumpShape& shape, const std::string& shape_name, std::size_t bodies) {
+    double base_rate = 0.0;
+    double bytes_per_particle = 0.0;  // growth of the resident set for one bed (first runs; later ones reuse freed memory)
+    for (long t : threads) {
+#ifdef _OPENMP
+        omp_set_num_threads(static_cast<int>(t));
+#endif
+        std::vector<double> rates;
+        double contacts = 0.0, list_pairs = 0.0;
+        for (long r = 0; r < repeats; ++r) {
+            const double rss0 = resident_bytes();
+            auto s = make();
+            BinaryReader rd = BinaryReader::from_image(image, "bed", "tabor-bench-bed", 1);
+            s->load_state(rd);
+            for (long k = 0; k < warmup; ++k) s->advance();
+            const auto t0 = std::chrono::steady_clock::now();
+            for (long k = 0; k < steps; ++k) s->advance();
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            rates.push_back(static_cast<double>(n) * steps / wall);
+            contacts = 2.0 * s->pair_contacts() / n;
+            list_pairs = 2.0 * s->neighbors.pair_count() / n;
+            bytes_per_particle = std::max(bytes_per_particle, (resident_bytes() - rss0) / n);  // upper bound: allocator slack
+        }
+        std::sort(rates.begin(), rates.end());
+        const double med = rates[rates.size() / 2];
+        if (t == threads.front()) base_rate = med;
+        const std::string clump_rate =
+            shape.is_clump() ? " (" + shape_name + " clumps: " + std::to_string(static_cast<long>(bodies)) + " bodies, clump-steps/s=" +
+                                   std::to_string(med / static_cast<double>(shape.members.size())) + ")"
+                             : "";
+        std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f list-pairs/particle=%.2f particle-steps/s=%.4g "
+                    "ns/particle-step=%.1f memory<=%.0fB/particle (median of %ld x %ld steps%s)%s%s\n",
+                    n, t, contacts, list_pairs, med, 1e9 / med, bytes_per_particle, repeats, steps, what.c_str(),
+                    t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str(), clump_rate.c_str());
+        std::fflush(stdout);
+    }
+    return base_rate;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::vector<long> ns = {2000, 20000}, threads = {1, 2};
-    long steps = 2000, repeats = 3;
+    std::vector<long> ns = {2000, 20000}, threads = {1, 2}, tiles;
+    long steps = 2000, repeats = 3, warmup = -1;
+    bool morton = false;
     std::filesystem::path cache = "bench_cache";
     std::filesystem::path export_dir;
     std::string shape_name = "sphere";
     double aspect = 1.5;
+    const char* usage =
+        "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR] [--export DIR] "
+        "[--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000] [--tiles 1,2,3,5,7] [--warmup STEPS] [--morton]\n";
     for (int a = 1; a < argc; ++a) {
         const std::string k = argv[a];
         const std::string v = a + 1 < argc ? argv[a + 1] : "";
@@ -231,11 +351,17 @@ int main(int argc, char** argv) {
         else if (k == "--aspect") aspect = std::stod(v), ++a;
         else if (k == "--pack-steps") g_pack_steps = std::stol(v), ++a;
         else if (k == "--ramp-steps") g_ramp_steps = std::stol(v), ++a;
+        else if (k == "--tiles") tiles = parse_list(v), ++a;
+        else if (k == "--warmup") warmup = std::stol(v), ++a;
+        else if (k == "--morton") morton = true;
         else {
-            std::fprintf(stderr, "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR] [--export DIR] "
-                                 "[--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000]\n");
+            std::fprintf(stderr, "%s", usage);
             return 2;
         }
+    }
+    if (!tiles.empty() && (shape_name != "sphere" || ns.size() != 1)) {
+        std::fprintf(stderr, "bench_settle: --tiles repeats one sphere bed (give one --n, no --shape pair)\n%s", usage);
+        return 2;
     }
     std::filesystem::create_directories(cache);
     const ClumpShape shape = shape_name == "pair" ? make_clump_shape("pair", pair_template(aspect)) : ClumpShape{};
@@ -251,6 +377,7 @@ int main(int argc, char** argv) {
                 loaded = true;
             } catch (const std::exception& e) {
                 std::fprintf(stderr, "bench_settle: ignoring cache %s: %s\n", file.c_str(), e.what());
+                sim = make_bed(static_cast<std::size_t>(n), shape);  // a failed load may have overwritten part of the state
             }
         }
         if (!loaded) {
@@ -260,41 +387,37 @@ int main(int argc, char** argv) {
             w.save(file, "tabor-bench-bed", 1);
         }
         if (!export_dir.empty()) export_bed(*sim, export_dir, n);
-        BinaryWriter w0;
-        sim->save_state(w0);
-        const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
-        double base_rate = 0.0;
-        double bytes_per_particle = 0.0;  // growth of the resident set for one bed (first runs; later ones reuse freed memory)
-        for (long t : threads) {
-#ifdef _OPENMP
-            omp_set_num_threads(static_cast<int>(t));
-#endif
-            std::vector<double> rates;
-            double contacts = 0.0;
-            for (long r = 0; r < repeats; ++r) {
-                const double rss0 = resident_bytes();
-                auto s = make_bed(static_cast<std::size_t>(n), shape);
-                BinaryReader rd = BinaryReader::from_image(image, "bed", "tabor-bench-bed", 1);
-                s->load_state(rd);
-                const auto t0 = std::chrono::steady_clock::now();
-                for (long k = 0; k < steps; ++k) s->advance();
-                const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                rates.push_back(static_cast<double>(n) * steps / wall);
-                contacts = 2.0 * s->pair_contacts() / n;
-                bytes_per_particle = std::max(bytes_per_particle, (resident_bytes() - rss0) / n);  // growth of the resident set (upper bound: allocator slack)
-            }
-            std::sort(rates.begin(), rates.end());
-            const double med = rates[rates.size() / 2];
-            if (t == threads.front()) base_rate = med;
-            const std::string clump_rate =
-                shape.is_clump() ? " (" + shape_name + " clumps: " + std::to_string(static_cast<long>(sim->clumps.size())) + " bodies, clump-steps/s=" +
-                                       std::to_string(med / static_cast<double>(shape.members.size())) + ")"
-                                 : "";
-            std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f particle-steps/s=%.4g memory<=%.0fB/particle (median of %ld x %ld steps)%s%s\n",
-                        n, t, contacts, med, bytes_per_particle, repeats, steps,
-                        t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str(), clump_rate.c_str());
-            std::fflush(stdout);
+        if (tiles.empty()) {
+            BinaryWriter w0;
+            sim->save_state(w0);
+            const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
+            measure(image, [&] { return make_bed(static_cast<std::size_t>(n), shape); }, n, threads, steps, repeats,
+                    std::max(warmup, 0L), "", shape, shape_name, sim->clumps.size());
+            continue;
         }
+        // N sweep: the same settled bed tiled k × k; every k (k = 1 too) goes through the same
+        // copy without contact history and the same untimed warm-up
+        const long wu = warmup >= 0 ? warmup : 2000;
+        std::vector<std::pair<long, double>> sweep;  // (N, particle-steps/s at the first thread count)
+        for (long k : tiles) {
+            auto big = tile_bed(*sim, static_cast<int>(k), morton);
+            const long nk = static_cast<long>(big->particles.size());
+            BinaryWriter w0;
+            big->save_state(w0);
+            const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
+            big.reset();
+            const double lx = sim->domain.length(0), ly = sim->domain.length(1), top = sim->domain.hi.z;
+            const double rate = measure(image, [&] { return make_system(k * lx, k * ly, top, {}); }, nk, threads, steps, repeats, wu,
+                    ", bed_" + std::to_string(n) + " tiled " + std::to_string(k) + "x" + std::to_string(k) + (morton ? " in Morton order" : "") + ", " +
+                        std::to_string(wu) + " warm-up steps",
+                    shape, shape_name, 0);
+            sweep.emplace_back(nk, rate);
+        }
+        // the cost per particle-step against N: its spread around the mean of the sweep
+        double mean = 0.0, lo = 1e300, hi = 0.0;
+        for (const auto& [nk, rate] : sweep) mean += 1e9 / rate / sweep.size(), lo = std::min(lo, 1e9 / rate), hi = std::max(hi, 1e9 / rate);
+        std::printf("N sweep threads=%ld N=%ld..%ld: ns/particle-step %.1f..%.1f, within %+.1f/%+.1f %% of the mean %.1f\n", threads.front(),
+                    sweep.front().first, sweep.back().first, lo, hi, 100.0 * (lo / mean - 1.0), 100.0 * (hi / mean - 1.0), mean);
     }
     return 0;
 }

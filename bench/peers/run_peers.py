@@ -59,7 +59,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 
 LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-TABOR_RE = re.compile(r"tabor settle N=(\d+) threads=(\d+) contacts/particle=([0-9.eE+-]+) particle-steps/s=([0-9.eE+-]+)")
+TABOR_RE = re.compile(r"tabor settle N=(\d+) threads=(\d+) contacts/particle=([0-9.eE+-]+)(?: list-pairs/particle=[0-9.eE+-]+)? particle-steps/s=([0-9.eE+-]+)")
 
 
 def parse_args(argv):
