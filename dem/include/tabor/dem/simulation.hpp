@@ -173,6 +173,8 @@ public:
 
     /// Write / read the complete dynamic state (particles, histories, neighbour list, geometries,
     /// interaction table, clock) so that a restarted run continues bitwise identically.
+    /// load_state reads in place: when it throws (CheckpointError: another layout, truncated file)
+    /// the simulation is left partly overwritten and must be discarded, not run or saved.
     void save_state(BinaryWriter& w) const;
     void load_state(BinaryReader& r);
 
