@@ -48,9 +48,10 @@ constexpr CouplingTolerances kCpl{};
 const char* kOdeTab = "solver: SUNDIALS CVODE single-contact ODE with the same table (single_contact_ode.cpp, tabulated_normal_impact)";
 const char* kFemSrc = "solver: deal.II FEM, data/fem_tables/pa6_mu1/fem_curve.csv (tabor fem examples/fem/tabulated_pa6_mu1.toml)";
 
-std::filesystem::path table_dir() {
-    if (const char* d = std::getenv("TABOR_DATA_DIR")) return std::filesystem::path(d) / "fem_tables" / "pa6_mu1";
-    return std::filesystem::path(TABOR_SOURCE_DIR) / "data" / "fem_tables" / "pa6_mu1";
+/// A shipped table's folder (data/fem_tables/<name>, or $TABOR_DATA_DIR/fem_tables/<name>).
+std::filesystem::path table_dir(const std::string& name = "pa6_mu1") {
+    if (const char* d = std::getenv("TABOR_DATA_DIR")) return std::filesystem::path(d) / "fem_tables" / name;
+    return std::filesystem::path(TABOR_SOURCE_DIR) / "data" / "fem_tables" / name;
 }
 
 /// The FEM run behind the table: its points (SI) and its scales.
@@ -89,8 +90,8 @@ FemCurve read_fem_curve(const std::filesystem::path& dir, const coupling::Tabula
     return c;
 }
 
-std::shared_ptr<const coupling::TabulatedLaw> load_table() {
-    return std::make_shared<const coupling::TabulatedLaw>(coupling::read_tabulated_law(table_dir() / "tabulated_law.csv"));
+std::shared_ptr<const coupling::TabulatedLaw> load_table(const std::string& name = "pa6_mu1") {
+    return std::make_shared<const coupling::TabulatedLaw>(coupling::read_tabulated_law(table_dir(name) / "tabulated_law.csv"));
 }
 
 /// Linear interpolation of (x, y) samples at xi; NaN outside.
@@ -202,15 +203,18 @@ CaseResult tabulated_pull_off(bool quick) {
     return r;
 }
 
-CaseResult tabulated_impact(bool quick) {
-    CaseResult r;
+/// One table's impact sweep: the DEM at each fraction against the CVODE reference with the same
+/// table. With `checks`, the 1 % checks at kCpl.fraction go into r (and the curves); every table's
+/// relative errors go into `errs` (one JSON object per fraction).
+void tabulated_impact_sweep(const std::string& table, const std::vector<double>& fr, bool checks, CaseResult& r, nlohmann::json& errs,
+                            nlohmann::json& references) {
     constexpr double kRestitution = 0.9;
-    const auto law = load_table();
+    const auto law = load_table(table);
     const double mu = law->tabor_parameter();
     // PA6 pair (data/pa6_sls_powder.toml), d = 55 µm, w = 2 × Γ_Rumpf = 4e-3 J/m², z0 for the table's μ, EDEM damping
     // of e = 0.9 (with the study's e = 0.5 both DEM and ODE stay captured, at 10 and at 25 πwR*δ_s). Impact energy
-    // ½m*v² = 25 πwR*δ_s: undamped it would reach Δ̄ = 5.4, inside the table (Δ̄_max = 6); a faster impact leaves the
-    // table and the law refuses, by design.
+    // ½m*v² = 25 πwR*δ_s: undamped it would reach Δ̄ = 5.4 with the μ = 1 table, inside every shipped table
+    // (Δ̄_max = 6); a faster impact leaves the table and the law refuses, by design.
     const double r0 = 27.5e-6, rho = 1140.0, E = 3.4e9, nu = 0.35, w = 4e-3;
     const ContactPair pair = make_pair(sphere(r0, rho), E, nu, sphere(r0, rho), E, nu);
     const double z0 = coupling::equilibrium_distance_for_tabor(pair.r_star, pair.e_star, w, mu);
@@ -223,8 +227,8 @@ CaseResult tabulated_impact(bool quick) {
     try {
         ref = tabulated_normal_impact(pair, spec, v, o);
     } catch (const std::exception& e) {  // e.g. deeper than the table: a failed check, not a crash
-        r.checks.push_back(make_check("tabulated_impact", "reference_completed", 0.0, 1.0, 0.0, kOdeTab, 0.0, e.what()));
-        return r;
+        r.checks.push_back(make_check("tabulated_impact", "reference_completed_" + table, 0.0, 1.0, 0.0, kOdeTab, 0.0, e.what()));
+        return;
     }
     double ref_tension = 0.0;
     for (const Sample& s : ref.samples) ref_tension = std::max(ref_tension, -s.force);
@@ -238,10 +242,6 @@ CaseResult tabulated_impact(bool quick) {
     in.equilibrium_distance_m = z0;
     const coupling::MaugisScales sc = coupling::maugis_scales({pair.r_star, pair.e_star, w, z0});
     ProbeBodies b{{"pa6", E, nu, rho}, {"pa6", E, nu, rho}, r0, r0};
-    // full: the fractions of dem::kVerifiedFractions (the verified-range record, dem/verified_range.hpp) and 0.02
-    const std::vector<double> fr = quick ? std::vector<double>{0.1} : std::vector<double>{0.02, 0.05, 0.1, 0.2, 0.4, 1.0};
-    std::vector<double> e_res, e_ov, e_dur, e_en, e_ten;
-    nlohmann::json errs = nlohmann::json::array();
     for (double f : fr) {
         ImpactCase c;
         c.bodies = b;
@@ -254,22 +254,23 @@ CaseResult tabulated_impact(bool quick) {
         try {
             d = dem_impact(c);
         } catch (const std::exception& e) {
-            r.checks.push_back(make_check("tabulated_impact", "dem_completed", 0.0, 1.0, 0.0, kOdeTab, f, e.what()));
+            r.checks.push_back(make_check("tabulated_impact", "dem_completed_" + table, 0.0, 1.0, 0.0, kOdeTab, f, e.what()));
             continue;
         }
         if (!ref.separated || !d.separated) {
-            r.checks.push_back(make_check("tabulated_impact", "separated", d.separated ? 1.0 : 0.0, ref.separated ? 1.0 : 0.0, 0.0, kOdeTab, f));
+            r.checks.push_back(
+                make_check("tabulated_impact", "separated_" + table, d.separated ? 1.0 : 0.0, ref.separated ? 1.0 : 0.0, 0.0, kOdeTab, f));
             continue;
         }
         auto rel = [](double value, double reference) { return std::abs(value - reference) / std::abs(reference); };
-        e_res.push_back(rel(d.normal_restitution, ref.restitution));
-        e_ov.push_back(rel(d.peak_overlap_m, ref.peak_overlap));
-        e_dur.push_back(rel(d.contact_duration_s, ref.contact_duration));
-        e_en.push_back(rel(d.dissipated_energy_j, ref.dissipated_energy));
-        e_ten.push_back(rel(d.peak_tension_n, ref_tension));
-        errs.push_back({{"fraction", f}, {"normal_restitution", e_res.back()}, {"peak_overlap_m", e_ov.back()}, {"contact_duration_s", e_dur.back()},
-                        {"dissipated_energy_j", e_en.back()}, {"peak_tension_n", e_ten.back()}});
-        if (f == kCpl.fraction) {
+        errs.push_back({{"table", table},
+                        {"fraction", f},
+                        {"normal_restitution", rel(d.normal_restitution, ref.restitution)},
+                        {"peak_overlap_m", rel(d.peak_overlap_m, ref.peak_overlap)},
+                        {"contact_duration_s", rel(d.contact_duration_s, ref.contact_duration)},
+                        {"dissipated_energy_j", rel(d.dissipated_energy_j, ref.dissipated_energy)},
+                        {"peak_tension_n", rel(d.peak_tension_n, ref_tension)}});
+        if (checks && f == kCpl.fraction) {
             r.checks.push_back(make_check("tabulated_impact", "normal_restitution", d.normal_restitution, ref.restitution, kCpl.impact, kOdeTab, f));
             r.checks.push_back(make_check("tabulated_impact", "peak_overlap_m", d.peak_overlap_m, ref.peak_overlap, kCpl.impact, kOdeTab, f));
             r.checks.push_back(make_check("tabulated_impact", "contact_duration_s", d.contact_duration_s, ref.contact_duration, kCpl.impact, kOdeTab, f,
@@ -279,14 +280,43 @@ CaseResult tabulated_impact(bool quick) {
             r.curves.push_back(Curve{"tabulated_impact", "force_overlap", "overlap_m", "force_n", {"dem_force_n"}, d.overlap_m, {d.force_n}});
         }
     }
-    std::vector<double> od, of;
-    for (const Sample& s : ref.samples) { od.push_back(s.overlap); of.push_back(s.force); }
-    r.curves.push_back(Curve{"tabulated_impact", "force_overlap_reference", "overlap_m", "force_n", {"ode_force_n"}, od, {of}});
+    if (checks) {
+        std::vector<double> od, of;
+        for (const Sample& s : ref.samples) { od.push_back(s.overlap); of.push_back(s.force); }
+        r.curves.push_back(Curve{"tabulated_impact", "force_overlap_reference", "overlap_m", "force_n", {"ode_force_n"}, od, {of}});
+        r.extra["impact_speed_m_s"] = v;
+    }
+    references[table] = {{"restitution", ref.restitution}, {"peak_overlap_m", ref.peak_overlap}, {"contact_duration_s", ref.contact_duration},
+                        {"dissipated_energy_j", ref.dissipated_energy}, {"peak_tension_n", ref_tension}, {"cvode_steps", ref.steps},
+                        {"tabor_parameter", sc.tabor_parameter}, {"z0_m", z0}, {"impact_speed_m_s", v}};
+}
+
+/// The damped PA6 impact with the tabulated law against CVODE. The checks (1 % at 10 % of the
+/// Rayleigh step) use the μ = 1 table. The full set also sweeps the fractions with all three
+/// shipped tables (μ = 0.75, 1, 1.2): `errors_by_fraction` is the worst over the tables for each
+/// quantity and fraction (what the verified-range record, dem/src/verified_range.cpp, holds), and
+/// `errors_by_fraction_per_table` keeps each table's.
+CaseResult tabulated_impact(bool quick) {
+    CaseResult r;
+    // full: the fractions of dem::kVerifiedFractions (the verified-range record, dem/verified_range.hpp) and 0.02
+    const std::vector<double> fr = quick ? std::vector<double>{0.1} : std::vector<double>{0.02, 0.05, 0.1, 0.2, 0.4, 1.0};
+    nlohmann::json per_table = nlohmann::json::array(), reference = nlohmann::json::object();
+    tabulated_impact_sweep("pa6_mu1", fr, true, r, per_table, reference);
+    if (!quick)
+        for (const char* t : {"pa6_mu0.75", "pa6_mu1.2"}) tabulated_impact_sweep(t, fr, false, r, per_table, reference);
+    nlohmann::json errs = nlohmann::json::array();
+    for (double f : fr) {
+        nlohmann::json worst = {{"fraction", f}};
+        for (const auto& e : per_table) {
+            if (e["fraction"].get<double>() != f) continue;
+            for (const auto& [k, val] : e.items())
+                if (k != "fraction" && k != "table") worst[k] = std::max(worst.value(k, 0.0), val.get<double>());
+        }
+        if (worst.size() > 1) errs.push_back(worst);
+    }
     r.extra["errors_by_fraction"] = errs;
-    r.extra["impact_speed_m_s"] = v;
-    r.extra["reference"] = {{"restitution", ref.restitution}, {"peak_overlap_m", ref.peak_overlap}, {"contact_duration_s", ref.contact_duration},
-                            {"dissipated_energy_j", ref.dissipated_energy}, {"peak_tension_n", ref_tension}, {"cvode_steps", ref.steps},
-                            {"tabor_parameter", sc.tabor_parameter}, {"z0_m", z0}};
+    r.extra["errors_by_fraction_per_table"] = per_table;
+    r.extra["reference"] = reference;
     return r;
 }
 
@@ -295,7 +325,7 @@ CaseResult tabulated_impact(bool quick) {
 std::vector<Case> coupling_cases() {
     return {
         {"tabulated_pull_off", "Tabulated (FEM, μ = 1) law: DEM quasi-static pull-off vs the deal.II F(δ), both branches", true, tabulated_pull_off},
-        {"tabulated_impact", "Tabulated (FEM, μ = 1) law: damped PA6 impact, DEM vs CVODE with the same table", true, tabulated_impact},
+        {"tabulated_impact", "Tabulated (FEM) law: damped PA6 impact, DEM vs CVODE with the same table (checks: μ = 1; full set: the verified range over the μ = 0.75, 1, 1.2 tables)", true, tabulated_impact},
     };
 }
 
