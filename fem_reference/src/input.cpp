@@ -140,6 +140,12 @@ FemRun load_fem_input(const std::string& file, const std::vector<std::string>& o
         p.mesh.degree = static_cast<unsigned>(deg);
         p.mesh.mapping_degree = static_cast<unsigned>(mdeg);
         p.mesh.face_quadrature = static_cast<unsigned>(fq);
+        // adaptive refinement at the contact edge (solver.hpp, MeshSpec::adaptive): opt-in, LJ only
+        p.mesh.adaptive = m->boolean("adaptive", false);
+        p.mesh.adaptive_start_factor = m->in_range("adaptive_start_factor", 1.0, false, 64.0, false, 4.0);
+        p.mesh.adaptive_coarsen = m->boolean("adaptive_coarsen", true);
+        if (p.mesh.adaptive && p.law != SurfaceLaw::lennard_jones)
+            m->fail("adaptive", "false for the repulsive law (adaptive refinement follows the Lennard-Jones contact edge)", "true");
         m->finish();
     }
     if (const auto s = root.optional_table("solver")) {
@@ -213,7 +219,21 @@ nlohmann::json fem_summary_json(const FemRun& run, const FemResult& r) {
                  {"far_field_m", r.far_field_m},
                  {"refinement_offset", p.mesh.refinement_offset},
                  {"degree", p.mesh.degree},
-                 {"mapping_degree", p.mesh.mapping_degree}};
+                 {"mapping_degree", p.mesh.mapping_degree},
+                 {"adaptive", p.mesh.adaptive}};
+    if (p.mesh.adaptive)
+        j["mesh"]["adaptive_refinement"] = {{"start_factor", p.mesh.adaptive_start_factor},
+                                            {"coarsen", p.mesh.adaptive_coarsen},
+                                            {"refinement_events", r.refinement_events},
+                                            {"initial_cells", r.initial_cells},
+                                            {"initial_dofs", r.initial_dofs},
+                                            {"max_cells", r.max_cells},
+                                            {"max_dofs", r.max_dofs},
+                                            {"final_cells", r.n_cells},
+                                            {"final_dofs", r.n_dofs},
+                                            {"final_edge_radius_m", r.final_edge_radius_m},
+                                            {"edge_cell_initial_m", r.edge_cell_initial_m},
+                                            {"edge_cell_final_m", r.edge_cell_final_m}};
     if (p.law == SurfaceLaw::repulsive) j["penalty_stiffness_pa_m"] = r.penalty_stiffness_pa_m;
     j["newton_iterations"] = r.total_newton_iterations;
     j["factorizations"] = r.factorizations;

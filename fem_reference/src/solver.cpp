@@ -3,6 +3,7 @@
 #include "tabor/fem/solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +27,7 @@
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
+#include <deal.II/numerics/solution_transfer.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include "tabor/dem/contact_laws.hpp"
@@ -321,6 +323,71 @@ public:
     }
     const AffineConstraints<double>& constraints() const { return cons_; }
 
+    /// The surface cells as (r_left, r_right, size), size = diameter/√2 as in make_mesh.
+    std::vector<std::array<double, 3>> surface_cells() const {
+        std::vector<std::array<double, 3>> out;
+        for (const auto& [cell, f] : surface_faces_) {
+            const double r0 = cell->face(f)->vertex(0)[0], r1 = cell->face(f)->vertex(1)[0];
+            out.push_back({std::min(r0, r1), std::max(r0, r1), cell->diameter() / std::sqrt(2.0)});
+        }
+        return out;
+    }
+
+    /// The cell-size target of the adaptive mesh at x: target_size with the surface target lowered to
+    /// the edge window's (physics.hpp: edge_surface_target), graded into depth the same way.
+    double adaptive_target(const Point<dim>& x, const EdgeWindow& win) const {
+        const double r = x[0], z = std::max(x[1], 0.0);
+        const double rp = std::min(std::max(r, 0.0), m_.zone);
+        const double d = r <= m_.zone ? z : std::hypot(r - m_.zone, z);
+        return edge_surface_target(rp, win, m_.grading, surface_target(m_, s_, rp)) + m_.grading * d;
+    }
+
+    /// One refinement event, if the mesh needs one: when some cell is larger than the target of the
+    /// window `core`, refine to the window widened by `margin` (and, with `coarsen`, merge cells
+    /// whose parent still meets the target of the window widened by 2·margin: 2 × 1.25 × size ≤
+    /// target, the 1.25 allowing for the parent's centre lying off the child's), carrying `carry`
+    /// over with SolutionTransfer and redistributing the hanging-node constraints; then K is
+    /// re-assembled. Vectors of another size (an unset state) are left alone. Returns whether the
+    /// mesh changed.
+    bool adapt(const EdgeWindow& core, double margin, bool coarsen, const std::vector<Vector<double>*>& carry) {
+        const auto size = [](const auto& cell) { return cell->diameter() / std::sqrt(2.0); };
+        bool need = false;
+        for (const auto& cell : tria_.active_cell_iterators())
+            if (size(cell) > adaptive_target(cell->center(), core)) { need = true; break; }
+        if (!need) return false;
+        const EdgeWindow fine = widened(core, margin), keep = widened(core, 2.0 * margin);
+        for (int pass = 0; pass < 40; ++pass) {
+            bool any = false;
+            for (const auto& cell : tria_.active_cell_iterators()) {
+                if (size(cell) > adaptive_target(cell->center(), fine)) {
+                    cell->set_refine_flag();
+                    any = true;
+                } else if (coarsen && pass == 0 && cell->level() > 0 && 2.5 * size(cell) <= adaptive_target(cell->center(), keep)) {
+                    cell->set_coarsen_flag();
+                    any = true;
+                }
+            }
+            if (!any) break;
+            std::vector<Vector<double>*> moved;
+            std::vector<Vector<double>> in;
+            for (Vector<double>* v : carry)
+                if (v->size() == dof_.n_dofs()) { moved.push_back(v); in.push_back(*v); }
+            SolutionTransfer<dim, Vector<double>> transfer(dof_);
+            tria_.prepare_coarsening_and_refinement();
+            transfer.prepare_for_coarsening_and_refinement(in);
+            tria_.execute_coarsening_and_refinement();
+            setup();
+            std::vector<Vector<double>> out(in.size(), Vector<double>(dof_.n_dofs()));
+            transfer.interpolate(in, out);
+            for (std::size_t i = 0; i < moved.size(); ++i) {
+                cons_.distribute(out[i]);
+                *moved[i] = out[i];
+            }
+        }
+        assemble_elastic();
+        return true;
+    }
+
 private:
     void make_mesh() {
         GridGenerator::quarter_hyper_ball(tria_, Point<dim>(0, 0), m_.far);
@@ -351,7 +418,13 @@ private:
         }
     }
 
+    /// DoFs, constraints, sparsity and the surface lists of the current triangulation (called again
+    /// after every adaptive refinement event).
     void setup() {
+        K_.clear();
+        J_.clear();
+        surface_faces_.clear();
+        surface_z_dofs_.clear();
         dof_.distribute_dofs(fe_);
         cons_.clear();
         DoFTools::make_hanging_node_constraints(dof_, cons_);
@@ -447,12 +520,18 @@ void validate(const FemProblem& p) {
     if (p.path.steps_per_branch < 2) bad("steps_per_branch must be >= 2");
     if (p.path.log_spacing && !(p.path.delta_start_m > 0)) bad("log spacing needs delta_start > 0");
     if (p.law == SurfaceLaw::repulsive && !(p.path.delta_start_m > 0)) bad("the repulsive (Hertz) law needs delta_start > 0 (it sets the smallest contact)");
+    if (p.mesh.adaptive && p.law != SurfaceLaw::lennard_jones)
+        bad("adaptive mesh refinement is for the Lennard-Jones law (the repulsive law's a-priori mesh follows sqrt(R* delta))");
+    if (p.mesh.adaptive && !(p.mesh.adaptive_start_factor >= 1.0 && p.mesh.adaptive_start_factor <= 64.0))
+        bad("adaptive_start_factor must be in [1, 64]");
 }
 
 struct Setup {
     Scaled s;
     MeshSizes m;
     double u_scale = 1;  // scaled length for the Newton tolerance
+    EdgeLengths edge;    // scaled; the adaptive mesh's edge criterion (LJ)
+    double edge_cell_scale = 1;  // 2^−refinement_offset
 };
 
 Setup make_setup(const FemProblem& p) {
@@ -471,6 +550,7 @@ Setup make_setup(const FemProblem& p) {
         const double a_hi = dmax > contact::jkr_critical_overlap(w, E, R) ? contact::jkr_contact_radius(dmax, w, E, R) : a0;
         const double neck = std::sqrt(2.0 * R * z0);
         ell = std::max(a_hi, neck);
+        st.edge = {s_cz, neck};
         m.band = p.mesh.band_radius_m > 0 ? p.mesh.band_radius_m : a_hi + 4.0 * s_cz + 2.0 * neck;
         m.band_cell = p.mesh.band_cell_m > 0 ? p.mesh.band_cell_m : std::min({s_cz / 4.0, a_hi / 40.0, neck / 4.0});
         const double depth = 40.0 * z0 + std::max(0.0, -p.path.delta_start_m);
@@ -488,6 +568,9 @@ Setup make_setup(const FemProblem& p) {
     const double scale = std::pow(0.5, p.mesh.refinement_offset);
     m.band_cell *= scale;
     m.per_radius /= scale;
+    st.edge_cell_scale = scale;
+    // adaptive: start coarser; the edge window is refined along the path (solve_fem)
+    if (p.mesh.adaptive) m.band_cell *= p.mesh.adaptive_start_factor;
     m.far = p.mesh.far_field_factor * m.zone;
     // to scaled units
     Scaled& s = st.s;
@@ -506,6 +589,8 @@ Setup make_setup(const FemProblem& p) {
     m.zone /= ell;
     m.far /= ell;
     m.a_lo /= ell;
+    st.edge.cohesive_zone /= ell;
+    st.edge.neck /= ell;
     st.m = m;
     st.u_scale /= ell;
     return st;
@@ -525,9 +610,16 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
     if (std::getenv("TABOR_FEM_DEBUG"))
         std::fprintf(stderr, "fem: %u cells, %u dofs, band %.3e cell %.3e zone %.3e far %.3e (scaled, ell = %.3e m)\n", solver.n_cells(),
                      solver.n_dofs(), st.m.band, st.m.band_cell, st.m.zone, st.m.far, ell);
-    res.n_cells = solver.n_cells();
-    res.n_dofs = solver.n_dofs();
+    res.n_cells = res.initial_cells = res.max_cells = solver.n_cells();
+    res.n_dofs = res.initial_dofs = res.max_dofs = solver.n_dofs();
     res.smallest_cell_m = solver.smallest_cell() * ell;
+    // surface cells of the starting mesh (r_left, r_right, size): for the edge cell on it at the end
+    const std::vector<std::array<double, 3>> initial_surface = solver.surface_cells();
+    const auto cell_at = [](const std::vector<std::array<double, 3>>& cells, double r) {
+        for (const auto& c : cells)
+            if (r >= c[0] && r <= c[1]) return c[2];
+        return 0.0;
+    };
     res.band_cell_m = st.m.band_cell * ell;
     res.band_radius_m = st.m.band * ell;
     res.zone_radius_m = st.m.zone * ell;
@@ -566,9 +658,50 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
     res.total_newton_iterations += its;
     record(d0, +1, its, false);
 
-    // The last state on the separated (approach) side before the jump-in: the starting guess for
-    // the state after a jump-out (see the jump below).
+    // Adaptive refinement at the contact edge (MeshSpec::adaptive), after an accepted state at δ = d:
+    // the edge is the contact radius of the recorded state (where the traction turns from
+    // compression to tension: Surface::contact_radius; 0 while separated, the edge is then the axis),
+    // the window and cell follow physics.hpp (contact_edge_window). When the mesh changes, `u` and
+    // the states the path keeps (`u_prev` for the secant predictor, the separated state for a later
+    // jump-out) are carried over, and the state at δ is re-solved by Newton from the carried one (the
+    // minimisation as fallback) and re-recorded in place of the state on the coarser mesh. At most 4
+    // events per state (the edge moves a little on the finer mesh; the refinement converges at once
+    // in practice). The margin (hysteresis of widened()) is s + neck, the window's inner half-width.
+    const double edge_margin = st.edge.cohesive_zone + st.edge.neck;
     Vector<double> separated_state;
+    auto adapt_at = [&](double d, int sign, Vector<double>& u_prev) -> bool {
+        if (!p.mesh.adaptive) return true;
+        for (int ev = 0; ev < 4; ++ev) {
+            const EdgeWindow win = contact_edge_window(res.points.back().contact_radius_m / ell, st.edge, st.edge_cell_scale);
+            if (!solver.adapt(win, edge_margin, p.mesh.adaptive_coarsen, {&u, &u_prev, &separated_state})) return true;
+            ++res.refinement_events;
+            res.max_cells = std::max(res.max_cells, solver.n_cells());
+            res.max_dofs = std::max(res.max_dofs, solver.n_dofs());
+            int it = 0;
+            const bool ok = solver.newton(u, d, tol, p.newton_max_iterations, cap, it) || solver.minimise(u, d, tol, p.minimise_max_iterations, cap, it);
+            res.total_newton_iterations += it;
+            if (!ok) {
+                char buf[160];
+                std::snprintf(buf, sizeof buf, "no equilibrium after adaptive refinement at delta = %.6e m", d * ell);
+                res.message = buf;
+                return false;
+            }
+            const FemPoint before = res.points.back();
+            res.points.pop_back();
+            const FemPoint now = record(d, sign, before.newton_iterations + it, before.after_jump);
+            if (solver.debug_)
+                std::fprintf(stderr, "fem adapt: delta %.6e edge %.3e cell %.3e -> %u cells %u dofs, force %.6e -> %.6e N\n", d * ell,
+                             win.inner * ell, win.cell * ell, solver.n_cells(), solver.n_dofs(), before.force_n, now.force_n);
+        }
+        return true;
+    };
+    {
+        Vector<double> none;
+        if (!adapt_at(d0, +1, none)) return res;
+    }
+
+    // separated_state (above): the last state on the separated (approach) side before the jump-in,
+    // the starting guess for the state after a jump-out (see the jump below).
     // One branch from `from` to `to` (nominal steps), with step halving and jump handling.
     auto branch = [&](double from, double to, int sign, bool log_steps) -> bool {
         const int n = p.path.steps_per_branch;
@@ -621,6 +754,7 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                     u = trial;
                     d = target;
                     record(d, sign, it, false);
+                    if (!adapt_at(d, sign, u_prev)) return false;
                     done = true;
                     break;
                 }
@@ -689,6 +823,7 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                     u = trial;
                     d = target;
                     record(d, sign, it, false);
+                    if (!adapt_at(d, sign, u_prev)) return false;
                     done = true;
                     break;
                 }
@@ -697,9 +832,10 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 if (sign > 0) separated_state = u;  // the last separated state, before the jump-in
                 u = trial;
                 d = target;
-                const FemPoint pt = record(d, sign, it, true);
+                record(d, sign, it, true);
+                if (!adapt_at(d, sign, u_prev)) return false;
                 j.delta_after_m = d * ell;
-                j.force_after_n = pt.force_n;
+                j.force_after_n = res.points.back().force_n;
                 j.energy_drop_j = (pi_before - pi_after) * Es;
                 // the step itself moves the energy by ∫F dδ over [d_before, target]; that is in the trapezoid.
                 res.jumps.push_back(j);
@@ -712,6 +848,15 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
     bool ok = branch(d0, dmax, +1, p.path.log_spacing);
     if (ok && dend < dmax) ok = branch(dmax, dend, -1, false);
     res.factorizations = solver.factorizations;
+    res.n_cells = solver.n_cells();
+    res.n_dofs = solver.n_dofs();
+    res.smallest_cell_m = solver.smallest_cell() * ell;
+    if (!res.points.empty()) {
+        const double a = res.points.back().contact_radius_m / ell;
+        res.final_edge_radius_m = a * ell;
+        res.edge_cell_final_m = cell_at(solver.surface_cells(), a) * ell;
+        res.edge_cell_initial_m = cell_at(initial_surface, a) * ell;
+    }
 
     // Summary: pull-off (largest tension, on unloading if there is one), jumps, hysteresis.
     double fmin = 0, dmin = 0;

@@ -99,6 +99,66 @@ double maugis_lambda_per_tabor();
 const char* tabor_regime(double mu);
 
 // ---------------------------------------------------------------------------------------------
+// Contact-edge resolution: the criterion of the adaptive mesh ([mesh] adaptive = true, solver.cpp)
+// Plain numbers in any one length unit (the solver passes its scaled lengths).
+// ---------------------------------------------------------------------------------------------
+
+/// The two lateral lengths of a Lennard-Jones contact edge, from the physics of the case:
+///   cohesive_zone s = 0.31 a0/μ²: the Dugdale crack estimate of the annulus outside the contact
+///     radius a in which the adhesive traction acts (PHYSICS_NOTES; a0 the JKR zero-load radius);
+///   neck = √(2R*z0): the lateral distance over which the rigid profile opens the gap by z0 at the
+///     axis (h0 = r²/2R*); at an edge of radius a it opens the gap by z0 within z0R*/a ≤ that.
+/// The a-priori mesh (solver.cpp, make_setup) builds its band cell and band width from the same two.
+struct EdgeLengths {
+    double cohesive_zone = 0.0;
+    double neck = 0.0;
+};
+
+/// The surface window [inner, outer] around the contact edge that gets the edge cell size `cell`.
+struct EdgeWindow {
+    double inner = 0.0, outer = 0.0, cell = 0.0;
+};
+
+/// Window and cell size at a contact edge of radius a (a = 0: separated, the edge is the axis).
+///   cell  = cell_scale × min(s/4, neck/4, max(a, neck)/40),
+///   inner = max(0, a − (s + neck)),  outer = a + s + 2·neck.
+/// Why: the cell is the a-priori band cell (solver.cpp: 20 Gauss points across s with quadratic
+/// elements and 5 points per face, a/40 for the contact radius), but with the CURRENT contact radius
+/// a instead of the largest one of the path, floored at the neck (the lateral scale of the separated
+/// state, where a = 0); cell_scale = 2^−refinement_offset for the mesh study. The traction is
+/// significant from the compressive peak, within about s of the edge inside, to a gap of ≈ 3 z0
+/// outside (the LJ tension there is < 10 % of its peak 16w/(9√3 z0)); outside the edge the gap opens
+/// from z0 to 3 z0 over at most s + √2·neck (the rigid profile from the axis, √(4R*z0), plus the
+/// cohesive zone; an elastic crack opens faster), so the window is [a − s − neck, a + s + 2 neck],
+/// with a neck of margin inside. Beyond it the mesh grades (edge_surface_target).
+inline EdgeWindow contact_edge_window(double contact_radius, const EdgeLengths& L, double cell_scale) {
+    const double a = contact_radius > 0.0 ? contact_radius : 0.0;
+    const double by_radius = (a > L.neck ? a : L.neck) / 40.0;
+    double cell = L.cohesive_zone / 4.0;
+    if (L.neck / 4.0 < cell) cell = L.neck / 4.0;
+    if (by_radius < cell) cell = by_radius;
+    const double inner = a - (L.cohesive_zone + L.neck);
+    return {inner > 0.0 ? inner : 0.0, a + L.cohesive_zone + 2.0 * L.neck, cell * cell_scale};
+}
+
+/// The same window widened by `margin` on both sides (inner stays ≥ 0): the solver refines to the
+/// window widened by one margin and coarsens only outside two, so that the edge must move by about a
+/// margin before the next refinement event (hysteresis: no refine/coarsen ping-pong).
+inline EdgeWindow widened(const EdgeWindow& w, double margin) {
+    const double inner = w.inner - margin;
+    return {inner > 0.0 ? inner : 0.0, w.outer + margin, w.cell};
+}
+
+/// Surface cell-size target with the edge window: the window's cell inside it, growing by `grading`
+/// per unit distance outside it (the a-priori mesh's grading), never coarser than the target
+/// `coarse` the mesh had without the window.
+inline double edge_surface_target(double r, const EdgeWindow& w, double grading, double coarse) {
+    const double dist = r < w.inner ? w.inner - r : r > w.outer ? r - w.outer : 0.0;
+    const double t = w.cell + grading * dist;
+    return t < coarse ? t : coarse;
+}
+
+// ---------------------------------------------------------------------------------------------
 // DEM inputs <-> FEM inputs (the one place this map lives)
 // ---------------------------------------------------------------------------------------------
 

@@ -60,6 +60,14 @@ struct MeshSpec {
     unsigned degree = 2;               ///< FE_Q degree
     unsigned mapping_degree = 2;       ///< MappingQ degree
     unsigned face_quadrature = 5;      ///< Gauss points per surface face for the traction
+    /// Adaptive refinement at the contact edge (Lennard-Jones only; off: the a-priori mesh above,
+    /// unchanged). The path starts on the a-priori mesh with its band cell adaptive_start_factor
+    /// times coarser; after every accepted step the surface window around the current contact edge
+    /// (physics.hpp: contact_edge_window) is refined to the edge cell, the state is carried over
+    /// (SolutionTransfer, hanging nodes redistributed), K re-assembled and the step re-solved.
+    bool adaptive = false;
+    double adaptive_start_factor = 4.0;  ///< band cell of the starting mesh / the a-priori one (≥ 1)
+    bool adaptive_coarsen = true;        ///< at a refinement event also coarsen cells far from the edge
 };
 
 /// The imposed approach δ (the DEM overlap; > 0 compresses).
@@ -118,7 +126,13 @@ struct FemResult {
     double hysteresis_energy_j = 0.0;    ///< ∮F dδ (trapezoid along the recorded path, jumps vertical)
     double jump_energy_j = 0.0;          ///< Σ energy drops at the jumps (equals the above at convergence)
     double tabor_parameter = 0.0;
-    unsigned n_cells = 0, n_dofs = 0;
+    unsigned n_cells = 0, n_dofs = 0;    ///< of the final mesh (adaptive: after the last event)
+    /// Adaptive refinement (MeshSpec::adaptive): events (refinement + transfer + re-solve), the mesh
+    /// at the start and the largest one, and the surface cell size at the final contact edge on the
+    /// starting and on the final mesh. Non-adaptive: events 0, all meshes the same.
+    int refinement_events = 0;
+    unsigned initial_cells = 0, initial_dofs = 0, max_cells = 0, max_dofs = 0;
+    double edge_cell_initial_m = 0.0, edge_cell_final_m = 0.0, final_edge_radius_m = 0.0;
     double smallest_cell_m = 0.0, band_cell_m = 0.0, zone_radius_m = 0.0, band_radius_m = 0.0, far_field_m = 0.0;
     long total_newton_iterations = 0;
     long factorizations = 0;
