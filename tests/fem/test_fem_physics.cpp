@@ -141,3 +141,31 @@ TEST(DemToFemMap, SphereProfileIsTheParaboloidToLeadingOrder) {
     }
     EXPECT_EQ(tf::sphere_profile_gap(2e-6, 1e-6, 5e-6), std::numeric_limits<double>::infinity());  // no facing surface
 }
+
+// The adaptive mesh's edge criterion (physics.hpp: contact_edge_window, edge_surface_target): the
+// stated formulas, evaluated by hand for lengths s = 1, neck = 2 (any unit).
+TEST(ContactEdgeWindow, CellAndWindowFollowTheStatedFormulas) {
+    const tf::EdgeLengths L{1.0, 2.0};
+    // separated (a = 0): the edge is the axis; cell min(s/4, neck/4, neck/40) = 0.05
+    const tf::EdgeWindow w0 = tf::contact_edge_window(0.0, L, 1.0);
+    EXPECT_DOUBLE_EQ(w0.inner, 0.0);
+    EXPECT_DOUBLE_EQ(w0.outer, 1.0 + 2.0 * 2.0);
+    EXPECT_DOUBLE_EQ(w0.cell, 0.05);
+    // a = 10: inner a − s − neck = 7, outer a + s + 2 neck = 15, cell min(0.25, 0.5, 10/40) = 0.25
+    const tf::EdgeWindow w1 = tf::contact_edge_window(10.0, L, 1.0);
+    EXPECT_DOUBLE_EQ(w1.inner, 7.0);
+    EXPECT_DOUBLE_EQ(w1.outer, 15.0);
+    EXPECT_DOUBLE_EQ(w1.cell, 0.25);
+    // the mesh study scales only the cell
+    EXPECT_DOUBLE_EQ(tf::contact_edge_window(10.0, L, 0.25).cell, 0.0625);
+    EXPECT_DOUBLE_EQ(tf::contact_edge_window(10.0, L, 0.25).outer, 15.0);
+    // widened: the inner end stays on the axis side of 0
+    const tf::EdgeWindow ww = tf::widened(w1, 8.0);
+    EXPECT_DOUBLE_EQ(ww.inner, 0.0);
+    EXPECT_DOUBLE_EQ(ww.outer, 23.0);
+    // target: the cell inside, + grading × distance outside, capped by the coarse target
+    EXPECT_DOUBLE_EQ(tf::edge_surface_target(10.0, w1, 0.5, 4.0), 0.25);
+    EXPECT_DOUBLE_EQ(tf::edge_surface_target(17.0, w1, 0.5, 4.0), 0.25 + 0.5 * 2.0);
+    EXPECT_DOUBLE_EQ(tf::edge_surface_target(3.0, w1, 0.5, 4.0), 0.25 + 0.5 * 4.0);
+    EXPECT_DOUBLE_EQ(tf::edge_surface_target(40.0, w1, 0.5, 4.0), 4.0);
+}

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "tabor/dem/config.hpp"
 
@@ -137,6 +138,55 @@ TEST(FemInput, ForceJumpTestFollowsTheTaborParameterUnlessSet) {
     EXPECT_TRUE(tf::load_fem_input(path, {"surface.equilibrium_distance_m=4e-9", "path.force_jump_test=true"}).problem.path.force_jump_test);
     EXPECT_FALSE(tf::load_fem_input(path, {"path.force_jump_test=false"}).problem.path.force_jump_test);
     EXPECT_THROW(tf::load_fem_input(path, {"path.force_jump_test=2"}), tabor::dem::ConfigError);
+}
+
+TEST(FemInput, AdaptiveKeysAreOptInAndRefusedForTheRepulsiveLaw) {
+    const auto path = write_temp("tabor_fem_adaptive.toml", kGood);
+    EXPECT_FALSE(tf::load_fem_input(path).problem.mesh.adaptive);  // default: the a-priori mesh
+    const tf::FemRun a = tf::load_fem_input(path, {"mesh.adaptive=true", "mesh.adaptive_start_factor=8", "mesh.adaptive_coarsen=false"});
+    EXPECT_TRUE(a.problem.mesh.adaptive);
+    EXPECT_EQ(a.problem.mesh.adaptive_start_factor, 8.0);
+    EXPECT_FALSE(a.problem.mesh.adaptive_coarsen);
+    EXPECT_THROW(tf::load_fem_input(path, {"mesh.adaptive=1"}), tabor::dem::ConfigError);
+    EXPECT_THROW(tf::load_fem_input(path, {"mesh.adaptive_start_factor=0.5"}), tabor::dem::ConfigError);
+    const auto hertz = std::string(TABOR_SOURCE_DIR) + "/examples/fem/hertz.toml";
+    EXPECT_NO_THROW(tf::load_fem_input(hertz, {"mesh.adaptive=false"}));
+    try {
+        tf::load_fem_input(hertz, {"mesh.adaptive=true"});
+        FAIL() << "accepted adaptive refinement for the repulsive law";
+    } catch (const tabor::dem::ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("mesh.adaptive"), std::string::npos) << e.what();
+    }
+}
+
+// Adaptive refinement at the contact edge (MeshSpec::adaptive) on the μ = 1 preset
+// (examples/fem/maugis.toml: the verification's μ = 1 PA6 pair, Δ̄ to 1 and back past the jump-out)
+// at refinement_offset −2, the coarsest of the adaptive mesh study (README, FEM reference).
+// Reference: the a-priori mesh at refinement_offset 0 on the same path, pull-off 1.67020 πwR*
+// (`tabor fem examples/fem/maugis.toml`, session 5; 1.670 in the README's fem_maugis, and its own
+// mesh study changed it by 0.005 % on the last refinement). Measured (session 5): adaptive at −2
+// gives 1.670136 (−0.004 %); the adaptive study at −2, −1, 0, 1, 2 gives 1.670136, 1.670202,
+// 1.670223, 1.670226, 1.670226 (changes ≤ 0.004 %), so −2 is 0.0054 % below its converged value.
+// The tolerance 0.1 % is about 20× that (room for a path that halves its steps differently on
+// another platform: the a-priori −2 run sampled one more point and moved by 0.014 %) and 5× below
+// the 0.5 % mesh acceptance.
+TEST(FemAdaptive, EdgeEndsFinerThanItStartedAndMatchesTheFineAPrioriPullOff) {
+    const tf::FemRun run = tf::load_fem_input(std::string(TABOR_SOURCE_DIR) + "/examples/fem/maugis.toml",
+                                              {"mesh.adaptive=true", "mesh.refinement_offset=-2"});
+    const tf::FemResult r = tf::solve_fem(run.problem);
+    ASSERT_TRUE(r.completed) << r.message;
+    EXPECT_GE(r.refinement_events, 1);
+    EXPECT_GT(r.n_cells, r.initial_cells);
+    EXPECT_GE(r.max_dofs, r.n_dofs);
+    // the cell at the final contact edge (the axis: the path ends separated, after the jump-out):
+    // the starting band cell is 4× the a-priori one, the edge cell min(s, neck)/4 or neck/40, so at
+    // least 4× finer than where it started
+    EXPECT_EQ(r.final_edge_radius_m, 0.0);
+    EXPECT_LE(r.edge_cell_final_m, 0.25 * r.edge_cell_initial_m) << r.edge_cell_initial_m << " -> " << r.edge_cell_final_m;
+    const tf::FemProblem& p = run.problem;
+    const double pull_off = r.pull_off_force_n / (std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m);
+    EXPECT_NEAR(pull_off / 1.67020, 1.0, 1e-3) << pull_off;
+    EXPECT_EQ(r.jumps.size(), 2u);  // one jump-in, one jump-out, as on the a-priori mesh
 }
 
 TEST(FemInput, BadInputNamesFileLineKeyAndExpectation) {

@@ -46,7 +46,7 @@ double maugis_delta_scale(double w, double E, double R) {
     return std::cbrt(pi * pi * w * w * R / (K * K));
 }
 
-tf::FemProblem adhesive_problem(double mu, int offset, int steps) {
+tf::FemProblem adhesive_problem(double mu, int offset, int steps, bool adaptive = false) {
     tf::FemProblem p;
     p.contact = tf::fem_contact_from_spheres({kRadius, kE, kNu, kRadius, kE, kNu});
     p.law = tf::SurfaceLaw::lennard_jones;
@@ -65,14 +65,15 @@ tf::FemProblem adhesive_problem(double mu, int offset, int steps) {
     // πwR*), and the test halved every quick step of the curved μ = 0.1 branch (> 17 min instead of ~1).
     p.path.force_jump_test = mu >= 0.3;
     p.mesh.refinement_offset = offset;
+    p.mesh.adaptive = adaptive;
     return p;
 }
 
-const tf::FemResult& cached_run(double mu, int offset, int steps) {
-    static std::map<std::tuple<double, int, int>, tf::FemResult> cache;
-    const auto key = std::make_tuple(mu, offset, steps);
+const tf::FemResult& cached_run(double mu, int offset, int steps, bool adaptive = false) {
+    static std::map<std::tuple<double, int, int, bool>, tf::FemResult> cache;
+    const auto key = std::make_tuple(mu, offset, steps, adaptive);
     auto it = cache.find(key);
-    if (it == cache.end()) it = cache.emplace(key, tf::solve_fem(adhesive_problem(mu, offset, steps))).first;
+    if (it == cache.end()) it = cache.emplace(key, tf::solve_fem(adhesive_problem(mu, offset, steps, adaptive))).first;
     return it->second;
 }
 
@@ -300,6 +301,47 @@ CaseResult fem_mesh_convergence(bool quick) {
     return r;
 }
 
+/// The adaptive mesh (MeshSpec::adaptive, refinement at the contact edge) at μ = 1: its own mesh
+/// study, and its pull-off against the a-priori mesh at refinement_offset 0 (the finest of
+/// fem_mesh_convergence, which shares that run). Both are within kFem.mesh (0.5 %, the issue's
+/// mesh acceptance). Neither is an independent reference: the a-priori mesh's own study
+/// (fem_mesh_convergence) says how far that one is converged.
+CaseResult fem_adaptive_mesh(bool quick) {
+    CaseResult r;
+    const double mu = 1.0;
+    const int steps = adhesive_steps(quick);
+    const std::vector<int> offsets = quick ? std::vector<int>{-3, -2, -1} : std::vector<int>{-2, -1, 0};
+    std::vector<double> P, h;
+    nlohmann::json table = nlohmann::json::array();
+    for (int off : offsets) {
+        const tf::FemResult& f = cached_run(mu, off, steps, true);
+        P.push_back(f.pull_off_force_n);
+        h.push_back(f.edge_cell_final_m);
+        table.push_back({{"refinement_offset", off}, {"completed", f.completed}, {"pull_off_force_n", f.pull_off_force_n},
+                         {"refinement_events", f.refinement_events}, {"initial_cells", f.initial_cells}, {"max_cells", f.max_cells},
+                         {"max_dofs", f.max_dofs}, {"final_cells", f.n_cells}, {"final_dofs", f.n_dofs},
+                         {"edge_cell_initial_m", f.edge_cell_initial_m}, {"edge_cell_final_m", f.edge_cell_final_m},
+                         {"wall_time_s", f.wall_time_s}});
+    }
+    const std::size_t n = P.size();
+    r.checks.push_back(make_check("fem_adaptive_mesh", "pull_off_last_refinement_n", P[n - 1], P[n - 2], kFem.mesh,
+                                  "solver: the same adaptive FEM one refinement coarser (self-convergence, no independent reference)", 0.0,
+                                  fmt::format("μ = 1, adaptive; edge cells {:.3g} → {:.3g} m; previous change {:.3g} %", h[n - 2], h[n - 1],
+                                              100 * std::abs(P[n - 2] / P[n - 3] - 1))));
+    const tf::FemResult& apriori = cached_run(mu, 0, steps);
+    r.checks.push_back(make_check("fem_adaptive_mesh", "pull_off_vs_a_priori_n", P[n - 1], apriori.pull_off_force_n, kFem.mesh,
+                                  "solver: the a-priori mesh at refinement_offset 0 (fem_mesh_convergence's finest)", 0.0,
+                                  fmt::format("adaptive {} dofs at the end ({} at most) vs a priori {} dofs", table.back()["final_dofs"].get<unsigned>(),
+                                              table.back()["max_dofs"].get<unsigned>(), apriori.n_dofs)));
+    r.extra["study"] = table;
+    r.extra["a_priori_offset_0"] = {{"pull_off_force_n", apriori.pull_off_force_n}, {"cells", apriori.n_cells}, {"dofs", apriori.n_dofs},
+                                    {"wall_time_s", apriori.wall_time_s}};
+    Curve c{"fem_adaptive_mesh", "pull_off_vs_edge_cell", "edge cell size (m)", "pull-off force (N)", {"fem"}, h, {P}};
+    c.log_x = true;
+    r.curves.push_back(c);
+    return r;
+}
+
 }  // namespace
 
 std::vector<Case> fem_cases() {
@@ -311,6 +353,8 @@ std::vector<Case> fem_cases() {
         {"fem_jkr_limit", "deal.II FEM, Lennard-Jones surfaces at μ = 5: pull-off and stable branch vs JKR", false, fem_jkr_limit},
         {"fem_maugis", "deal.II FEM, μ = 0.1 … 5: pull-off vs Maugis–Dugdale at λ = 1.157μ, monotone trend", false, fem_maugis},
         {"fem_mesh_convergence", "deal.II FEM, μ = 1: pull-off under mesh refinement", false, fem_mesh_convergence},
+        {"fem_adaptive_mesh", "deal.II FEM, μ = 1, adaptive refinement at the contact edge: its mesh study and the a-priori pull-off", false,
+         fem_adaptive_mesh},
     };
 }
 

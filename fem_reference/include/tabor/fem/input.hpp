@@ -12,7 +12,8 @@
 //              _maugis (Δ̄ = δ/(π²w²R*/K²)^{1/3}, K = 4E*/3), _over_z0; steps_per_branch,
 //              log_spacing, min_step_fraction
 //   [mesh]     refinement_offset, far_field_factor, cells_per_radius, grading, band_cell_m,
-//              band_radius_m, zone_radius_m, degree, mapping_degree, face_quadrature
+//              band_radius_m, zone_radius_m, degree, mapping_degree, face_quadrature, adaptive,
+//              adaptive_start_factor, adaptive_coarsen (adaptive refinement at the contact edge, LJ only)
 //   [solver]   poisson_ratio, newton_tolerance, newton_max_iterations, penalty_stiffness_factor
 //   [survey]   optional: radii_m = [...], edem_interfacial_energy_j_m2 = [...] (Tabor parameters
 //              of every combination, equal spheres of the [contact] material, in the summary)

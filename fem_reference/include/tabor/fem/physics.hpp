@@ -131,6 +131,10 @@ struct EdgeWindow {
 /// from z0 to 3 z0 over at most s + √2·neck (the rigid profile from the axis, √(4R*z0), plus the
 /// cohesive zone; an elastic crack opens faster), so the window is [a − s − neck, a + s + 2 neck],
 /// with a neck of margin inside. Beyond it the mesh grades (edge_surface_target).
+/// Small against z0 and against a: laterally the gap varies on the scales s and neck, not z0, so
+/// what a cell must keep small against z0 is the change of the gap across it. Across neck/4 at the
+/// axis the rigid profile opens the gap by (neck/4)²/(2R*) = z0/16; across a/40 at the edge by
+/// (a/40)·a/R* = z0 (a/neck)²/20, ≤ z0/5 while a ≤ 2 neck (the FEM at μ = 1 to Δ̄ = 1: a ≤ 1.7 neck).
 inline EdgeWindow contact_edge_window(double contact_radius, const EdgeLengths& L, double cell_scale) {
     const double a = contact_radius > 0.0 ? contact_radius : 0.0;
     const double by_radius = (a > L.neck ? a : L.neck) / 40.0;

@@ -33,6 +33,12 @@
 // crawls there (solver.cpp says why) — with the minimisation as the fallback. Both states are
 // recorded at (almost) the same δ; a "jump" whose force change is below 0.05 πwR* is recorded as
 // an ordinary point.
+//
+// Mesh: a priori (default), every cell of the band r ≤ band_radius where the contact edge may ever
+// sit at the finest size; or adaptive (MeshSpec::adaptive, Lennard-Jones only), a coarser start
+// refined along the path in a window around the current contact edge (physics.hpp:
+// contact_edge_window; solver.cpp: Solver::adapt and solve_fem's adapt_at), each refinement event
+// followed by a re-solve of the state at the same δ on the new mesh.
 #pragma once
 
 #include <functional>
