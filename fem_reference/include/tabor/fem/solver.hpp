@@ -150,6 +150,8 @@ struct FemResult {
 };
 
 /// Run the displacement-controlled path. Throws std::invalid_argument on inconsistent input.
+/// `progress` sees every recorded state; with MeshSpec::adaptive a state re-solved after a
+/// refinement event is reported again (it replaces the one before in FemResult::points).
 FemResult solve_fem(const FemProblem& problem, const std::function<void(const FemPoint&)>& progress = {});
 
 /// The consistent tangent against central finite differences of the residual, at a smooth
