@@ -267,7 +267,14 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
         eprint("tabor: bad input: {}: {}\n", file, e.what());
         return 2;
     }
-    tf::write_fem_outputs(run, r, dir);
+    try {
+        tf::write_fem_outputs(run, r, dir);
+    } catch (const std::exception& e) {
+        // the curve and summary are written (atomically) before the DEM table: keep them, say what failed
+        eprint("tabor fem: {} ({} cells, {} dofs, {:.1f} s), but the outputs in {} are incomplete: {}\n", r.message, r.n_cells, r.n_dofs,
+               r.wall_time_s, dir.string(), e.what());
+        return 1;
+    }
     eprint("tabor fem: {} ({} cells, {} dofs, {:.1f} s); results in {}\n", r.message, r.n_cells, r.n_dofs, r.wall_time_s, dir.string());
     return r.completed ? 0 : 1;
 #else

@@ -815,8 +815,25 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 // allowed one) is recorded as an ordinary point.
                 const double f_after = solver.surface(trial, target, nullptr, nullptr, false).force * Fs;
                 const double force_scale = lj ? std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m : std::abs(j.force_before_n);
+                // At the first step of a branch (the turn at δ_max) there is no secant yet, and the
+                // force test above compared with the last force: on a steep unloading branch (F ≈ 40
+                // πwR* at Δ̄ ≈ 11) even the smallest step changed F by more than 0.05 πwR*, and each
+                // was recorded as a jump-out, which reset the secant again (measured: 151 false
+                // jump-outs, then the DEM table could not be built). A converged state whose force
+                // lies on the secant of the last two recorded states (the path reverses along the
+                // same equilibrium curve) is an ordinary point. Only this case changes: a path that
+                // never declares a fold at a turn is unchanged.
+                bool on_turn_secant = false;
+                if (ok && lj && !std::isfinite(d_prev) && res.points.size() >= 2 && !res.points.back().after_jump) {
+                    const FemPoint& p1 = res.points[res.points.size() - 1];
+                    const FemPoint& p0 = res.points[res.points.size() - 2];
+                    if (p1.delta_m != p0.delta_m) {
+                        const double f_sec = p1.force_n + (p1.force_n - p0.force_n) * (target * ell - p1.delta_m) / (p1.delta_m - p0.delta_m);
+                        on_turn_secant = std::abs(f_after - f_sec) < 0.05 * force_scale;
+                    }
+                }
                 // (the penalty law's energy is convex: it has no jumps at all)
-                if (!lj || std::abs(f_after - j.force_before_n) < 0.05 * force_scale) {
+                if (!lj || on_turn_secant || std::abs(f_after - j.force_before_n) < 0.05 * force_scale) {
                     u_prev = u;
                     d_prev = d;
                     last_step = target - d;

@@ -189,6 +189,21 @@ TEST(FemAdaptive, EdgeEndsFinerThanItStartedAndMatchesTheFineAPrioriPullOff) {
     EXPECT_EQ(r.jumps.size(), 2u);  // one jump-in, one jump-out, as on the a-priori mesh
 }
 
+// Regression (session 5): a deep, coarse path whose unloading branch starts steep (Δ̄ ≈ 11, F ≈ 40
+// πwR* at the turn). Before the turn-secant rule in solve_fem every smallest step after the turn
+// changed F by more than the 0.05 πwR* jump threshold and was recorded as a jump-out (151 of them),
+// after which the DEM table could not be built. The physics has one jump-in and one jump-out.
+TEST(FemPath, SteepTurnToUnloadingIsNotAJumpOut) {
+    const tf::FemRun run = tf::load_fem_input(std::string(TABOR_SOURCE_DIR) + "/examples/fem/maugis.toml",
+                                              {"mesh.refinement_offset=-3", "path.steps_per_branch=40", "path.delta_max_over_z0=20"});
+    const tf::FemResult r = tf::solve_fem(run.problem);
+    ASSERT_TRUE(r.completed) << r.message;
+    ASSERT_EQ(r.jumps.size(), 2u);
+    EXPECT_EQ(r.jumps[0].branch, +1);
+    EXPECT_EQ(r.jumps[1].branch, -1);
+    EXPECT_NO_THROW(tf::tabulated_law_from_fem(run.problem, r));
+}
+
 TEST(FemInput, BadInputNamesFileLineKeyAndExpectation) {
     std::string bad = kGood;
     bad.replace(bad.find("\"lennard_jones\""), 15, "\"lennard\"");
