@@ -69,11 +69,18 @@ double surface_target(const MeshSizes& m, const Scaled& s, double r) {
     return std::max(m.band_cell, std::min(tail, m.band_cell + m.grading * (r - m.band)));
 }
 
-double target_size(const MeshSizes& m, const Scaled& s, const Point<dim>& x) {
+/// The cell-size target at x from a surface target f(r): f at the surface point below x (clamped to
+/// the zone), grown by `grading` per unit distance from it into the body.
+template <class SurfaceTarget>
+double graded_target(const MeshSizes& m, const Point<dim>& x, const SurfaceTarget& f) {
     const double r = x[0], z = std::max(x[1], 0.0);
     const double rp = std::min(std::max(r, 0.0), m.zone);
     const double d = r <= m.zone ? z : std::hypot(r - m.zone, z);
-    return surface_target(m, s, rp) + m.grading * d;
+    return f(rp) + m.grading * d;
+}
+
+double target_size(const MeshSizes& m, const Scaled& s, const Point<dim>& x) {
+    return graded_target(m, x, [&](double rp) { return surface_target(m, s, rp); });
 }
 
 class Solver {
@@ -336,10 +343,7 @@ public:
     /// The cell-size target of the adaptive mesh at x: target_size with the surface target lowered to
     /// the edge window's (physics.hpp: edge_surface_target), graded into depth the same way.
     double adaptive_target(const Point<dim>& x, const EdgeWindow& win) const {
-        const double r = x[0], z = std::max(x[1], 0.0);
-        const double rp = std::min(std::max(r, 0.0), m_.zone);
-        const double d = r <= m_.zone ? z : std::hypot(r - m_.zone, z);
-        return edge_surface_target(rp, win, m_.grading, surface_target(m_, s_, rp)) + m_.grading * d;
+        return graded_target(m_, x, [&](double rp) { return edge_surface_target(rp, win, m_.grading, surface_target(m_, s_, rp)); });
     }
 
     /// One refinement event, if the mesh needs one: when some cell is larger than the target of the
@@ -822,7 +826,10 @@ FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint
                 // jump-outs, then the DEM table could not be built). A converged state whose force
                 // lies on the secant of the last two recorded states (the path reverses along the
                 // same equilibrium curve) is an ordinary point. Only this case changes: a path that
-                // never declares a fold at a turn is unchanged.
+                // never declares a fold at a turn is unchanged. (Using that secant as f_pred above
+                // instead also fixes it, one level deeper, but accepts the first unloading step of
+                // every path unhalved: measured on maugis.toml, the pull-off moved by 0.02 % and the
+                // shipped tables would no longer be reproduced by their presets.)
                 bool on_turn_secant = false;
                 if (ok && lj && !std::isfinite(d_prev) && res.points.size() >= 2 && !res.points.back().after_jump) {
                     const FemPoint& p1 = res.points[res.points.size() - 1];
