@@ -391,7 +391,9 @@ int main(int argc, char** argv) {
             BinaryWriter w0;
             sim->save_state(w0);
             const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
-            measure(image, [&] { return make_bed(static_cast<std::size_t>(n), shape); }, n, threads, steps, repeats,
+            // the restored state replaces every particle: an empty system of the same box suffices (no RSA fill per run)
+            const double lx = sim->domain.length(0), ly = sim->domain.length(1), top = sim->domain.hi.z;
+            measure(image, [&] { return make_system(lx, ly, top, shape); }, n, threads, steps, repeats,
                     std::max(warmup, 0L), "", shape, shape_name, sim->clumps.size());
             continue;
         }
