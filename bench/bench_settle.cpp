@@ -4,14 +4,16 @@
 //
 //   bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR]
 //                [--export DIR] [--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000]
-//                [--tiles 1,2,3,5,7] [--warmup STEPS] [--morton]
+//                [--tiles 1,2,3,5,7] [--warmup STEPS] [--sort on|off|both]
 //
 // --tiles K1,K2,... (with one --n): the cost against N. The settled N bed is repeated K × K times
 // across its periodic footprint (N K² particles, each tile an exact image, so the contacts and list
 // pairs per particle are the same at every K); the contact history is not copied, so every K (1
 // included) runs the same untimed warm-up (--warmup, default 2000 steps) before the timed steps.
-// --morton creates the tiled particles in Z-order of space instead (what-if: the gain a spatial
-// reordering of the particle arrays would bring; Tabor does not reorder particles itself).
+// --sort on|off|both: Simulation::spatial_sort in the timed runs (default: on, as in `tabor run`).
+// Every timed run, sorted or not, starts with one untimed step after the bed is restored; with the
+// sort on, that step rebuilds the neighbour list and so sorts the particles (a settled bed may not
+// rebuild again during the timed steps). `both` prints each case twice, the sorted one marked.
 //
 // --shape pair makes the bed of rigid pair clumps (aspect ratio --aspect) with N member spheres
 // (N/2 clumps) whose member spheres have the sphere bed's size distribution (the volume-
@@ -137,47 +139,20 @@ std::unique_ptr<Simulation> make_bed(std::size_t n, const ClumpShape& shape = {}
 /// per particle) is the same at every N = k² N_src. The contact history (tangential springs, JKR
 /// radius caches) is not copied; the caller runs the same untimed warm-up for every k.
 /// Particles are created tile by tile in the source's order (the RSA fill's: random in space
-/// within a tile), or, with `morton_order`, in the Z-order of cells of the largest diameter over
-/// the whole tiled box: a what-if measurement of memory locality (Tabor itself does not reorder).
-std::unique_ptr<Simulation> tile_bed(const Simulation& src, int k, bool morton_order) {
+/// within a tile); the spatial sort (--sort) reorders them over the whole tiled box.
+std::unique_ptr<Simulation> tile_bed(const Simulation& src, int k) {
     const double lx = src.domain.length(0), ly = src.domain.length(1);
     auto t = make_system(k * lx, k * ly, src.domain.hi.z, {});
     const Particles& p = src.particles;
-    struct Item {
-        std::uint64_t key;
-        std::size_t i;
-        Vec3 x;
-    };
-    std::vector<Item> items;
-    items.reserve(p.size() * k * k);
-    double rmax = 0.0;
-    for (double r : p.radius_m) rmax = std::max(rmax, r);
-    const double cell = 2.0 * rmax;
-    auto spread = [](std::uint64_t v) {  // bits of a 21-bit integer to every third bit
-        v &= 0x1fffff;
-        v = (v | v << 32) & 0x1f00000000ffffULL;
-        v = (v | v << 16) & 0x1f0000ff0000ffULL;
-        v = (v | v << 8) & 0x100f00f00f00f00fULL;
-        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-        v = (v | v << 2) & 0x1249249249249249ULL;
-        return v;
-    };
     for (int a = 0; a < k; ++a)
         for (int b = 0; b < k; ++b)
             for (std::size_t i = 0; i < p.size(); ++i) {
                 Vec3 x = p.x[i];
                 src.domain.wrap(x);
                 x += Vec3{a * lx, b * ly, 0.0};
-                const auto c = [&](double v, double lo) { return static_cast<std::uint64_t>(std::max(0.0, (v - lo) / cell)); };
-                const std::uint64_t key = spread(c(x.x, 0.0)) | spread(c(x.y, 0.0)) << 1 | spread(c(x.z, src.domain.lo.z)) << 2;
-                items.push_back({key, i, x});
+                t->add_particle(0, p.radius_m[i], x, p.v[i]);
+                t->particles.omega.back() = p.omega[i];
             }
-    if (morton_order)
-        std::stable_sort(items.begin(), items.end(), [](const Item& u, const Item& v) { return u.key < v.key; });
-    for (const Item& it : items) {
-        t->add_particle(0, p.radius_m[it.i], it.x, p.v[it.i]);
-        t->particles.omega.back() = p.omega[it.i];
-    }
     t->gravity = src.gravity;
     t->initialize();
     return t;
@@ -286,7 +261,7 @@ void prepare(Simulation& sim) {
 /// the median rate at the first thread count.
 double measure(const std::vector<std::byte>& image, const std::function<std::unique_ptr<Simulation>()>& make, long n,
              const std::vector<long>& threads, long steps, long repeats, long warmup, const std::string& what,
-             const ClumpShape& shape, const std::string& shape_name, std::size_t bodies) {
+             const ClumpShape& shape, const std::string& shape_name, std::size_t bodies, bool sort) {
     double base_rate = 0.0;
     double bytes_per_particle = 0.0;  // growth of the resident set for one bed (first runs; later ones reuse freed memory)
     for (long t : threads) {
@@ -300,6 +275,11 @@ double measure(const std::vector<std::byte>& image, const std::function<std::uni
             auto s = make();
             BinaryReader rd = BinaryReader::from_image(image, "bed", "tabor-bench-bed", 1);
             s->load_state(rd);
+            if (sort) {
+                s->spatial_sort = true;
+                s->invalidate_neighbors();  // the next step's list build sorts
+            }
+            s->advance();
             for (long k = 0; k < warmup; ++k) s->advance();
             const auto t0 = std::chrono::steady_clock::now();
             for (long k = 0; k < steps; ++k) s->advance();
@@ -317,8 +297,9 @@ double measure(const std::vector<std::byte>& image, const std::function<std::uni
                                    std::to_string(med / static_cast<double>(shape.members.size())) + ")"
                              : "";
         std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f list-pairs/particle=%.2f particle-steps/s=%.4g "
-                    "ns/particle-step=%.1f memory<=%.0fB/particle (median of %ld x %ld steps%s)%s%s\n",
+                    "ns/particle-step=%.1f memory<=%.0fB/particle (median of %ld x %ld steps%s%s)%s%s\n",
                     n, t, contacts, list_pairs, med, 1e9 / med, bytes_per_particle, repeats, steps, what.c_str(),
+                    sort ? ", spatial sort" : ", unsorted",
                     t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str(), clump_rate.c_str());
         std::fflush(stdout);
     }
@@ -330,14 +311,14 @@ double measure(const std::vector<std::byte>& image, const std::function<std::uni
 int main(int argc, char** argv) {
     std::vector<long> ns = {2000, 20000}, threads = {1, 2}, tiles;
     long steps = 2000, repeats = 3, warmup = -1;
-    bool morton = false;
+    std::string sort_mode = "on";
     std::filesystem::path cache = "bench_cache";
     std::filesystem::path export_dir;
     std::string shape_name = "sphere";
     double aspect = 1.5;
     const char* usage =
         "usage: bench_settle [--n 2000,20000] [--threads 1,2] [--steps 2000] [--repeats 3] [--cache DIR] [--export DIR] "
-        "[--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000] [--tiles 1,2,3,5,7] [--warmup STEPS] [--morton]\n";
+        "[--shape sphere|pair] [--aspect 1.5] [--pack-steps 300000] [--ramp-steps 30000] [--tiles 1,2,3,5,7] [--warmup STEPS] [--sort on|off|both]\n";
     for (int a = 1; a < argc; ++a) {
         const std::string k = argv[a];
         const std::string v = a + 1 < argc ? argv[a + 1] : "";
@@ -353,7 +334,7 @@ int main(int argc, char** argv) {
         else if (k == "--ramp-steps") g_ramp_steps = std::stol(v), ++a;
         else if (k == "--tiles") tiles = parse_list(v), ++a;
         else if (k == "--warmup") warmup = std::stol(v), ++a;
-        else if (k == "--morton") morton = true;
+        else if (k == "--sort" && (v == "on" || v == "off" || v == "both")) sort_mode = v, ++a;
         else {
             std::fprintf(stderr, "%s", usage);
             return 2;
@@ -387,39 +368,47 @@ int main(int argc, char** argv) {
             w.save(file, "tabor-bench-bed", 1);
         }
         if (!export_dir.empty()) export_bed(*sim, export_dir, n);
+        std::vector<bool> sorts;
+        if (sort_mode != "on") sorts.push_back(false);
+        if (sort_mode != "off") sorts.push_back(true);
         if (tiles.empty()) {
             BinaryWriter w0;
             sim->save_state(w0);
             const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
             // the restored state replaces every particle: an empty system of the same box suffices (no RSA fill per run)
             const double lx = sim->domain.length(0), ly = sim->domain.length(1), top = sim->domain.hi.z;
-            measure(image, [&] { return make_system(lx, ly, top, shape); }, n, threads, steps, repeats,
-                    std::max(warmup, 0L), "", shape, shape_name, sim->clumps.size());
+            for (bool sorted : sorts)
+                measure(image, [&] { return make_system(lx, ly, top, shape); }, n, threads, steps, repeats,
+                        std::max(warmup, 0L), "", shape, shape_name, sim->clumps.size(), sorted);
             continue;
         }
         // N sweep: the same settled bed tiled k × k; every k (k = 1 too) goes through the same
         // copy without contact history and the same untimed warm-up
         const long wu = warmup >= 0 ? warmup : 2000;
-        std::vector<std::pair<long, double>> sweep;  // (N, particle-steps/s at the first thread count)
-        for (long k : tiles) {
-            auto big = tile_bed(*sim, static_cast<int>(k), morton);
-            const long nk = static_cast<long>(big->particles.size());
-            BinaryWriter w0;
-            big->save_state(w0);
-            const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
-            big.reset();
-            const double lx = sim->domain.length(0), ly = sim->domain.length(1), top = sim->domain.hi.z;
-            const double rate = measure(image, [&] { return make_system(k * lx, k * ly, top, {}); }, nk, threads, steps, repeats, wu,
-                    ", bed_" + std::to_string(n) + " tiled " + std::to_string(k) + "x" + std::to_string(k) + (morton ? " in Morton order" : "") + ", " +
-                        std::to_string(wu) + " warm-up steps",
-                    shape, shape_name, 0);
-            sweep.emplace_back(nk, rate);
+        for (bool sorted : sorts) {
+            std::vector<std::pair<long, double>> sweep;  // (N, particle-steps/s at the first thread count)
+            for (long k : tiles) {
+                auto big = tile_bed(*sim, static_cast<int>(k));
+                const long nk = static_cast<long>(big->particles.size());
+                BinaryWriter w0;
+                big->save_state(w0);
+                const std::vector<std::byte> image = w0.file_image("tabor-bench-bed", 1);
+                big.reset();
+                const double lx = sim->domain.length(0), ly = sim->domain.length(1), top = sim->domain.hi.z;
+                const double rate = measure(image, [&] { return make_system(k * lx, k * ly, top, {}); }, nk, threads, steps, repeats, wu,
+                                            ", bed_" + std::to_string(n) + " tiled " + std::to_string(k) + "x" + std::to_string(k) + ", " +
+                                                std::to_string(wu) + " warm-up steps",
+                                            shape, shape_name, 0, sorted);
+                sweep.emplace_back(nk, rate);
+            }
+            // the cost per particle-step against N: its spread around the mean of the sweep
+            double mean = 0.0, lo = 1e300, hi = 0.0;
+            for (const auto& [nk, rate] : sweep)
+                mean += 1e9 / rate / sweep.size(), lo = std::min(lo, 1e9 / rate), hi = std::max(hi, 1e9 / rate);
+            std::printf("N sweep threads=%ld%s N=%ld..%ld: ns/particle-step %.1f..%.1f, within %+.1f/%+.1f %% of the mean %.1f\n",
+                        threads.front(), sorted ? " spatial sort" : " unsorted", sweep.front().first, sweep.back().first, lo, hi,
+                        100.0 * (lo / mean - 1.0), 100.0 * (hi / mean - 1.0), mean);
         }
-        // the cost per particle-step against N: its spread around the mean of the sweep
-        double mean = 0.0, lo = 1e300, hi = 0.0;
-        for (const auto& [nk, rate] : sweep) mean += 1e9 / rate / sweep.size(), lo = std::min(lo, 1e9 / rate), hi = std::max(hi, 1e9 / rate);
-        std::printf("N sweep threads=%ld N=%ld..%ld: ns/particle-step %.1f..%.1f, within %+.1f/%+.1f %% of the mean %.1f\n", threads.front(),
-                    sweep.front().first, sweep.back().first, lo, hi, 100.0 * (lo / mean - 1.0), 100.0 * (hi / mean - 1.0), mean);
     }
     return 0;
 }

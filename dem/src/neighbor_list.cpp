@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #ifdef _OPENMP
@@ -118,13 +120,37 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
                 }
             }
             std::sort(js.begin(), js.end());
-            for (std::uint32_t j : js) { li.push_back(static_cast<std::uint32_t>(i)); lj.push_back(j); }
+            // a pair is oriented by identity (the lower id is its i), so that its history keeps its
+            // sign convention when a spatial sort changes the index order (Simulation::spatial_sort)
+            const std::uint64_t id_here = p.id[i];
+            for (std::uint32_t j : js) {
+                if (p.id[j] < id_here) { li.push_back(j); lj.push_back(static_cast<std::uint32_t>(i)); }
+                else { li.push_back(static_cast<std::uint32_t>(i)); lj.push_back(j); }
+            }
         }
     }
 
-    // ---- concatenate (thread ranges are contiguous and ordered), carry the history over ------
-    std::vector<std::uint64_t> old_i = std::move(id_i), old_j = std::move(id_j);
-    std::vector<ContactState> old_h = std::move(history);
+    // ---- keep the old histories that are not blank, release the old list -----------------------
+    // (most list pairs are skin pairs with a blank history: keeping only the others lowers the
+    // memory peak of a build by ~40 %)
+    struct Kept {
+        std::uint64_t id_i, id_j;
+        ContactState h;
+    };
+    std::vector<Kept> kept;
+    {
+        static const ContactState blank{};
+        std::size_t count = 0;
+        for (const ContactState& h : history) count += std::memcmp(&h, &blank, sizeof(ContactState)) != 0;
+        kept.reserve(count);
+        for (std::size_t o = 0; o < history.size(); ++o)
+            if (std::memcmp(&history[o], &blank, sizeof(ContactState)) != 0) kept.push_back({id_i[o], id_j[o], history[o]});
+        std::vector<std::uint64_t>().swap(id_i);
+        std::vector<std::uint64_t>().swap(id_j);
+        std::vector<ContactState>().swap(history);
+    }
+
+    // ---- concatenate (thread ranges are contiguous and ordered) -------------------------------
     std::size_t total = 0;
     for (auto& v : bi) total += v.size();
     pi.clear(); pj.clear();
@@ -134,12 +160,9 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
         pj.insert(pj.end(), bj[t].begin(), bj[t].end());
     }
     id_i.resize(total); id_j.resize(total); history.assign(total, ContactState{});
-    std::size_t o = 0;
     for (std::size_t k = 0; k < total; ++k) {
         id_i[k] = p.id[pi[k]];
         id_j[k] = p.id[pj[k]];
-        while (o < old_i.size() && (old_i[o] < id_i[k] || (old_i[o] == id_i[k] && old_j[o] < id_j[k]))) ++o;
-        if (o < old_i.size() && old_i[o] == id_i[k] && old_j[o] == id_j[k]) history[k] = old_h[o];
     }
 
     // ---- CSR per particle --------------------------------------------------------------------
@@ -152,6 +175,32 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
         for (std::size_t k = 0; k < total; ++k) {
             entries[fill[pi[k]]++] = static_cast<std::int32_t>(k + 1);
             entries[fill[pj[k]]++] = -static_cast<std::int32_t>(k + 1);
+        }
+    }
+
+    // ---- carry the history over by identity ---------------------------------------------------
+    // Every kept old pair (id_a < id_b) is looked up among the new pairs of particle a (its CSR
+    // row, ~10 entries): the index order may have changed since (spatial sort, removals), so no
+    // order of either list is assumed. index_of_ maps an id to its index; entries of ids no longer
+    // present are stale and rejected by checking p.id.
+    std::uint64_t max_id = 0;
+    for (std::uint64_t id : p.id) max_id = std::max(max_id, id);
+    if (index_of_.size() < max_id + 1) index_of_.resize(max_id + 1, 0);
+    for (std::size_t i = 0; i < np; ++i) index_of_[p.id[i]] = static_cast<std::uint32_t>(i);
+    auto index = [&](std::uint64_t id) -> std::uint32_t {
+        if (id > max_id) return std::numeric_limits<std::uint32_t>::max();
+        const std::uint32_t i = index_of_[id];
+        return i < np && p.id[i] == id ? i : std::numeric_limits<std::uint32_t>::max();
+    };
+    for (const Kept& o : kept) {
+        const std::uint32_t a = index(o.id_i), b = index(o.id_j);
+        if (a == std::numeric_limits<std::uint32_t>::max() || b == std::numeric_limits<std::uint32_t>::max()) continue;
+        for (std::uint32_t s = offsets[a]; s < offsets[a + 1]; ++s) {
+            const std::int32_t e = entries[s];
+            if (e > 0 && pj[static_cast<std::size_t>(e - 1)] == b) {
+                history[static_cast<std::size_t>(e - 1)] = o.h;
+                break;
+            }
         }
     }
 

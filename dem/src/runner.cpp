@@ -330,7 +330,7 @@ nlohmann::json scenario_verification(const Scenario& sc, std::vector<std::string
 
 nlohmann::json aggregate_seed_summaries(const std::vector<nlohmann::json>& summaries) {
     static const std::set<std::string> bookkeeping = {"seed", "threads", "steps", "steps_this_invocation", "wall_time_s",
-                                                      "particle_steps_per_second", "neighbour_list_builds", "neighbour_skin_m",
+                                                      "particle_steps_per_second", "neighbour_list_builds", "neighbour_skin_m", "spatial_sorts",
                                                       "time_step_s", "rayleigh_time_step_s", "time_step_fraction_of_rayleigh"};
     std::map<std::string, std::vector<double>> values;
     std::vector<std::string> order;
@@ -586,6 +586,8 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     }
     j["neighbour_skin_m"] = sim.skin_m;
     j["neighbour_list_builds"] = sim.neighbors.build_count();
+    j["spatial_sort"] = sim.spatial_sort;
+    j["spatial_sorts"] = sim.spatial_sorts();
     j["steps"] = sim.step;
     j["steps_this_invocation"] = steps_this_run;
     j["simulated_time_s"] = sim.time;

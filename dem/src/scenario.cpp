@@ -414,6 +414,9 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         if (run.has("timestep_s")) sim.dt = run.positive("timestep_s");
         sim.timestep_fraction = run.in_range("timestep_fraction_of_rayleigh", 0.0, true, 1.0, false, 0.2);
         sim.skin_m = run.non_negative("neighbour_skin_m", 0.0);
+        // memory locality only (Simulation::spatial_sort: on unless turned off; results differ from
+        // an unsorted run in the last bits, tests/dem/test_spatial_sort.cpp)
+        sim.spatial_sort = run.boolean("spatial_sort", true);
         const std::int64_t every = run.integer("stiffness_check_interval_steps", 50);
         if (every < 0) run.fail("stiffness_check_interval_steps", "an integer >= 0 (0: no stiffness check)", std::to_string(every));
         sim.stiffness_check.interval_steps = static_cast<std::uint64_t>(every);

@@ -195,11 +195,65 @@ void Simulation::ensure_neighbors() {
     bool inner_stale = dirty_ || inner_dirty_ || inner_pairs_stale();
     // A stage may have switched to a law with a longer range: recompute ranges cheaply.
     if (dirty_ || ((inner_stale || !list_safe_while_inner_valid_) && neighbors.needs_rebuild(particles, domain))) {
+        if (spatial_sort) sort_spatially();
         neighbors.build(particles, domain, range_pp_, skin_m);
         dirty_ = false;
         inner_stale = true;
     }
     if (inner_stale) build_inner_pairs();
+}
+
+void Simulation::sort_spatially() {
+    Particles& p = particles;
+    const std::size_t n = p.size();
+    if (n < 2) return;
+    double rmax = 0.0;
+    for (double r : p.radius_m) rmax = std::max(rmax, r);
+    const double cell = 2.0 * rmax;
+    if (!(cell > 0.0)) return;
+    constexpr double kMaxCell = (1u << 21) - 1;
+    auto coord = [&](double v, double lo) {
+        const double c = std::floor((v - lo) / cell);
+        return static_cast<std::uint32_t>(c > 0.0 ? std::min(c, kMaxCell) : 0.0);  // (NaN: 0)
+    };
+    // bodies: a free sphere, or a clump's contiguous members (keyed by its first member)
+    struct Body {
+        std::uint64_t key;
+        std::uint32_t first, count;
+    };
+    std::vector<Body> bodies;
+    bodies.reserve(n);
+    for (std::size_t i = 0; i < n;) {
+        std::uint32_t count = 1;
+        if (p.clump[i] >= 0) count = clumps[static_cast<std::size_t>(p.clump[i])].count;
+        const Vec3& x = p.x[i];
+        bodies.push_back({morton_key(coord(x.x, domain.lo.x), coord(x.y, domain.lo.y), coord(x.z, domain.lo.z)),
+                          static_cast<std::uint32_t>(i), count});
+        i += count;
+    }
+    if (std::is_sorted(bodies.begin(), bodies.end(), [](const Body& a, const Body& b) { return a.key < b.key; })) return;
+    std::stable_sort(bodies.begin(), bodies.end(), [](const Body& a, const Body& b) { return a.key < b.key; });
+    std::vector<std::uint32_t> order;  // new index → old index
+    order.reserve(n);
+    for (const Body& b : bodies)
+        for (std::uint32_t k = 0; k < b.count; ++k) order.push_back(b.first + k);
+    p.permute(order);
+    auto apply = [&](std::vector<Vec3>& a) {
+        if (a.size() != n) return;
+        std::vector<Vec3> tmp(n);
+        for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
+        a.swap(tmp);
+    };
+    apply(v_pred_);
+    apply(omega_pred_);
+    for (std::size_t k = 0; k < n; ++k) {  // a clump's first member moved to k
+        const std::int32_t c = p.clump[k];
+        if (c >= 0 && (k == 0 || p.clump[k - 1] != c)) clumps[static_cast<std::size_t>(c)].first = static_cast<std::uint32_t>(k);
+    }
+    wall_stiffness_.clear();
+    inner_dirty_ = true;
+    ++spatial_sorts_;
+    // wall_contacts stay in the old order: compute_wall_forces finds them by id (locate_old_wall_contacts)
 }
 
 void Simulation::build_inner_pairs() {
@@ -507,17 +561,18 @@ void Simulation::compute_wall_forces() {
         wall_contacts.clear();
         return;
     }
-    // Locate each particle's previous wall contacts (both lists are in id order).
+    // Locate each particle's previous wall contacts: the list of the last evaluation is in the
+    // index order of then, which is today's unless particles were removed or sorted since.
     wall_old_.swap(wall_contacts);
     wall_offsets_.assign(n + 1, 0);
     {
         std::size_t o = 0;
         for (std::size_t i = 0; i < n; ++i) {
-            while (o < wall_old_.size() && wall_old_[o].particle_id < particles.id[i]) ++o;
             wall_offsets_[i] = static_cast<std::uint32_t>(o);
             while (o < wall_old_.size() && wall_old_[o].particle_id == particles.id[i]) ++o;
         }
         wall_offsets_[n] = static_cast<std::uint32_t>(o);
+        if (o != wall_old_.size()) locate_old_wall_contacts();
     }
     const int nt = static_cast<long>(n) > kParallelMin ? thread_count() : 1;
     wall_scratch_.resize(nt);
@@ -616,6 +671,31 @@ void Simulation::compute_wall_forces() {
         for (std::size_t g = 0; g < ng; ++g) geometries[g]->add_wrench(geo_force_scratch_[t][g], geo_torque_scratch_[t][g]);
     }
     if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));
+}
+
+void Simulation::locate_old_wall_contacts() {
+    // The slow path of compute_wall_forces: reorder wall_old_ into today's index order (a stable
+    // counting sort by the index of its particle id; records of particles gone are dropped) and
+    // set wall_offsets_.
+    const std::size_t n = particles.size();
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> by_id(n);
+    for (std::size_t i = 0; i < n; ++i) by_id[i] = {particles.id[i], static_cast<std::uint32_t>(i)};
+    std::sort(by_id.begin(), by_id.end());
+    constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> at(wall_old_.size(), none);
+    wall_offsets_.assign(n + 1, 0);
+    for (std::size_t o = 0; o < wall_old_.size(); ++o) {
+        const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(wall_old_[o].particle_id, std::uint32_t{0}));
+        if (it == by_id.end() || it->first != wall_old_[o].particle_id) continue;
+        at[o] = it->second;
+        ++wall_offsets_[it->second + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) wall_offsets_[i + 1] += wall_offsets_[i];
+    std::vector<WallContact> sorted(wall_offsets_[n]);
+    std::vector<std::uint32_t> fill(wall_offsets_.begin(), wall_offsets_.end() - 1);
+    for (std::size_t o = 0; o < wall_old_.size(); ++o)
+        if (at[o] != none) sorted[fill[at[o]]++] = wall_old_[o];
+    wall_old_.swap(sorted);
 }
 
 std::optional<Diagnosis> Simulation::advance() {

@@ -2,15 +2,17 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "tabor/dem/vec3.hpp"
 
 namespace tabor::dem {
 
-/// All particles of a simulation, one array per field. Index order equals creation (id) order:
-/// new particles are appended and removal keeps the relative order, which the contact-history
-/// merge relies on.
+/// All particles of a simulation, one array per field. New particles are appended and removal
+/// keeps the relative order, so index order equals creation (id) order unless the simulation sorts
+/// the particles in space (Simulation::spatial_sort); nothing relies on that order (the contact
+/// histories are keyed by id).
 struct Particles {
     std::vector<std::uint64_t> id;   ///< identity, never reused; keys the contact history
     std::vector<std::int32_t> species;
@@ -60,6 +62,19 @@ struct Particles {
         id.resize(k); species.resize(k); radius_m.resize(k); mass_kg.resize(k); inertia_kg_m2.resize(k);
         inv_mass.resize(k); inv_inertia.resize(k); x.resize(k); v.resize(k); omega.resize(k);
         force.resize(k); torque.resize(k); clump.resize(k); body_offset.resize(k);
+    }
+
+    /// Reorder: the particle at index k afterwards is the one at index order[k] before (`order` a
+    /// permutation of 0..size()-1).
+    void permute(const std::vector<std::uint32_t>& order) {
+        auto apply = [&](auto& a) {
+            std::remove_reference_t<decltype(a)> tmp(a.size());
+            for (std::size_t k = 0; k < a.size(); ++k) tmp[k] = a[order[k]];
+            a.swap(tmp);
+        };
+        apply(id); apply(species); apply(radius_m); apply(mass_kg); apply(inertia_kg_m2); apply(inv_mass);
+        apply(inv_inertia); apply(x); apply(v); apply(omega); apply(force); apply(torque); apply(clump);
+        apply(body_offset);
     }
 
     bool is_member(std::size_t i) const { return clump[i] >= 0; }

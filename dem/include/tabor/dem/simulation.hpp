@@ -50,7 +50,7 @@ struct Clump {
     Vec3 angular_velocity() const { return lab_angular_velocity(q, angular_momentum_body, inertia_kg_m2); }
 };
 
-/// A particle–wall contact with its history. The list is kept in particle order.
+/// A particle–wall contact with its history. The list is kept in particle (index) order.
 struct WallContact {
     std::uint64_t particle_id = 0;
     std::int32_t geometry = 0;
@@ -75,6 +75,15 @@ public:
     double dt = 0.0;                 ///< time step (s); 0 → timestep_fraction × Rayleigh step
     double timestep_fraction = 0.2;  ///< of the Rayleigh step of the smallest particle
     double skin_m = 0.0;             ///< Verlet skin; 0 → 0.2 × largest radius
+    /// Sort the particle arrays in space at every neighbour-list build: bodies (a free sphere, or a
+    /// clump's contiguous members) in the Z-order (Morton) of cells one largest diameter wide,
+    /// ties in their previous order. Neighbours then lie close in memory, which the force loop's
+    /// gathers need once the particles have mixed (a factory's fill, a flowing heap) or no longer
+    /// fit in the caches. Changes no physics: histories are keyed by id and every pair's law sees
+    /// the same inputs; a particle's force sum runs over its contacts in another order, so results
+    /// differ from an unsorted run in the last bits (as between thread counts). Deterministic (a
+    /// restarted run continues bitwise identically). Particle indices change at each build: hold ids.
+    bool spatial_sort = false;
 
     /// Stiffness time-step check. The Rayleigh step bounds the time step by the elastic wave speed
     /// of the material (E, ν, ρ). It bounds the contact springs only while their stiffness scales
@@ -160,6 +169,8 @@ public:
         for (const WallContact& w : wall_contacts) k += w.state.remembered ? 0u : 1u;
         return k;
     }
+    /// Neighbour-list builds at which the spatial sort changed the index order.
+    std::size_t spatial_sorts() const { return spatial_sorts_; }
     double interaction_range_pp() const { return range_pp_; }
     double interaction_range_pw() const { return range_pw_; }
     /// Full check of every particle (finite state, inside the domain).
@@ -180,6 +191,8 @@ public:
 
 private:
     void ensure_neighbors();
+    void sort_spatially();
+    void locate_old_wall_contacts();
     void build_inner_pairs();
     bool inner_pairs_stale() const;
     void sum_clump_forces();
@@ -196,6 +209,7 @@ private:
     double range_pp_ = 0.0, range_pw_ = 0.0;
     std::string law_error_;  ///< first tabulated-law error of a force evaluation (thrown after the loop)
     std::size_t pair_contacts_ = 0;
+    std::size_t spatial_sorts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
     /// per inner pair (indexed as inner_pairs_): force on i and the torques on i and j (valid where pair_active_ is 1)
     struct PairWrench {

@@ -1,0 +1,282 @@
+// Spatial sort of the particle arrays (Simulation::spatial_sort): a change of memory layout only.
+// What it must not change, and the references:
+//  * the bodies: every particle keeps its id-keyed data; a clump's members stay contiguous with
+//    `first` pointing at them (checked exactly);
+//  * the contact histories, pair and wall: each pair's law sees the same inputs (positions,
+//    velocities, history) whatever the index order, and pairs are oriented by id, so after one force
+//    evaluation from the same state every history is bitwise the same (exact);
+//  * the forces: a particle's force is the same sum of the same pair forces in another order. With
+//    m terms of magnitude ≤ F the rounding of a sum is ≤ (m − 1) u Σ|f| ≤ (m − 1) m u F (Higham,
+//    Accuracy and Stability of Numerical Algorithms, 2002, eq. 4.4; u = 2^-53); m ≤ 16 here, so the
+//    difference is ≤ 240 u F ≈ 2.7e-14 F; the test allows 1e-13 F (F: the largest contact force);
+//  * restarts: a sorted run continued from its checkpoint is bitwise the uninterrupted one.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "support/run_file.hpp"
+#include "tabor/dem/binary_io.hpp"
+#include "tabor/dem/clump.hpp"
+#include "tabor/dem/geometry.hpp"
+#include "tabor/dem/simulation.hpp"
+
+using namespace tabor;
+using dem::Vec3;
+
+namespace {
+
+const dem::Material kPa6{"pa6", 3.4e8, 0.35, 1140.0};
+
+/// Polydisperse JKR spheres (30–50 µm) and rigid pair clumps dropped in random creation order
+/// onto a floor in a box periodic in x and y: creation order is random in space, so the sort has
+/// work to do; adhesion, friction, rolling resistance and a wall give every kind of history.
+std::unique_ptr<dem::Simulation> mixed_bed(bool sort) {
+    auto sim = std::make_unique<dem::Simulation>();
+    sim->species.push_back({"sphere", kPa6, dem::SizeDistribution::mono(80e-6)});
+    sim->species.push_back({"pair", kPa6, dem::SizeDistribution::mono(90e-6), dem::make_clump_shape("pair", dem::pair_template(1.5))});
+    sim->domain.lo = {0.0, 0.0, -0.1e-3};
+    sim->domain.hi = {0.8e-3, 0.8e-3, 1.5e-3};
+    sim->domain.periodic[0] = sim->domain.periodic[1] = true;
+    sim->geometries.push_back(std::make_unique<dem::Plane>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, "floor", 0));
+    sim->table = dem::InteractionTable({kPa6, kPa6}, {dem::Material{"steel", 2e11, 0.3, 7800.0}});
+    dem::Interaction pp;
+    pp.normal = dem::NormalModel::jkr_hysteretic;
+    pp.work_of_adhesion_j_m2 = 0.02;
+    pp.restitution = 0.5;
+    pp.sliding_friction = 0.5;
+    pp.rolling_friction = 0.1;
+    dem::Interaction pw;
+    pw.normal = dem::NormalModel::hertz;
+    pw.restitution = 0.5;
+    pw.sliding_friction = 0.4;
+    pw.rolling_friction = 0.1;
+    for (std::size_t a = 0; a < 2; ++a) {
+        for (std::size_t b = a; b < 2; ++b) sim->table.set_pair(a, b, pp);
+        sim->table.set_wall(a, 0, pw);
+    }
+    sim->gravity = {0, 0, -9.81 * 1000};  // settle in few steps
+    sim->timestep_fraction = 0.2;
+    sim->spatial_sort = sort;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    // a jittered lattice visited in random order: no overlaps, creation order random in space
+    std::vector<Vec3> sites;
+    for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < 7; ++j)
+            for (int k = 0; k < 9; ++k) sites.push_back({(i + 0.5) * 0.8e-3 / 7, (j + 0.5) * 0.8e-3 / 7, 0.06e-3 + k * 0.15e-3});
+    std::shuffle(sites.begin(), sites.end(), rng);
+    for (std::size_t s = 0; s < sites.size(); ++s) {
+        const Vec3 x = sites[s] + Vec3{(u(rng) - 0.5) * 4e-6, (u(rng) - 0.5) * 4e-6, 0.0};
+        const Vec3 v{(u(rng) - 0.5) * 0.02, (u(rng) - 0.5) * 0.02, -1.0};
+        if (s % 4 == 3) sim->add_clump(1, 75e-6, x, dem::random_orientation(rng), v);
+        else sim->add_particle(0, 30e-6 + 20e-6 * u(rng), x, v);
+    }
+    sim->initialize();
+    return sim;
+}
+
+struct Snapshot {
+    std::map<std::uint64_t, std::size_t> index;  ///< id → index
+};
+
+Snapshot snapshot(const dem::Simulation& s) {
+    Snapshot r;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) r.index[s.particles.id[i]] = i;
+    return r;
+}
+
+/// Every clump's members are contiguous from `first`, carry its index and sit at x + R(q) offset.
+void expect_clumps_intact(const dem::Simulation& s) {
+    for (std::size_t c = 0; c < s.clumps.size(); ++c) {
+        const dem::Clump& k = s.clumps[c];
+        ASSERT_LE(k.first + k.count, s.particles.size());
+        EXPECT_EQ(s.particles.id[k.first], k.id) << "clump " << c << ": first member";
+        for (std::uint32_t i = k.first; i < k.first + k.count; ++i) {
+            EXPECT_EQ(s.particles.clump[i], static_cast<std::int32_t>(c));
+            Vec3 x = k.x + dem::rotate(k.q, s.particles.body_offset[i]);
+            s.domain.wrap(x);
+            EXPECT_LT(dem::norm(s.domain.min_image(x - s.particles.x[i])), 1e-15);
+        }
+    }
+}
+
+}  // namespace
+
+// The sort reorders: ids leave creation order, nothing is lost, clumps stay whole.
+TEST(SpatialSort, ReordersAndKeepsBodiesIntact) {
+    auto sim = mixed_bed(true);
+    const std::size_t n = sim->particles.size();
+    ASSERT_GT(sim->spatial_sorts(), 0u) << "initialize() builds the list, which sorts";
+    bool moved = false;
+    for (std::size_t i = 0; i < n; ++i) moved |= sim->particles.id[i] != i;
+    EXPECT_TRUE(moved) << "a random creation order must be changed by the sort";
+    std::vector<char> seen(n, 0);
+    for (std::uint64_t id : sim->particles.id) {
+        ASSERT_LT(id, n);
+        seen[id] = 1;
+    }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(n));
+    expect_clumps_intact(*sim);
+    for (int k = 0; k < 3000; ++k) ASSERT_FALSE(sim->advance());
+    EXPECT_GT(sim->spatial_sorts(), 1u);
+    expect_clumps_intact(*sim);
+    // consecutive indices are neighbours in space far more often than in creation order
+    double sorted = 0.0;
+    for (std::size_t i = 1; i < n; ++i) sorted += dem::norm(sim->domain.min_image(sim->particles.x[i] - sim->particles.x[i - 1]));
+    auto plain = mixed_bed(false);
+    for (int k = 0; k < 3000; ++k) ASSERT_FALSE(plain->advance());
+    double unsorted = 0.0;
+    for (std::size_t i = 1; i < n; ++i) unsorted += dem::norm(plain->domain.min_image(plain->particles.x[i] - plain->particles.x[i - 1]));
+    EXPECT_LT(sorted, 0.5 * unsorted);
+}
+
+// From one state, a sorted and an unsorted simulation give every pair and wall contact the same
+// history bit for bit, and every particle the same force within the summation bound (header).
+TEST(SpatialSort, SameHistoriesAndForcesAsUnsorted) {
+    auto ref = mixed_bed(false);
+    for (int k = 0; k < 8000; ++k) ASSERT_FALSE(ref->advance());
+    std::printf("bed: %zu particles, %zu pair contacts, %zu wall contacts\n", ref->particles.size(), ref->pair_contacts(), ref->wall_contact_count());
+    ASSERT_GT(ref->pair_contacts(), ref->particles.size() / 2) << "the bed must be in contact";
+    ASSERT_GT(ref->wall_contact_count(), 10u);
+    dem::BinaryWriter w;
+    ref->save_state(w);
+    const std::vector<std::byte> image = w.file_image("tabor-test", 1);
+    auto sorted = mixed_bed(false);
+    dem::BinaryReader r = dem::BinaryReader::from_image(image, "test", "tabor-test", 1);
+    sorted->load_state(r);
+    sorted->spatial_sort = true;
+    sorted->invalidate_neighbors();
+    ref->invalidate_neighbors();  // both rebuild their list; only one sorts
+    const std::size_t sorts = sorted->spatial_sorts();
+    ASSERT_FALSE(ref->advance());
+    ASSERT_FALSE(sorted->advance());
+    ASSERT_EQ(sorted->spatial_sorts(), sorts + 1) << "the state is not in Z-order, so the sort must have reordered it";
+    const Snapshot a = snapshot(*ref), b = snapshot(*sorted);
+    // pair histories by (id_i, id_j)
+    std::map<std::pair<std::uint64_t, std::uint64_t>, dem::ContactState> ha;
+    for (std::size_t k = 0; k < ref->neighbors.pair_count(); ++k) ha[{ref->neighbors.id_i[k], ref->neighbors.id_j[k]}] = ref->neighbors.history[k];
+    std::size_t compared = 0, nonblank = 0;
+    for (std::size_t k = 0; k < sorted->neighbors.pair_count(); ++k) {
+        const auto key = std::make_pair(sorted->neighbors.id_i[k], sorted->neighbors.id_j[k]);
+        ASSERT_LT(key.first, key.second) << "pairs are oriented by id";
+        const auto it = ha.find(key);
+        ASSERT_NE(it, ha.end()) << "pair " << key.first << "-" << key.second << " missing in the unsorted list";
+        EXPECT_EQ(std::memcmp(&it->second, &sorted->neighbors.history[k], sizeof(dem::ContactState)), 0)
+            << "history of pair " << key.first << "-" << key.second;
+        nonblank += sorted->neighbors.history[k].touching;
+        ++compared;
+    }
+    EXPECT_EQ(compared, ha.size());
+    EXPECT_GT(nonblank, ref->particles.size() / 2);
+    // wall histories by (id, geometry, element)
+    ASSERT_EQ(ref->wall_contacts.size(), sorted->wall_contacts.size());
+    std::map<std::tuple<std::uint64_t, int, int>, dem::ContactState> wa;
+    for (const auto& c : ref->wall_contacts) wa[{c.particle_id, c.geometry, c.element}] = c.state;
+    for (const auto& c : sorted->wall_contacts) {
+        const auto it = wa.find({c.particle_id, c.geometry, c.element});
+        ASSERT_NE(it, wa.end());
+        EXPECT_EQ(std::memcmp(&it->second, &c.state, sizeof(dem::ContactState)), 0) << "wall history of particle " << c.particle_id;
+    }
+    // forces (free spheres and clumps) within the summation bound
+    double fmax = 0.0;
+    for (const Vec3& f : ref->particles.force) fmax = std::max(fmax, dem::norm(f));
+    double worst = 0.0;
+    for (const auto& [id, i] : a.index) {
+        const std::size_t j = b.index.at(id);
+        worst = std::max(worst, dem::norm(ref->particles.force[i] - sorted->particles.force[j]));
+        // the drift used the restored forces: positions are the same bits
+        EXPECT_TRUE(ref->particles.x[i].x == sorted->particles.x[j].x && ref->particles.x[i].y == sorted->particles.x[j].y &&
+                    ref->particles.x[i].z == sorted->particles.x[j].z)
+            << "position of particle " << id;
+        EXPECT_EQ(ref->particles.radius_m[i], sorted->particles.radius_m[j]);
+    }
+    EXPECT_LE(worst, 1e-13 * fmax) << "largest force difference " << worst << " N of F = " << fmax << " N";
+    for (std::size_t c = 0; c < ref->clumps.size(); ++c)
+        EXPECT_LE(dem::norm(ref->clumps[c].force - sorted->clumps[c].force), 1e-13 * fmax) << "clump " << c;
+    expect_clumps_intact(*sorted);
+}
+
+// A sorted scenario run (factories, a moving lid, a stage switch, walls, periodic box) continued
+// from a mid-run checkpoint is bitwise the uninterrupted sorted run.
+TEST(SpatialSort, RestartBitwiseIdentical) {
+    const auto dir = std::filesystem::temp_directory_path() / ("tabor_test_sort_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "s.toml";
+    std::ofstream(file) << R"(
+[run]
+name = "sorted_restart"
+seed = 3
+timestep_s = 2e-7
+spatial_sort = true
+[domain]
+min_m = [0.0, 0.0, -0.5e-3]
+max_m = [6e-3, 6e-3, 12e-3]
+periodic = [true, true, false]
+[output]
+timeseries_interval_s = 2e-5
+checkpoint_interval_s = 1e-4
+[[materials]]
+name = "pa6"
+youngs_modulus_pa = 3.4e9
+poisson_ratio = 0.35
+density_kg_m3 = 1140.0
+[[materials]]
+name = "steel"
+youngs_modulus_pa = 200e9
+poisson_ratio = 0.3
+[[species]]
+name = "powder"
+material = "pa6"
+size_distribution = { kind = "truncated_gaussian", mean_m = 1e-3, sigma_m = 0.1e-3, min_m = 0.8e-3, max_m = 1.2e-3 }
+[[geometries]]
+name = "floor"
+kind = "plane"
+material = "steel"
+point_m = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+[[interactions]]
+between = ["powder", "powder"]
+normal_model = "jkr_hysteretic"
+restitution = 0.4
+sliding_friction = 0.5
+rolling_friction = 0.2
+rolling_model = "type_c"
+work_of_adhesion_j_m2 = 0.05
+[[interactions]]
+between = ["powder", "*"]
+normal_model = "hertz"
+restitution = 0.4
+sliding_friction = 0.3
+[[factories]]
+name = "rain"
+kind = "dynamic"
+species = "powder"
+region = { kind = "box", min_m = [0.0, 0.0, 1e-3], max_m = [6e-3, 6e-3, 9e-3] }
+count = 40
+rate_per_s = 8e4
+initial_velocity_m_s = [0.0, 0.0, -0.5]
+[[stages]]
+name = "fill"
+gravity_m_s2 = [0.0, 0.0, -9.81]
+factories = ["rain"]
+max_duration_s = 1e-3
+)";
+    const auto a = tabor::test::run_file(file, dir / "a", 2);
+    ASSERT_EQ(a.status, dem::RunStatus::finished) << a.message;
+    const auto b1 = tabor::test::run_file(file, dir / "b", 2, 2345);
+    ASSERT_EQ(b1.status, dem::RunStatus::step_limit) << b1.message;
+    std::filesystem::copy_file(dir / "b" / "checkpoint.tabor", dir / "b.ckp");
+    const auto b2 = tabor::test::run_file(file, dir / "b", 2, 0, (dir / "b.ckp").string());
+    ASSERT_EQ(b2.status, dem::RunStatus::finished) << b2.message;
+    const std::string ca = tabor::test::read_file(dir / "a" / "checkpoint.tabor"), cb = tabor::test::read_file(dir / "b" / "checkpoint.tabor");
+    ASSERT_GT(ca.size(), 1000u);
+    EXPECT_TRUE(ca == cb) << "final checkpoints differ";
+    EXPECT_TRUE(tabor::test::read_file(dir / "a" / "timeseries.csv") == tabor::test::read_file(dir / "b" / "timeseries.csv"));
+    const std::string summary = tabor::test::read_file(dir / "a" / "summary.json");
+    EXPECT_NE(summary.find("\"spatial_sort\": true"), std::string::npos);
+    std::filesystem::remove_all(dir);
+}
