@@ -131,8 +131,8 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
     }
 
     // ---- keep the old histories that are not blank, release the old list -----------------------
-    // (most list pairs are skin pairs with a blank history: keeping only the others lowers the
-    // memory peak of a build by ~40 %)
+    // (most list pairs are skin pairs with a blank history; keeping only the others lowered the
+    // resident-set growth of the N = 20 000 bench bed's build from 2.12 to 1.92 kB per particle)
     struct Kept {
         std::uint64_t id_i, id_j;
         ContactState h;

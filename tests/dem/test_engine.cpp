@@ -271,6 +271,10 @@ TEST(Restart, BitwiseIdenticalToUninterruptedRun) {
     EXPECT_TRUE(ca == cb) << "final checkpoints differ";
     EXPECT_TRUE(read_file(dir / "a" / "timeseries.csv") == read_file(dir / "b" / "timeseries.csv"));
     EXPECT_TRUE(read_file(dir / "a" / "particles.pvd") == read_file(dir / "b" / "particles.pvd"));
+    // the run sorts its particles in space (the default), so this is also the sorted restart check
+    const std::string summary = read_file(dir / "a" / "summary.json");
+    EXPECT_NE(summary.find("\"spatial_sort\": true"), std::string::npos);
+    EXPECT_EQ(summary.find("\"spatial_sorts\": 0,"), std::string::npos) << "the sort never reordered the particles";
     std::filesystem::remove_all(dir);
 }
 

@@ -9,15 +9,13 @@
 //    m terms of magnitude ≤ F the rounding of a sum is ≤ (m − 1) u Σ|f| ≤ (m − 1) m u F (Higham,
 //    Accuracy and Stability of Numerical Algorithms, 2002, eq. 4.4; u = 2^-53); m ≤ 16 here, so the
 //    difference is ≤ 240 u F ≈ 2.7e-14 F; the test allows 1e-13 F (F: the largest contact force);
-//  * restarts: a sorted run continued from its checkpoint is bitwise the uninterrupted one.
+//  * restarts: a sorted run continued from its checkpoint is bitwise the uninterrupted one
+//    (Restart.BitwiseIdenticalToUninterruptedRun in test_engine.cpp: its scenario sorts, the default).
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <random>
 
-#include "support/run_file.hpp"
 #include "tabor/dem/binary_io.hpp"
 #include "tabor/dem/clump.hpp"
 #include "tabor/dem/geometry.hpp"
@@ -197,86 +195,4 @@ TEST(SpatialSort, SameHistoriesAndForcesAsUnsorted) {
     for (std::size_t c = 0; c < ref->clumps.size(); ++c)
         EXPECT_LE(dem::norm(ref->clumps[c].force - sorted->clumps[c].force), 1e-13 * fmax) << "clump " << c;
     expect_clumps_intact(*sorted);
-}
-
-// A sorted scenario run (factories, a moving lid, a stage switch, walls, periodic box) continued
-// from a mid-run checkpoint is bitwise the uninterrupted sorted run.
-TEST(SpatialSort, RestartBitwiseIdentical) {
-    const auto dir = std::filesystem::temp_directory_path() / ("tabor_test_sort_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    const auto file = dir / "s.toml";
-    std::ofstream(file) << R"(
-[run]
-name = "sorted_restart"
-seed = 3
-timestep_s = 2e-7
-spatial_sort = true
-[domain]
-min_m = [0.0, 0.0, -0.5e-3]
-max_m = [6e-3, 6e-3, 12e-3]
-periodic = [true, true, false]
-[output]
-timeseries_interval_s = 2e-5
-checkpoint_interval_s = 1e-4
-[[materials]]
-name = "pa6"
-youngs_modulus_pa = 3.4e9
-poisson_ratio = 0.35
-density_kg_m3 = 1140.0
-[[materials]]
-name = "steel"
-youngs_modulus_pa = 200e9
-poisson_ratio = 0.3
-[[species]]
-name = "powder"
-material = "pa6"
-size_distribution = { kind = "truncated_gaussian", mean_m = 1e-3, sigma_m = 0.1e-3, min_m = 0.8e-3, max_m = 1.2e-3 }
-[[geometries]]
-name = "floor"
-kind = "plane"
-material = "steel"
-point_m = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[[interactions]]
-between = ["powder", "powder"]
-normal_model = "jkr_hysteretic"
-restitution = 0.4
-sliding_friction = 0.5
-rolling_friction = 0.2
-rolling_model = "type_c"
-work_of_adhesion_j_m2 = 0.05
-[[interactions]]
-between = ["powder", "*"]
-normal_model = "hertz"
-restitution = 0.4
-sliding_friction = 0.3
-[[factories]]
-name = "rain"
-kind = "dynamic"
-species = "powder"
-region = { kind = "box", min_m = [0.0, 0.0, 1e-3], max_m = [6e-3, 6e-3, 9e-3] }
-count = 40
-rate_per_s = 8e4
-initial_velocity_m_s = [0.0, 0.0, -0.5]
-[[stages]]
-name = "fill"
-gravity_m_s2 = [0.0, 0.0, -9.81]
-factories = ["rain"]
-max_duration_s = 1e-3
-)";
-    const auto a = tabor::test::run_file(file, dir / "a", 2);
-    ASSERT_EQ(a.status, dem::RunStatus::finished) << a.message;
-    const auto b1 = tabor::test::run_file(file, dir / "b", 2, 2345);
-    ASSERT_EQ(b1.status, dem::RunStatus::step_limit) << b1.message;
-    std::filesystem::copy_file(dir / "b" / "checkpoint.tabor", dir / "b.ckp");
-    const auto b2 = tabor::test::run_file(file, dir / "b", 2, 0, (dir / "b.ckp").string());
-    ASSERT_EQ(b2.status, dem::RunStatus::finished) << b2.message;
-    const std::string ca = tabor::test::read_file(dir / "a" / "checkpoint.tabor"), cb = tabor::test::read_file(dir / "b" / "checkpoint.tabor");
-    ASSERT_GT(ca.size(), 1000u);
-    EXPECT_TRUE(ca == cb) << "final checkpoints differ";
-    EXPECT_TRUE(tabor::test::read_file(dir / "a" / "timeseries.csv") == tabor::test::read_file(dir / "b" / "timeseries.csv"));
-    const std::string summary = tabor::test::read_file(dir / "a" / "summary.json");
-    EXPECT_NE(summary.find("\"spatial_sort\": true"), std::string::npos);
-    std::filesystem::remove_all(dir);
 }
