@@ -675,7 +675,11 @@ double StopCondition::measure(const Simulation& sim) const {
                    : energy_part == EnergyPart::translational ? sim.translational_kinetic_energy()
                                                               : sim.rotational_kinetic_energy();
         case Kind::max_speed: return sim.max_speed();
-        case Kind::particle_count: return static_cast<double>(sim.particles.size());
+        case Kind::particle_count: {  // bodies, as the factories count them: a clump once
+            std::size_t members = 0;
+            for (const Clump& c : sim.clumps) members += c.count;
+            return static_cast<double>(sim.particles.size() - members + sim.clumps.size());
+        }
         case Kind::force_rise_after_plateau: return 0.0;  // judged on the history (rise_after_plateau)
     }
     return 0.0;

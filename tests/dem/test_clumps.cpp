@@ -479,6 +479,25 @@ TEST(ClumpScenario, ParaViewOutputAndRestartBitwise) {
     std::filesystem::remove_all(dir);
 }
 
+// The particle_count stop counts bodies, as the factory's `count` does: 50 pair clumps (100 member
+// spheres) meet at_least = 50 and not at_least = 60 (which a count of spheres would have met).
+TEST(ClumpScenario, ParticleCountStopCountsBodies) {
+    const auto file = write_scenario("count", "shape = {kind = \"pair\", aspect_ratio = 1.5, resolution = 200}");
+    for (int at_least : {50, 60}) {
+        auto sc = dem::load_scenario(file.string(), {"stages.0.stop=[{kind = \"particle_count\", at_least = " + std::to_string(at_least) + "}]"});
+        dem::RunOptions o;
+        o.out_dir = file.parent_path() / ("count_" + std::to_string(at_least));
+        o.quiet = true;
+        const dem::RunResult r = dem::run_scenario(*sc, o);
+        ASSERT_EQ(r.status, dem::RunStatus::finished) << r.message;
+        EXPECT_EQ(sc->sim.clumps.size(), 50u);
+        const std::string summary = slurp(o.out_dir / "summary.json");
+        const bool by_count = summary.find("particles >= " + std::to_string(at_least)) != std::string::npos;
+        EXPECT_EQ(by_count, at_least == 50) << summary.substr(0, 2000);
+        std::filesystem::remove_all(o.out_dir);
+    }
+}
+
 // Solid volume of clumps: the members of a pair overlap, so Σ (4/3)π r³ over them exceeds the
 // body's volume π d³/6 (d: the volume-equivalent diameter); the weights of
 // dem::solid_volume_weights count the union once (uniaxial porosity, spreading packing). A free

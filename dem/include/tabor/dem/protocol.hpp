@@ -21,7 +21,7 @@ struct StopCondition {
         geometry_position,   ///< position·direction compared with value (m)
         kinetic_energy,      ///< total kinetic energy compared with value (J)
         max_speed,           ///< largest particle speed compared with value (m/s)
-        particle_count,      ///< number of particles compared with value
+        particle_count,      ///< number of bodies (free spheres, and each clump once, as factories count) compared with value
         /// The compressive force on `geometry` rose again after a plateau, judged on the stage's
         /// history (timeseries rows): see rise_after_plateau().
         force_rise_after_plateau,
