@@ -9,7 +9,8 @@ For each N: `bench_settle --export` writes workdir/bed_N.data (LAMMPS data file,
 sphere, with velocities) and workdir/bed_N.json (dt, material, floor, gravity); the script writes
 an LAMMPS and a LIGGGHTS input that read that file, runs each `repeats` times single-threaded
 (OMP_NUM_THREADS=1, no MPI) with a timeout, parses "Loop time of X on 1 procs for S steps with N
-atoms" → particle-steps/s = N·S/X (median), runs `bench_settle --threads 1` on the same bed, and
+atoms" → particle-steps/s = N·S/X (median), runs `bench_settle --threads 1` on the same bed (with the spatial sort, Tabor's default;
+LAMMPS sorts its atoms by default too, `atom_modify sort`), and
 prints a table and the lines `ratio tabor/lammps N=... threads=1: R`. A peer that fails prints
 its error tail; the others go on.
 
