@@ -81,8 +81,9 @@ public:
     /// gathers need once the particles have mixed (a factory's fill, a flowing heap) or no longer
     /// fit in the caches. Changes no physics: histories are keyed by id and every pair's law sees
     /// the same inputs; a particle's force sum runs over its contacts in another order, so results
-    /// differ from an unsorted run in the last bits (as between thread counts). Deterministic (a
-    /// restarted run continues bitwise identically). Particle indices change at each build: hold ids.
+    /// differ from an unsorted run in the last bits (while 1 and 2 threads agree bitwise, sorted or
+    /// not). Deterministic (a restarted run continues bitwise identically). Particle indices change
+    /// at each build: hold ids.
     bool spatial_sort = false;
 
     /// Stiffness time-step check. The Rayleigh step bounds the time step by the elastic wave speed
@@ -169,7 +170,8 @@ public:
         for (const WallContact& w : wall_contacts) k += w.state.remembered ? 0u : 1u;
         return k;
     }
-    /// Neighbour-list builds at which the spatial sort changed the index order.
+    /// Neighbour-list builds at which the spatial sort changed the index order (in this process:
+    /// not kept in checkpoints).
     std::size_t spatial_sorts() const { return spatial_sorts_; }
     double interaction_range_pp() const { return range_pp_; }
     double interaction_range_pw() const { return range_pw_; }
