@@ -140,7 +140,7 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
     std::vector<Kept> kept;
     {
         static const ContactState blank{};
-        std::size_t count = 0;
+        std::size_t count = 0;  // counted first: an exact reservation keeps the peak low (no doubling slack)
         for (const ContactState& h : history) count += std::memcmp(&h, &blank, sizeof(ContactState)) != 0;
         kept.reserve(count);
         for (std::size_t o = 0; o < history.size(); ++o)

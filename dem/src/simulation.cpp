@@ -238,14 +238,8 @@ void Simulation::sort_spatially() {
     for (const Body& b : bodies)
         for (std::uint32_t k = 0; k < b.count; ++k) order.push_back(b.first + k);
     p.permute(order);
-    auto apply = [&](std::vector<Vec3>& a) {
-        if (a.size() != n) return;
-        std::vector<Vec3> tmp(n);
-        for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
-        a.swap(tmp);
-    };
-    apply(v_pred_);
-    apply(omega_pred_);
+    if (v_pred_.size() == n) permute_array(v_pred_, order);
+    if (omega_pred_.size() == n) permute_array(omega_pred_, order);
     for (std::size_t k = 0; k < n; ++k) {  // a clump's first member moved to k
         const std::int32_t c = p.clump[k];
         if (c >= 0 && (k == 0 || p.clump[k - 1] != c)) clumps[static_cast<std::size_t>(c)].first = static_cast<std::uint32_t>(k);

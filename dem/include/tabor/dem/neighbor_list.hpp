@@ -20,7 +20,8 @@ namespace tabor::dem {
 class NeighborList {
 public:
     /// Rebuild from current positions; histories of pairs present before are carried over by
-    /// (id_i, id_j), whatever the index order was or is. `range_m` is the largest distance beyond touching at which any law acts.
+    /// (id_i, id_j), whatever the index order was or is. `range_m` is the largest distance beyond
+    /// touching at which any law acts.
     void build(const Particles& p, const Domain& d, double range_m, double skin_m);
 
     /// True if some particle moved more than skin/2 since the last build (or the particle set changed).

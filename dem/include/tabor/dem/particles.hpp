@@ -2,12 +2,19 @@
 #pragma once
 
 #include <cstdint>
-#include <type_traits>
 #include <vector>
 
 #include "tabor/dem/vec3.hpp"
 
 namespace tabor::dem {
+
+/// a[k] ← a[order[k]] for a per-particle array (`order`: new index → old index, a permutation).
+template <class T>
+void permute_array(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
+    std::vector<T> tmp(a.size());
+    for (std::size_t k = 0; k < a.size(); ++k) tmp[k] = a[order[k]];
+    a.swap(tmp);
+}
 
 /// All particles of a simulation, one array per field. New particles are appended and removal
 /// keeps the relative order, so index order equals creation (id) order unless the simulation sorts
@@ -67,14 +74,11 @@ struct Particles {
     /// Reorder: the particle at index k afterwards is the one at index order[k] before (`order` a
     /// permutation of 0..size()-1).
     void permute(const std::vector<std::uint32_t>& order) {
-        auto apply = [&](auto& a) {
-            std::remove_reference_t<decltype(a)> tmp(a.size());
-            for (std::size_t k = 0; k < a.size(); ++k) tmp[k] = a[order[k]];
-            a.swap(tmp);
-        };
-        apply(id); apply(species); apply(radius_m); apply(mass_kg); apply(inertia_kg_m2); apply(inv_mass);
-        apply(inv_inertia); apply(x); apply(v); apply(omega); apply(force); apply(torque); apply(clump);
-        apply(body_offset);
+        permute_array(id, order); permute_array(species, order); permute_array(radius_m, order);
+        permute_array(mass_kg, order); permute_array(inertia_kg_m2, order); permute_array(inv_mass, order);
+        permute_array(inv_inertia, order); permute_array(x, order); permute_array(v, order);
+        permute_array(omega, order); permute_array(force, order); permute_array(torque, order);
+        permute_array(clump, order); permute_array(body_offset, order);
     }
 
     bool is_member(std::size_t i) const { return clump[i] >= 0; }
