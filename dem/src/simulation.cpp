@@ -35,6 +35,13 @@ int thread_id() {
     return 0;
 #endif
 }
+int thread_count_in_team() {
+#ifdef _OPENMP
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
 constexpr double kInf = std::numeric_limits<double>::infinity();
 double clump_translational_energy(const Clump& c) { return 0.5 * c.mass_kg * norm2(c.v); }
 /// T = Σ_k L_k² / (2 I_k) in the principal frame
@@ -273,21 +280,13 @@ void Simulation::build_inner_pairs() {
             neighbors.history[k] = ContactState{};
         }
     }
-    // the gather's CSR: each particle's entries of inner pairs, in the neighbour list's order, as
-    // inner slot + 1 (negated where the particle is the pair's j)
-    const std::size_t n = p.size();
-    inner_offsets_.assign(n + 1, 0);
-    inner_entries_.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::uint32_t k = neighbors.offsets[i]; k < neighbors.offsets[i + 1]; ++k) {
-            const std::int32_t e = neighbors.entries[k];
-            const std::int32_t sl = slot[static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1)];
-            if (sl >= 0) inner_entries_.push_back(e > 0 ? sl + 1 : -(sl + 1));
-        }
-        inner_offsets_[i + 1] = static_cast<std::uint32_t>(inner_entries_.size());
+    inner_i_.resize(inner_pairs_.size());
+    inner_j_.resize(inner_pairs_.size());
+    for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) {
+        inner_i_[sl] = neighbors.pi[inner_pairs_[sl]];
+        inner_j_[sl] = neighbors.pj[inner_pairs_[sl]];
     }
-    pair_wrench_.resize(inner_pairs_.size());
-    pair_active_.assign(inner_pairs_.size(), 0);
+    plan_chunks_ = 0;
     inner_x_ref_ = p.x;
     inner_dirty_ = false;
     // While no particle moves inner_skin/2 from here, none is farther than D + inner_skin/2 from
@@ -301,8 +300,8 @@ void Simulation::build_inner_pairs() {
 bool Simulation::inner_pairs_stale() const {
     const Particles& p = particles;
     const std::size_t n = p.size();
-    if (inner_x_ref_.size() != n || pair_active_.size() != inner_pairs_.size() || neighbors.x_ref.size() != n ||
-        neighbors.ids_ref.size() != n || inner_offsets_.size() != n + 1)
+    if (inner_x_ref_.size() != n || inner_i_.size() != inner_pairs_.size() || neighbors.x_ref.size() != n ||
+        neighbors.ids_ref.size() != n)
         return true;
     if (n && (p.id.front() != neighbors.ids_ref.front() || p.id.back() != neighbors.ids_ref.back())) return true;
     const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
@@ -321,37 +320,55 @@ void Simulation::compute_forces() {
 
 void Simulation::compute_forces_at(bool) {
     ensure_neighbors();
-    const std::size_t n = particles.size();
-    compute_pair_forces();
-    // gather pair forces in the fixed CSR order (of the inner pairs: the others carry no force), add gravity
-    const auto& off = inner_offsets_;
-    const auto& ent = inner_entries_;
-#pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
-    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
-        const std::size_t i = static_cast<std::size_t>(ii);
-        // a clump member carries the body's mass: gravity goes onto the clump once (sum_clump_forces)
-        Vec3 f = particles.clump[i] < 0 ? particles.mass_kg[i] * gravity : Vec3{};
-        Vec3 t{};
-        // pairs without force are skipped: adding their zeros changes no sum (but the sign of a zero one)
-        for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-            const std::int32_t e = ent[k];
-            const std::size_t sl = static_cast<std::size_t>(e > 0 ? e - 1 : -e - 1);
-            if (!pair_active_[sl]) continue;
-            const PairWrench& w = pair_wrench_[sl];
-            if (e > 0) {
-                f += w.force_on_i;
-                t += w.torque_i;
-            } else {
-                f -= w.force_on_i;
-                t += w.torque_j;
-            }
-        }
-        particles.force[i] = f;
-        particles.torque[i] = t;
-    }
+    compute_pair_forces();  // gravity and the pair forces
     compute_wall_forces();
     sum_clump_forces();
     if (monitor_) measure_stiffness();
+}
+
+void Simulation::plan_force_chunks(int chunks) {
+    const std::size_t n = particles.size(), ninner = inner_pairs_.size();
+    const std::size_t T = static_cast<std::size_t>(std::max(chunks, 1));
+    auto lower = [&](std::size_t sl) { return std::min(inner_i_[sl], inner_j_[sl]); };
+    auto higher = [&](std::size_t sl) { return std::max(inner_i_[sl], inner_j_[sl]); };
+    chunk_slot_.assign(T + 1, 0);
+    chunk_particle_.assign(T + 1, 0);
+    chunk_slot_[T] = static_cast<std::uint32_t>(ninner);
+    chunk_particle_[T] = static_cast<std::uint32_t>(n);
+    for (std::size_t u = 1; u < T; ++u) {
+        // split near an equal share of pairs, at a particle boundary (the slots are ordered by lower index)
+        std::uint32_t pu = ninner ? lower(std::min(u * ninner / T, ninner - 1)) : static_cast<std::uint32_t>(u * n / T);
+        pu = std::max(pu, chunk_particle_[u - 1]);
+        chunk_particle_[u] = pu;
+        std::size_t a = chunk_slot_[u - 1], b = ninner;  // first slot with lower index ≥ pu
+        while (a < b) {
+            const std::size_t mid = a + (b - a) / 2;
+            if (lower(mid) < pu) a = mid + 1;
+            else b = mid;
+        }
+        chunk_slot_[u] = static_cast<std::uint32_t>(a);
+    }
+    cross_slots_.clear();
+    chunk_cross_.assign(T + 1, 0);
+    for (std::size_t u = 0; u < T; ++u) {
+        chunk_cross_[u] = static_cast<std::uint32_t>(cross_slots_.size());
+        for (std::size_t sl = chunk_slot_[u]; sl < chunk_slot_[u + 1]; ++sl)
+            if (higher(sl) >= chunk_particle_[u + 1]) cross_slots_.push_back(static_cast<std::uint32_t>(sl));
+    }
+    chunk_cross_[T] = static_cast<std::uint32_t>(cross_slots_.size());
+    cross_wrench_.resize(cross_slots_.size());
+    cross_active_.assign(cross_slots_.size(), 0);
+    incoming_offsets_.assign(n + 1, 0);
+    for (std::uint32_t sl : cross_slots_) ++incoming_offsets_[higher(sl) + 1];
+    for (std::size_t i = 0; i < n; ++i) incoming_offsets_[i + 1] += incoming_offsets_[i];
+    incoming_entries_.resize(cross_slots_.size());
+    std::vector<std::uint32_t> fill(incoming_offsets_.begin(), incoming_offsets_.end() - 1);
+    for (std::size_t c = 0; c < cross_slots_.size(); ++c) {
+        const std::size_t sl = cross_slots_[c];
+        const std::uint32_t m = higher(sl);
+        incoming_entries_[fill[m]++] = m == inner_i_[sl] ? static_cast<std::int32_t>(c + 1) : -static_cast<std::int32_t>(c + 1);
+    }
+    plan_chunks_ = static_cast<int>(T);
 }
 
 void Simulation::measure_stiffness() {
@@ -478,19 +495,24 @@ std::string tabulated_law_error(const ContactResult& r, const PairCoefficients& 
 }  // namespace
 
 void Simulation::compute_pair_forces() {
+    // Forces are accumulated in place, each particle's pairs in ascending list order: the same
+    // floating-point sums whatever the thread count (plan_force_chunks), and the same as the
+    // per-pair scratch and CSR gather used until session 6.
     const std::size_t np = neighbors.pair_count();
-    const std::size_t ninner = inner_pairs_.size();  // pair_wrench_ and pair_active_ have this size (build_inner_pairs)
-    const Particles& p = particles;
+    const std::size_t ninner = inner_pairs_.size();
+    Particles& p = particles;
     const double range = range_pp_;
     const double h = dt;
     std::size_t active = 0;
     const bool monitor = monitor_;
     if (monitor) pair_stiffness_.assign(np, 0.0);
-#pragma omp parallel for schedule(static) reduction(+ : active) if (static_cast<long>(ninner) > kParallelMin)
-    for (long kk = 0; kk < static_cast<long>(ninner); ++kk) {
-        const std::size_t sl = static_cast<std::size_t>(kk);
+    const int chunks = static_cast<long>(ninner) > kParallelMin ? thread_count() : 1;
+    if (plan_chunks_ != chunks) plan_force_chunks(chunks);
+
+    // one pair's wrench; false (and its history reset) where it carries no force
+    auto evaluate = [&](std::size_t sl, PairWrench& w) -> bool {
         const std::size_t k = inner_pairs_[sl];
-        const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
+        const std::uint32_t i = inner_i_[sl], j = inner_j_[sl];
         const Vec3 dx = domain.min_image(p.x[i] - p.x[j]);
         const double ri = p.radius_m[i], rj = p.radius_m[j];
         const double dist2 = norm2(dx);
@@ -498,8 +520,7 @@ void Simulation::compute_pair_forces() {
         ContactState& hist = neighbors.history[k];
         if (dist2 >= reach * reach) {
             hist = ContactState{};
-            pair_active_[sl] = 0;
-            continue;
+            return false;
         }
         const double dist = std::sqrt(dist2);
         ContactInput q;
@@ -535,13 +556,66 @@ void Simulation::compute_pair_forces() {
         }
         if (!r.active) {
             if (!hist.remembered) hist = ContactState{};
-            pair_active_[sl] = 0;
-            continue;
+            return false;
         }
-        ++active;
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
-        pair_active_[sl] = 1;
-        pair_wrench_[sl] = {r.force_on_i, r.torque_i, r.torque_j};
+        w = {r.force_on_i, r.torque_i, r.torque_j};
+        return true;
+    };
+    auto add_to_i = [&](std::uint32_t i, const PairWrench& w) {
+        p.force[i] += w.force_on_i;
+        p.torque[i] += w.torque_i;
+    };
+    auto add_to_j = [&](std::uint32_t j, const PairWrench& w) {
+        p.force[j] -= w.force_on_i;
+        p.torque[j] += w.torque_j;
+    };
+
+#pragma omp parallel num_threads(chunks) reduction(+ : active) if (chunks > 1)
+    {
+        const int team = chunks > 1 ? thread_count_in_team() : 1;
+        const int first = chunks > 1 ? thread_id() : 0;
+        // 1: the cross pairs of all chunks, shared out evenly (each writes only its own wrench and history)
+#pragma omp for schedule(static)
+        for (long cc = 0; cc < static_cast<long>(cross_slots_.size()); ++cc) {
+            const std::size_t c = static_cast<std::size_t>(cc);
+            cross_active_[c] = evaluate(cross_slots_[c], cross_wrench_[c]) ? 1 : 0;
+            active += cross_active_[c];
+        }
+        // 2: per chunk, its particles' gravity and incoming cross pairs (all lower in the list
+        // than the chunk's own), then its own pairs in list order
+        for (int u = first; u < chunks; u += team) {
+            for (std::uint32_t i = chunk_particle_[u]; i < chunk_particle_[u + 1]; ++i) {
+                // a clump member carries the body's mass: gravity goes onto the clump once (sum_clump_forces)
+                p.force[i] = p.clump[i] < 0 ? p.mass_kg[i] * gravity : Vec3{};
+                p.torque[i] = Vec3{};
+                for (std::uint32_t e = incoming_offsets_[i]; e < incoming_offsets_[i + 1]; ++e) {
+                    const std::int32_t ce = incoming_entries_[e];
+                    const std::size_t c = static_cast<std::size_t>(ce > 0 ? ce - 1 : -ce - 1);
+                    if (!cross_active_[c]) continue;
+                    if (ce > 0) add_to_i(i, cross_wrench_[c]);
+                    else add_to_j(i, cross_wrench_[c]);
+                }
+            }
+            std::uint32_t c = chunk_cross_[u];
+            const std::uint32_t c_end = chunk_cross_[u + 1];
+            for (std::uint32_t sl = chunk_slot_[u]; sl < chunk_slot_[u + 1]; ++sl) {
+                const std::uint32_t i = inner_i_[sl], j = inner_j_[sl];
+                if (c < c_end && cross_slots_[c] == sl) {  // evaluated in 1: add it to the side in this chunk
+                    if (cross_active_[c]) {
+                        if (i < j) add_to_i(i, cross_wrench_[c]);
+                        else add_to_j(j, cross_wrench_[c]);
+                    }
+                    ++c;
+                    continue;
+                }
+                PairWrench w;
+                if (!evaluate(sl, w)) continue;
+                ++active;
+                add_to_i(i, w);
+                add_to_j(j, w);
+            }
+        }
     }
     pair_contacts_ = active;
     if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));

@@ -201,6 +201,7 @@ private:
     void kick_drift_clumps();
     void kick_clumps();
     void compute_forces_at(bool predicted);
+    void plan_force_chunks(int chunks);
     void compute_pair_forces();
     void compute_wall_forces();
     std::string describe_contacts(std::size_t i) const;
@@ -213,12 +214,10 @@ private:
     std::size_t pair_contacts_ = 0;
     std::size_t spatial_sorts_ = 0;
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
-    /// per inner pair (indexed as inner_pairs_): force on i and the torques on i and j (valid where pair_active_ is 1)
+    /// force and the torques on i and j of one pair (i = the pair's i, the lower id)
     struct PairWrench {
         Vec3 force_on_i, torque_i, torque_j;
     };
-    std::vector<PairWrench> pair_wrench_;
-    std::vector<std::uint8_t> pair_active_;  ///< per inner pair: 1 if it carried a force this evaluation
     /// Inner pairs: the neighbour pairs (indices into the list) whose surfaces were closer than
     /// range + inner skin at inner_x_ref_. Until some particle has moved more than half the inner
     /// skin from there, no other pair can come within range, so the force loop visits only these;
@@ -229,11 +228,24 @@ private:
     static constexpr double kInnerSkinMin = 0.01, kInnerSkinMax = 0.1;
     static constexpr double kInnerSkinSteps = 100.0;
     std::vector<std::uint32_t> inner_pairs_;
-    /// the neighbour list's CSR (offsets/entries) restricted to the inner pairs, in the same order,
-    /// with inner slots (index into inner_pairs_) + 1 for pair indices + 1
-    std::vector<std::uint32_t> inner_offsets_;
-    std::vector<std::int32_t> inner_entries_;
+    std::vector<std::uint32_t> inner_i_, inner_j_;  ///< per inner pair: the list's pi and pj (a copy, read in order)
     std::vector<std::int32_t> inner_slot_;  ///< build_inner_pairs' scratch: inner slot of each neighbour pair (−1: none)
+    /// How the force loop splits the inner pairs over T chunks (plan_force_chunks). Chunk u owns
+    /// the particles [chunk_particle_[u], chunk_particle_[u+1]) and the inner pairs whose lower
+    /// index lies there (slots [chunk_slot_[u], chunk_slot_[u+1]); the list is ordered by lower
+    /// index). A pair whose higher index lies in a later chunk is a cross pair: its wrench is
+    /// evaluated first and kept (cross_wrench_), and the later chunk adds it before its own
+    /// pairs. Every particle thus receives its pair forces in ascending list order, the same
+    /// sums for any T (1 thread: no cross pairs, every force is accumulated directly).
+    int plan_chunks_ = 0;  ///< T of the current plan (0: to be made)
+    std::vector<std::uint32_t> chunk_slot_, chunk_particle_, chunk_cross_;
+    std::vector<std::uint32_t> cross_slots_;   ///< inner slots of the cross pairs, ascending
+    std::vector<PairWrench> cross_wrench_;
+    std::vector<std::uint8_t> cross_active_;   ///< per cross pair: 1 if it carried a force this evaluation
+    /// per particle, the cross pairs in which it is the higher index (CSR, ascending): cross index
+    /// + 1, negated where the particle is the pair's j
+    std::vector<std::uint32_t> incoming_offsets_;
+    std::vector<std::int32_t> incoming_entries_;
     std::vector<Vec3> inner_x_ref_;
     double inner_skin_m_ = 0.0;
     bool inner_dirty_ = true;
