@@ -510,7 +510,7 @@ void Simulation::compute_pair_forces() {
     if (plan_chunks_ != chunks) plan_force_chunks(chunks);
 
     // one pair's wrench; false (and its history reset) where it carries no force
-    auto evaluate = [&](std::size_t sl, PairWrench& w) -> bool {
+    auto evaluate = [&](std::size_t sl, PairWrench& w) __attribute__((always_inline)) -> bool {
         const std::size_t k = inner_pairs_[sl];
         const std::uint32_t i = inner_i_[sl], j = inner_j_[sl];
         const Vec3 dx = domain.min_image(p.x[i] - p.x[j]);
@@ -519,7 +519,7 @@ void Simulation::compute_pair_forces() {
         const double reach = ri + rj + range;
         ContactState& hist = neighbors.history[k];
         if (dist2 >= reach * reach) {
-            hist = ContactState{};
+            if (!is_blank(hist)) hist = ContactState{};
             return false;
         }
         const double dist = std::sqrt(dist2);
@@ -555,7 +555,7 @@ void Simulation::compute_pair_forces() {
                                                  q.r_star_m, q.overlap_m);
         }
         if (!r.active) {
-            if (!hist.remembered) hist = ContactState{};
+            if (!hist.remembered && !is_blank(hist)) hist = ContactState{};
             return false;
         }
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "tabor/coupling/parameter_map.hpp"
@@ -35,6 +36,18 @@ struct ContactState {
     std::uint32_t remembered = 0;
     std::uint32_t padding_ = 0;        ///< explicit, so that the checkpoint bytes are defined
 };
+
+/// True if every byte of `h` is zero (a default-constructed history). The force loop resets a
+/// history only where this is false: most pairs it drops are blank already, and not rewriting
+/// them saves the stores (88 bytes a pair and step).
+inline bool is_blank(const ContactState& h) {
+    static_assert(sizeof(ContactState) % sizeof(std::uint64_t) == 0);
+    std::uint64_t w[sizeof(ContactState) / sizeof(std::uint64_t)];
+    std::memcpy(w, &h, sizeof w);
+    std::uint64_t any = 0;
+    for (std::uint64_t x : w) any |= x;
+    return any == 0;
+}
 
 /// What the force loop knows about one contact.
 struct ContactInput {
