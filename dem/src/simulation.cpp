@@ -108,6 +108,7 @@ void Simulation::refresh_interaction_ranges() {
 
 void Simulation::invalidate_contact_law_caches() {
     for (ContactState& h : neighbors.history) h.jkr_sqrt_radius = h.jkr_critical_overlap_m = 0.0;
+    for (ContactState& h : inner_history_) h.jkr_sqrt_radius = h.jkr_critical_overlap_m = 0.0;
     for (WallContact& c : wall_contacts) c.state.jkr_sqrt_radius = c.state.jkr_critical_overlap_m = 0.0;
 }
 
@@ -202,6 +203,8 @@ void Simulation::ensure_neighbors() {
     bool inner_stale = dirty_ || inner_dirty_ || inner_pairs_stale();
     // A stage may have switched to a law with a longer range: recompute ranges cheaply.
     if (dirty_ || ((inner_stale || !list_safe_while_inner_valid_) && neighbors.needs_rebuild(particles, domain))) {
+        store_inner_histories();  // the build carries the histories over from neighbors.history
+        inner_history_live_ = false;
         if (spatial_sort) sort_spatially();
         neighbors.build(particles, domain, range_pp_, skin_m);
         dirty_ = false;
@@ -257,7 +260,14 @@ void Simulation::sort_spatially() {
     // wall_contacts stay in the old order: compute_wall_forces finds them by id (locate_old_wall_contacts)
 }
 
+void Simulation::store_inner_histories() {
+    if (!inner_history_live_) return;
+    for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) neighbors.history[inner_pairs_[sl]] = inner_history_[sl];
+}
+
 void Simulation::build_inner_pairs() {
+    store_inner_histories();
+    inner_history_live_ = false;
     // A pair outside range + inner skin is out of range now: the force loop would drop its
     // history and give it no force, and so it stays while no particle moves inner_skin/2.
     const std::size_t np = neighbors.pair_count();
@@ -282,10 +292,13 @@ void Simulation::build_inner_pairs() {
     }
     inner_i_.resize(inner_pairs_.size());
     inner_j_.resize(inner_pairs_.size());
+    inner_history_.resize(inner_pairs_.size());
     for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) {
         inner_i_[sl] = neighbors.pi[inner_pairs_[sl]];
         inner_j_[sl] = neighbors.pj[inner_pairs_[sl]];
+        inner_history_[sl] = neighbors.history[inner_pairs_[sl]];
     }
+    inner_history_live_ = true;
     plan_chunks_ = 0;
     inner_x_ref_ = p.x;
     inner_dirty_ = false;
@@ -331,31 +344,48 @@ void Simulation::plan_force_chunks(int chunks) {
     const std::size_t T = static_cast<std::size_t>(std::max(chunks, 1));
     auto lower = [&](std::size_t sl) { return std::min(inner_i_[sl], inner_j_[sl]); };
     auto higher = [&](std::size_t sl) { return std::max(inner_i_[sl], inner_j_[sl]); };
-    chunk_slot_.assign(T + 1, 0);
-    chunk_particle_.assign(T + 1, 0);
-    chunk_slot_[T] = static_cast<std::uint32_t>(ninner);
-    chunk_particle_[T] = static_cast<std::uint32_t>(n);
-    for (std::size_t u = 1; u < T; ++u) {
-        // split near an equal share of pairs, at a particle boundary (the slots are ordered by lower index)
-        std::uint32_t pu = ninner ? lower(std::min(u * ninner / T, ninner - 1)) : static_cast<std::uint32_t>(u * n / T);
-        pu = std::max(pu, chunk_particle_[u - 1]);
-        chunk_particle_[u] = pu;
-        std::size_t a = chunk_slot_[u - 1], b = ninner;  // first slot with lower index ≥ pu
-        while (a < b) {
-            const std::size_t mid = a + (b - a) / 2;
-            if (lower(mid) < pu) a = mid + 1;
-            else b = mid;
+    // boundary u at the particle that holds slot target[u] (the slots are ordered by lower index)
+    auto split = [&](const std::vector<std::size_t>& target) {
+        chunk_slot_.assign(T + 1, 0);
+        chunk_particle_.assign(T + 1, 0);
+        chunk_slot_[T] = static_cast<std::uint32_t>(ninner);
+        chunk_particle_[T] = static_cast<std::uint32_t>(n);
+        for (std::size_t u = 1; u < T; ++u) {
+            std::uint32_t pu = ninner ? lower(std::min(target[u], ninner - 1)) : static_cast<std::uint32_t>(u * n / T);
+            pu = std::max(pu, chunk_particle_[u - 1]);
+            chunk_particle_[u] = pu;
+            std::size_t a = chunk_slot_[u - 1], b = ninner;  // first slot with lower index ≥ pu
+            while (a < b) {
+                const std::size_t mid = a + (b - a) / 2;
+                if (lower(mid) < pu) a = mid + 1;
+                else b = mid;
+            }
+            chunk_slot_[u] = static_cast<std::uint32_t>(a);
         }
-        chunk_slot_[u] = static_cast<std::uint32_t>(a);
+        cross_slots_.clear();
+        chunk_cross_.assign(T + 1, 0);
+        for (std::size_t u = 0; u < T; ++u) {
+            chunk_cross_[u] = static_cast<std::uint32_t>(cross_slots_.size());
+            for (std::size_t sl = chunk_slot_[u]; sl < chunk_slot_[u + 1]; ++sl)
+                if (higher(sl) >= chunk_particle_[u + 1]) cross_slots_.push_back(static_cast<std::uint32_t>(sl));
+        }
+        chunk_cross_[T] = static_cast<std::uint32_t>(cross_slots_.size());
+    };
+    // First an equal share of slots per chunk. The cross pairs are shared out evenly in a phase
+    // of their own, so the second split gives each chunk an equal share of the other pairs
+    // (slots_u − cross_u ≈ (ninner − X)/T, with each chunk's cross count from the first split).
+    std::vector<std::size_t> target(T, 0);
+    for (std::size_t u = 1; u < T; ++u) target[u] = u * ninner / T;
+    split(target);
+    if (T > 1 && !cross_slots_.empty()) {
+        const std::size_t x = cross_slots_.size();
+        std::size_t before = 0;
+        for (std::size_t u = 1; u < T; ++u) {
+            before += chunk_cross_[u] - chunk_cross_[u - 1];
+            target[u] = u * (ninner - x) / T + before;
+        }
+        split(target);
     }
-    cross_slots_.clear();
-    chunk_cross_.assign(T + 1, 0);
-    for (std::size_t u = 0; u < T; ++u) {
-        chunk_cross_[u] = static_cast<std::uint32_t>(cross_slots_.size());
-        for (std::size_t sl = chunk_slot_[u]; sl < chunk_slot_[u + 1]; ++sl)
-            if (higher(sl) >= chunk_particle_[u + 1]) cross_slots_.push_back(static_cast<std::uint32_t>(sl));
-    }
-    chunk_cross_[T] = static_cast<std::uint32_t>(cross_slots_.size());
     cross_wrench_.resize(cross_slots_.size());
     cross_active_.assign(cross_slots_.size(), 0);
     incoming_offsets_.assign(n + 1, 0);
@@ -517,7 +547,7 @@ void Simulation::compute_pair_forces() {
         const double ri = p.radius_m[i], rj = p.radius_m[j];
         const double dist2 = norm2(dx);
         const double reach = ri + rj + range;
-        ContactState& hist = neighbors.history[k];
+        ContactState& hist = inner_history_[sl];
         if (dist2 >= reach * reach) {
             if (!is_blank(hist)) hist = ContactState{};
             return false;
@@ -974,7 +1004,14 @@ void Simulation::save_state(BinaryWriter& w) const {
     const NeighborList& n = neighbors;
     w.write(n.skin_m());
     w.write(static_cast<std::uint64_t>(n.build_count()));
-    w.write_vector(n.pi); w.write_vector(n.pj); w.write_vector(n.id_i); w.write_vector(n.id_j); w.write_vector(n.history);
+    w.write_vector(n.pi); w.write_vector(n.pj); w.write_vector(n.id_i); w.write_vector(n.id_j);
+    if (inner_history_live_) {  // the list's histories with the inner pairs' current ones (store_inner_histories, without writing)
+        std::vector<ContactState> h = n.history;
+        for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) h[inner_pairs_[sl]] = inner_history_[sl];
+        w.write_vector(h);
+    } else {
+        w.write_vector(n.history);
+    }
     w.write_vector(n.offsets); w.write_vector(n.entries); w.write_vector(n.x_ref); w.write_vector(n.ids_ref);
     w.end_section();
     w.begin_section("walls");
@@ -1001,6 +1038,8 @@ void Simulation::save_state(BinaryWriter& w) const {
 }
 
 void Simulation::load_state(BinaryReader& r) {
+    inner_history_live_ = false;  // the histories come from the checkpoint's list
+    inner_dirty_ = true;
     r.expect_section("clock");
     time = r.read<double>();
     step = r.read<std::uint64_t>();

@@ -71,8 +71,8 @@ TEST(ContactHistory, SpringSurvivesNeighbourRebuilds) {
         ASSERT_FALSE(moving->advance());
         ASSERT_EQ(still->neighbors.pair_count(), 1u);
         ASSERT_EQ(moving->neighbors.pair_count(), 1u);
-        const Vec3 xs = still->neighbors.history[0].tangential_displacement_m;
-        const Vec3 xm = moving->neighbors.history[0].tangential_displacement_m;
+        const Vec3 xs = still->neighbor_list().history[0].tangential_displacement_m;
+        const Vec3 xm = moving->neighbor_list().history[0].tangential_displacement_m;
         max_spring = std::max(max_spring, dem::norm(xs));
         max_diff = std::max(max_diff, dem::norm(xs - xm));
     }
@@ -81,7 +81,7 @@ TEST(ContactHistory, SpringSurvivesNeighbourRebuilds) {
     // the spring is loaded (sliding at 1 mm/s for ~5 µs stretches it by up to ~1e-10 m)
     ASSERT_GT(max_spring, 1e-11) << "the spring must be loaded for the test to mean anything";
     EXPECT_LT(max_diff, 1e-6 * max_spring);
-    EXPECT_EQ(moving->neighbors.history[0].touching, 1u);
+    EXPECT_EQ(moving->neighbor_list().history[0].touching, 1u);
     // relative motion identical too (Galilean invariance of the contact law)
     const Vec3 rs = still->particles.v[0] - still->particles.v[1];
     const Vec3 rm = moving->particles.v[0] - moving->particles.v[1];

@@ -319,8 +319,8 @@ void expect_history_survives(const dem::Interaction& in, double start_overlap) {
         ASSERT_EQ(moving->pair_contacts(), 1u) << "step " << s;
         // the largest overlap is the start (rounding of the positions aside); without the carry-over the
         // moving pair would restart from its current, smaller overlap at each rebuild
-        ASSERT_NEAR(still->neighbors.history[0].max_overlap_m, start_overlap, 1e-9 * start_overlap);
-        EXPECT_NEAR(moving->neighbors.history[0].max_overlap_m, start_overlap, 1e-9 * start_overlap) << "step " << s;
+        ASSERT_NEAR(still->neighbor_list().history[0].max_overlap_m, start_overlap, 1e-9 * start_overlap);
+        EXPECT_NEAR(moving->neighbor_list().history[0].max_overlap_m, start_overlap, 1e-9 * start_overlap) << "step " << s;
         const double ds = 2 * 27.5e-6 - dem::norm(still->particles.x[1] - still->particles.x[0]);
         const double dm = 2 * 27.5e-6 - dem::norm(moving->domain.min_image(moving->particles.x[1] - moving->particles.x[0]));
         min_overlap = std::min(min_overlap, ds);
@@ -370,7 +370,7 @@ TEST(PlasticHistory, CheckpointCarriesTheLawsAndTheirHistory) {
     auto a = pressed_pair(in, 2.0 * dy, 0.0);
     for (int s = 0; s < 50; ++s) ASSERT_FALSE(a->advance());
     ASSERT_EQ(a->pair_contacts(), 1u);
-    ASSERT_GT(a->neighbors.history[0].max_overlap_m, 0.0);
+    ASSERT_GT(a->neighbor_list().history[0].max_overlap_m, 0.0);
     dem::BinaryWriter w;
     a->save_state(w);
     dem::Interaction hertz;
@@ -381,7 +381,7 @@ TEST(PlasticHistory, CheckpointCarriesTheLawsAndTheirHistory) {
     const dem::Interaction& got = b->table.pair_interaction(0, 0);
     EXPECT_EQ(got.normal, dem::NormalModel::thornton_ning);
     EXPECT_EQ(got.yield_pressure_pa, py);
-    EXPECT_EQ(b->neighbors.history[0].max_overlap_m, a->neighbors.history[0].max_overlap_m);
+    EXPECT_EQ(b->neighbor_list().history[0].max_overlap_m, a->neighbor_list().history[0].max_overlap_m);
     for (int s = 0; s < 300; ++s) {
         ASSERT_FALSE(a->advance());
         ASSERT_FALSE(b->advance());

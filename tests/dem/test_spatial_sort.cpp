@@ -155,16 +155,16 @@ TEST(SpatialSort, SameHistoriesAndForcesAsUnsorted) {
     const Snapshot a = snapshot(*ref), b = snapshot(*sorted);
     // pair histories by (id_i, id_j)
     std::map<std::pair<std::uint64_t, std::uint64_t>, dem::ContactState> ha;
-    for (std::size_t k = 0; k < ref->neighbors.pair_count(); ++k) ha[{ref->neighbors.id_i[k], ref->neighbors.id_j[k]}] = ref->neighbors.history[k];
+    for (std::size_t k = 0; k < ref->neighbors.pair_count(); ++k) ha[{ref->neighbors.id_i[k], ref->neighbors.id_j[k]}] = ref->neighbor_list().history[k];
     std::size_t compared = 0, nonblank = 0;
     for (std::size_t k = 0; k < sorted->neighbors.pair_count(); ++k) {
         const auto key = std::make_pair(sorted->neighbors.id_i[k], sorted->neighbors.id_j[k]);
         ASSERT_LT(key.first, key.second) << "pairs are oriented by id";
         const auto it = ha.find(key);
         ASSERT_NE(it, ha.end()) << "pair " << key.first << "-" << key.second << " missing in the unsorted list";
-        EXPECT_EQ(std::memcmp(&it->second, &sorted->neighbors.history[k], sizeof(dem::ContactState)), 0)
+        EXPECT_EQ(std::memcmp(&it->second, &sorted->neighbor_list().history[k], sizeof(dem::ContactState)), 0)
             << "history of pair " << key.first << "-" << key.second;
-        nonblank += sorted->neighbors.history[k].touching;
+        nonblank += sorted->neighbor_list().history[k].touching;
         ++compared;
     }
     EXPECT_EQ(compared, ha.size());

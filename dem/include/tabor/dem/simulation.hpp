@@ -123,6 +123,9 @@ public:
     double time = 0.0;
     std::uint64_t step = 0;
     std::uint64_t next_id = 0;
+    /// The neighbour list. While the force loop runs, the histories of the inner pairs live in a
+    /// compact copy (Simulation::inner_history_), so `neighbors.history` may be behind: read it
+    /// through neighbor_list(), which writes them back first.
     NeighborList neighbors;
     std::vector<WallContact> wall_contacts;
     std::vector<Clump> clumps;
@@ -189,6 +192,13 @@ public:
     /// load_state reads in place: when it throws (CheckpointError: another layout, truncated file)
     /// the simulation is left partly overwritten and must be discarded, not run or saved.
     void save_state(BinaryWriter& w) const;
+
+    /// The neighbour list with every contact history current (the inner pairs' compact copies
+    /// written back first).
+    const NeighborList& neighbor_list() {
+        store_inner_histories();
+        return neighbors;
+    }
     void load_state(BinaryReader& r);
 
 private:
@@ -196,6 +206,7 @@ private:
     void sort_spatially();
     void locate_old_wall_contacts();
     void build_inner_pairs();
+    void store_inner_histories();
     bool inner_pairs_stale() const;
     void sum_clump_forces();
     void kick_drift_clumps();
@@ -229,6 +240,12 @@ private:
     static constexpr double kInnerSkinSteps = 100.0;
     std::vector<std::uint32_t> inner_pairs_;
     std::vector<std::uint32_t> inner_i_, inner_j_;  ///< per inner pair: the list's pi and pj (a copy, read in order)
+    /// Per inner pair: its contact history, copied in by build_inner_pairs and written back to
+    /// neighbors.history by store_inner_histories (before any list build, inner remake, checkpoint
+    /// or neighbor_list()). The force loop streams this array instead of picking ~1 in 4 entries
+    /// out of the list's (88 B each, 9.3 list pairs per particle in a settled bed).
+    std::vector<ContactState> inner_history_;
+    bool inner_history_live_ = false;  ///< inner_history_ is the current state of the inner pairs
     std::vector<std::int32_t> inner_slot_;  ///< build_inner_pairs' scratch: inner slot of each neighbour pair (−1: none)
     /// How the force loop splits the inner pairs over T chunks (plan_force_chunks). Chunk u owns
     /// the particles [chunk_particle_[u], chunk_particle_[u+1]) and the inner pairs whose lower
