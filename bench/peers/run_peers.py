@@ -7,11 +7,15 @@
 
 For each N: `bench_settle --export` writes workdir/bed_N.data (LAMMPS data file, atom_style
 sphere, with velocities) and workdir/bed_N.json (dt, material, floor, gravity); the script writes
-an LAMMPS and a LIGGGHTS input that read that file, runs each `repeats` times single-threaded
-(OMP_NUM_THREADS=1, no MPI) with a timeout, parses "Loop time of X on 1 procs for S steps with N
-atoms" → particle-steps/s = N·S/X (median), runs `bench_settle --threads 1` on the same bed (with the spatial sort, Tabor's default;
-LAMMPS sorts its atoms by default too, `atom_modify sort`), and
-prints a table and the lines `ratio tabor/lammps N=... threads=1: R`. A peer that fails prints
+an LAMMPS and a LIGGGHTS input that read that file and runs `repeats` interleaved rounds: each
+round runs `bench_settle --threads 1 --repeats 1` on the same bed (with the spatial sort, Tabor's
+default; LAMMPS sorts its atoms by default too, `atom_modify sort`), LAMMPS and LIGGGHTS once,
+single-threaded (OMP_NUM_THREADS=1, no MPI) with a timeout, in an order rotated from round to
+round. Peers' "Loop time of X on 1 procs for S steps with N atoms" gives particle-steps/s =
+N·S/X. It prints a table (median and range over the rounds) and the lines
+`ratio tabor/lammps N=... threads=1: R`, R the median over the rounds of the ratio within a
+round (this VM's speed drifts by up to 1.6× for minutes at a time: runs next to each other in
+time compare best). A peer that fails prints
 its error tail; the others go on.
 
 Where the physics differ (a speed figure compares laws of different cost):
@@ -201,23 +205,25 @@ def last_contacts(out, n):
     return val
 
 
-def time_peer(name, exe, infile, workdir, repeats, timeout):
-    rates, contacts, err = [], None, None
-    for k in range(repeats):
-        rc, out = run([exe, "-in", infile, "-log", "none", "-echo", "none"], workdir, timeout)
-        m = LOOP_RE.search(out)
-        if rc != 0 or not m:
-            err = "%s failed (rc %d):\n%s" % (name, rc, tail(out))
-            break
-        x, procs, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
-        rates.append(atoms * steps / x)
-        c = last_contacts(out, atoms)
-        if c is not None:
-            contacts = c
-        if atoms == 0:
-            err = "%s ran with 0 atoms" % name
-            break
-    return (statistics.median(rates) if rates and not err else None), contacts, err
+def time_peer_once(name, exe, infile, workdir, timeout):
+    """One run of a peer: (particle-steps/s, contacts/particle or None, error or None)."""
+    rc, out = run([exe, "-in", infile, "-log", "none", "-echo", "none"], workdir, timeout)
+    m = LOOP_RE.search(out)
+    if rc != 0 or not m:
+        return None, None, "%s failed (rc %d):\n%s" % (name, rc, tail(out))
+    x, procs, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
+    if atoms == 0:
+        return None, None, "%s ran with 0 atoms" % name
+    return atoms * steps / x, last_contacts(out, atoms), None
+
+
+def time_tabor_once(a, n):
+    rc, out = run([a["bench"], "--n", str(n), "--threads", "1", "--steps", str(a["steps"]),
+                   "--repeats", "1", "--cache", a["cache"]], ROOT, a["timeout"])
+    m = TABOR_RE.search(out)
+    if rc == 0 and m:
+        return float(m.group(4)), float(m.group(3)), None
+    return None, None, "tabor failed (rc %d):\n%s" % (rc, tail(out))
 
 
 def main():
@@ -233,35 +239,47 @@ def main():
             continue
         with open(cfg_path) as f:
             cfg = json.load(f)
-        results = {}
-        # Tabor on the same bed
-        rc, out = run([a["bench"], "--n", str(n), "--threads", "1", "--steps", str(a["steps"]),
-                       "--repeats", str(a["repeats"]), "--cache", a["cache"]], ROOT, a["timeout"] * a["repeats"])
-        m = TABOR_RE.search(out)
-        if rc == 0 and m:
-            results["tabor"] = (float(m.group(4)), float(m.group(3)))
-        else:
-            print("tabor failed (rc %d):\n%s" % (rc, tail(out)))
+        codes = {"tabor": lambda: time_tabor_once(a, n)}
         for name, exe, make in (("lammps", a["lmp"], lammps_input), ("liggghts", a["liggghts"], liggghts_input)):
             infile = os.path.join(a["workdir"], "in.%s_%d" % (name, n))
             with open(infile, "w") as f:
                 f.write(make(cfg, a["steps"]))
-            t0 = time.time()
-            rate, contacts, err = time_peer(name, exe, os.path.basename(infile), a["workdir"], a["repeats"], a["timeout"])
-            if err:
-                print(err)
-            else:
-                results[name] = (rate, contacts)
-            sys.stderr.write("run_peers: %s N=%d done in %.1f s\n" % (name, n, time.time() - t0))
-        for code, (rate, contacts) in results.items():
-            rows.append((code, n, rate, contacts))
-        if "tabor" in results:
+            codes[name] = (lambda name=name, exe=exe, infile=infile:
+                           time_peer_once(name, exe, os.path.basename(infile), a["workdir"], a["timeout"]))
+        # Interleaved rounds: each round runs every code once, in an order rotated from round to
+        # round, so that a drift of the machine's speed (this VM switches between two speeds for
+        # minutes at a time) reaches all codes alike; a ratio is taken within each round, where
+        # the runs lie next to each other in time, and its median over the rounds is printed.
+        names = list(codes)
+        rates = {k: [] for k in names}
+        contacts, failed = {}, set()
+        for r in range(a["repeats"]):
+            order = names[r % len(names):] + names[:r % len(names)]
+            for name in order:
+                if name in failed:
+                    continue
+                rate, c, err = codes[name]()
+                if err:
+                    print(err)
+                    failed.add(name)
+                    continue
+                rates[name].append(rate)
+                if c is not None:
+                    contacts[name] = c
+            sys.stderr.write("run_peers: N=%d round %d/%d: %s\n" % (n, r + 1, a["repeats"], ", ".join(
+                "%s %.3g" % (k, rates[k][-1]) for k in names if k not in failed and len(rates[k]) == r + 1)))
+        for name in names:
+            if name not in failed and rates[name]:
+                rows.append((name, n, statistics.median(rates[name]), contacts.get(name), min(rates[name]), max(rates[name])))
+        if "tabor" not in failed:
             for peer in ("lammps", "liggghts"):
-                if peer in results:
-                    ratios.append("ratio tabor/%s N=%d threads=1: %.2f" % (peer, n, results["tabor"][0] / results[peer][0]))
-    print("%-9s %7s %8s %18s %20s" % ("code", "N", "threads", "particle-steps/s", "contacts/particle"))
-    for code, n, rate, contacts in rows:
-        print("%-9s %7d %8d %18.4g %20s" % (code, n, 1, rate, "%.2f" % contacts if contacts is not None else "n/a"))
+                if peer not in failed and rates[peer]:
+                    per_round = [t / p for t, p in zip(rates["tabor"], rates[peer])]
+                    ratios.append("ratio tabor/%s N=%d threads=1: %.2f (per round %s)" % (
+                        peer, n, statistics.median(per_round), ", ".join("%.2f" % x for x in per_round)))
+    print("%-9s %7s %8s %18s %24s %20s" % ("code", "N", "threads", "particle-steps/s", "range over rounds", "contacts/particle"))
+    for code, n, rate, c, lo, hi in rows:
+        print("%-9s %7d %8d %18.4g %24s %20s" % (code, n, 1, rate, "%.3g-%.3g" % (lo, hi), "%.2f" % c if c is not None else "n/a"))
     for r in ratios:
         print(r)
     return 0
