@@ -48,7 +48,9 @@ endif()
 set(TABOR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   # -O3 without -ffast-math: bitwise reproducibility and IEEE semantics matter more than 5 %.
-  add_compile_options(-O3)
+  # -fno-math-errno only drops the errno branch around each square root (sqrtsd is exact, the
+  # results are bitwise the same; nothing in Tabor reads errno).
+  add_compile_options(-O3 -fno-math-errno)
 endif()
 
 add_subdirectory(coupling)
