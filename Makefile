@@ -40,7 +40,7 @@ bench: build
 	@scripts/install_deps.sh core bench
 	cd $(BUILD) && ./bench/bench_settle --cache bench_cache --n 2000,20000 --threads 1,2 --steps 2000 --repeats 3 --sort both
 	cd $(BUILD) && ./bench/bench_settle --cache bench_cache --n 2000 --tiles 1,2,3,5,7 --threads 1 --steps 1000 --repeats 3
-	/usr/bin/python3 bench/peers/run_peers.py --n 2000,20000 --steps 2000 --repeats 3 --bench $(BUILD)/bench/bench_settle \
+	/usr/bin/python3 bench/peers/run_peers.py --n 2000,20000 --steps 2000 --repeats 5 --bench $(BUILD)/bench/bench_settle \
 	    --cache $(BUILD)/bench_cache --workdir $(BUILD)/bench_peers
 
 clean:
