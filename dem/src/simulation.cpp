@@ -301,6 +301,7 @@ void Simulation::build_inner_pairs() {
     inner_history_live_ = true;
     plan_chunks_ = 0;
     inner_x_ref_ = p.x;
+    drift_checked_step_ = kNoStep;  // the drift's answer was about the old reference positions
     inner_dirty_ = false;
     // While no particle moves inner_skin/2 from here, none is farther than D + inner_skin/2 from
     // its position at the list build (D: the largest distance now); if that stays below skin/2
@@ -317,6 +318,7 @@ bool Simulation::inner_pairs_stale() const {
         neighbors.ids_ref.size() != n)
         return true;
     if (n && (p.id.front() != neighbors.ids_ref.front() || p.id.back() != neighbors.ids_ref.back())) return true;
+    if (drift_checked_step_ == step) return drift_moved_;  // answered by this step's drift (advance)
     const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
     int flag = 0;
 #pragma omp parallel for schedule(static) reduction(| : flag) if (static_cast<long>(n) > kParallelMin)
@@ -326,6 +328,7 @@ bool Simulation::inner_pairs_stale() const {
 }
 
 void Simulation::compute_forces() {
+    drift_checked_step_ = kNoStep;  // positions may have been set from outside since the last drift
     v_pred_ = particles.v;
     omega_pred_ = particles.omega;
     compute_forces_at(false);
@@ -803,7 +806,12 @@ std::optional<Diagnosis> Simulation::advance() {
     Particles& p = particles;
     v_pred_.resize(n);
     omega_pred_.resize(n);
-#pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
+    // The drift also answers inner_pairs_stale's question (has a particle moved half the inner
+    // skin?), saving it a pass over the positions; only without clumps (members move later).
+    const bool check = clumps.empty() && inner_x_ref_.size() == n;
+    const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
+    int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         if (p.clump[i] >= 0) continue;  // moved with its clump below
@@ -817,11 +825,14 @@ std::optional<Diagnosis> Simulation::advance() {
         // velocity-dependent terms (damping), which makes them second order as well
         v_pred_[i] = p.v[i] + dv;
         omega_pred_[i] = p.omega[i] + dw;
+        if (check && norm2(domain.min_image(p.x[i] - inner_x_ref_[i])) > lim2) moved = 1;
     }
     kick_drift_clumps();
     for (auto& g : geometries) g->advance(h);
     time += h;
     ++step;
+    drift_checked_step_ = check ? step : kNoStep;
+    drift_moved_ = moved != 0;
     monitor_ = stiffness_check.interval_steps > 0 && step % stiffness_check.interval_steps == 0;
     compute_forces_at(true);
     monitor_ = false;
@@ -1039,6 +1050,7 @@ void Simulation::save_state(BinaryWriter& w) const {
 
 void Simulation::load_state(BinaryReader& r) {
     inner_history_live_ = false;  // the histories come from the checkpoint's list
+    drift_checked_step_ = kNoStep;
     inner_dirty_ = true;
     r.expect_section("clock");
     time = r.read<double>();

@@ -264,6 +264,11 @@ private:
     std::vector<std::uint32_t> incoming_offsets_;
     std::vector<std::int32_t> incoming_entries_;
     std::vector<Vec3> inner_x_ref_;
+    /// advance's drift checks the inner-skin displacement on the way (free spheres only):
+    /// the answer holds for the step it was taken at, until anything else moves a particle
+    static constexpr std::uint64_t kNoStep = ~std::uint64_t{0};
+    std::uint64_t drift_checked_step_ = kNoStep;
+    bool drift_moved_ = true;
     double inner_skin_m_ = 0.0;
     bool inner_dirty_ = true;
     bool list_safe_while_inner_valid_ = false;  ///< the neighbour list's check cannot fire before the inner pairs' (build_inner_pairs)
