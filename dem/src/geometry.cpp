@@ -409,10 +409,19 @@ void HalfCylinder::contacts(const Vec3& centre, double cutoff, std::vector<Surfa
     const double z = dot(d, axis_);
     const double qo = dot(d, out_), qs = dot(d, side_);
     const double zc = std::clamp(z, 0.0, height_);
+    const bool in_half = qo >= 0.0;
+    if (in_half && z == zc && cutoff < 0.99 * radius_) {
+        // Far from the curved face (the common case inside a mould): no hypot. The squared
+        // radius carries a relative rounding error of a few 1e-16, which the 1e-12 margin
+        // covers; with R − cutoff ≥ 0.01 R the margin exceeds the rounding of dist = |ρ − R|, so
+        // this skips only queries that the exact path below would also leave without contact.
+        const double rho2 = qo * qo + qs * qs;
+        const double inner = radius_ - cutoff, outer = radius_ + cutoff;
+        if (rho2 < inner * inner * (1.0 - 1e-12) || rho2 > outer * outer * (1.0 + 1e-12)) return;
+    }
     // Closest surface angle: the query's own angle if it lies in the half, else the nearer seam.
     Vec3 e;
     double rho = 0.0;
-    const bool in_half = qo >= 0.0;
     if (in_half) {
         rho = std::hypot(qo, qs);
         e = rho > 0.0 ? (qo * out_ + qs * side_) / rho : out_;
