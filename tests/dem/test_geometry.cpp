@@ -271,6 +271,31 @@ TEST(HalfCylinder, SurfaceSeamsAndSplit) {
     EXPECT_THROW(HalfCylinder({0, 0, 0}, {0, 0, 1}, 1.0, 2.0, {0, 0, 3}), std::invalid_argument);
 }
 
+TEST(HalfCylinder, FarQueriesSkipOnlyWhatTheExactPathRejects) {
+    // HalfCylinder::contacts leaves early, without the hypot, where the squared radial distance
+    // lies clearly inside R − cutoff or outside R + cutoff. The reference here is the exact rule
+    // of the full path: a contact iff |hypot(x, y) − R| < cutoff (the half x ≥ 0, z inside). Queries
+    // lie within a few ulps of both thresholds, where rounding decides, and far from them.
+    const double R = 0.25e-3, cutoff = 40e-6;
+    HalfCylinder m({0, 0, 0}, {0, 0, 1}, R, 3.4e-3, {1, 0, 0}, "mould");
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> angle(-0.5 * M_PI, 0.5 * M_PI), ulps(-40.0, 40.0), far(0.0, 2.0);
+    int contacts = 0, near_threshold = 0;
+    for (int k = 0; k < 200000; ++k) {
+        const double threshold = k % 2 ? R - cutoff : R + cutoff;
+        const double rho = k % 10 == 9 ? far(rng) * R : threshold * (1.0 + ulps(rng) * 0x1p-52);
+        const double phi = angle(rng);
+        const Vec3 x{rho * std::cos(phi), rho * std::sin(phi), 1e-3};
+        const double exact = std::fabs(std::hypot(x.x, x.y) - R);
+        const auto c = query(m, x, cutoff);
+        ASSERT_EQ(c.size(), exact < cutoff ? 1u : 0u) << "rho = " << rho << ", phi = " << phi;
+        contacts += static_cast<int>(c.size());
+        near_threshold += std::fabs(exact - cutoff) < 1e-12 * cutoff;
+    }
+    EXPECT_GT(contacts, 1000);         // both outcomes are exercised
+    EXPECT_GT(near_threshold, 100000);  // and most queries sit on the thresholds
+}
+
 // --- Box ------------------------------------------------------------------------------------------
 
 TEST(Box, InnerWallsEdgesAndOutside) {
