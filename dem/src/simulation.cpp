@@ -51,7 +51,7 @@ double clump_rotational_energy(const Clump& c) {
 }
 /// Below this many particles (or pairs) the loops run on one thread: a parallel region costs
 /// microseconds, and on a loaded machine its barriers cost far more than a small loop.
-constexpr long kParallelMin = 512;
+constexpr long kParallelMin = Simulation::kParallelMin;
 }  // namespace
 
 double Simulation::rayleigh_time_step() const {

@@ -167,6 +167,10 @@ public:
     double rotational_kinetic_energy() const;     ///< Σ ½ I ω² (J)
     double max_speed() const;       ///< m/s
     std::size_t pair_contacts() const { return pair_contacts_; }
+    /// Pairs the force loop visits (the inner pairs); it runs on several threads above kParallelMin.
+    std::size_t inner_pair_count() const { return inner_pairs_.size(); }
+    /// Below this many inner pairs (or particles) a loop runs on one thread (simulation.cpp).
+    static constexpr long kParallelMin = 512;
     /// Wall contacts that act (records kept without force, ContactState::remembered, not counted).
     std::size_t wall_contact_count() const {
         std::size_t k = 0;
