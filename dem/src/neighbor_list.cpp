@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -139,12 +138,11 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
     };
     std::vector<Kept> kept;
     {
-        static const ContactState blank{};
         std::size_t count = 0;  // counted first: an exact reservation keeps the peak low (no doubling slack)
-        for (const ContactState& h : history) count += std::memcmp(&h, &blank, sizeof(ContactState)) != 0;
+        for (const ContactState& h : history) count += !is_blank(h);
         kept.reserve(count);
         for (std::size_t o = 0; o < history.size(); ++o)
-            if (std::memcmp(&history[o], &blank, sizeof(ContactState)) != 0) kept.push_back({id_i[o], id_j[o], history[o]});
+            if (!is_blank(history[o])) kept.push_back({id_i[o], id_j[o], history[o]});
         std::vector<std::uint64_t>().swap(id_i);
         std::vector<std::uint64_t>().swap(id_j);
         std::vector<ContactState>().swap(history);

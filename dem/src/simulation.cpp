@@ -260,9 +260,12 @@ void Simulation::sort_spatially() {
     // wall_contacts stay in the old order: compute_wall_forces finds them by id (locate_old_wall_contacts)
 }
 
+void Simulation::write_inner_histories(std::vector<ContactState>& list_history) const {
+    for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) list_history[inner_pairs_[sl]] = inner_history_[sl];
+}
+
 void Simulation::store_inner_histories() {
-    if (!inner_history_live_) return;
-    for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) neighbors.history[inner_pairs_[sl]] = inner_history_[sl];
+    if (inner_history_live_) write_inner_histories(neighbors.history);
 }
 
 void Simulation::build_inner_pairs() {
@@ -278,13 +281,10 @@ void Simulation::build_inner_pairs() {
         inner_skin_m_ = s >= lo ? std::min(s, hi) : lo;  // (a non-finite speed: the minimum)
     }
     inner_pairs_.clear();
-    std::vector<std::int32_t>& slot = inner_slot_;  // inner slot of each neighbour pair (−1: not inner)
-    slot.assign(np, -1);
     for (std::size_t k = 0; k < np; ++k) {
         const std::uint32_t i = neighbors.pi[k], j = neighbors.pj[k];
         const double reach = p.radius_m[i] + p.radius_m[j] + range_pp_ + inner_skin_m_;
         if (norm2(domain.min_image(p.x[i] - p.x[j])) < reach * reach) {
-            slot[k] = static_cast<std::int32_t>(inner_pairs_.size());
             inner_pairs_.push_back(static_cast<std::uint32_t>(k));
         } else {
             neighbors.history[k] = ContactState{};
@@ -1016,9 +1016,9 @@ void Simulation::save_state(BinaryWriter& w) const {
     w.write(n.skin_m());
     w.write(static_cast<std::uint64_t>(n.build_count()));
     w.write_vector(n.pi); w.write_vector(n.pj); w.write_vector(n.id_i); w.write_vector(n.id_j);
-    if (inner_history_live_) {  // the list's histories with the inner pairs' current ones (store_inner_histories, without writing)
+    if (inner_history_live_) {  // the list's histories with the inner pairs' current ones, on a copy (const)
         std::vector<ContactState> h = n.history;
-        for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) h[inner_pairs_[sl]] = inner_history_[sl];
+        write_inner_histories(h);
         w.write_vector(h);
     } else {
         w.write_vector(n.history);

@@ -75,7 +75,7 @@ bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
 
 TEST(ForceChunks, AnyThreadCountGivesBitwiseTheOneThreadRun) {
 #ifndef _OPENMP
-    GTEST_SKIP() << "built without OpenMP";
+    GTEST_SKIP() << "TABOR_WITH_OPENMP=OFF: every loop runs on one thread, there is no thread count to compare";
 #else
     constexpr int kSteps = 300;
     const int saved = omp_get_max_threads();

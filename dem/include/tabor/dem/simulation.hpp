@@ -211,6 +211,7 @@ private:
     void locate_old_wall_contacts();
     void build_inner_pairs();
     void store_inner_histories();
+    void write_inner_histories(std::vector<ContactState>& list_history) const;  ///< inner_history_ into a list-indexed array
     bool inner_pairs_stale() const;
     void sum_clump_forces();
     void kick_drift_clumps();
@@ -250,7 +251,6 @@ private:
     /// out of the list's (88 B each, 9.3 list pairs per particle in a settled bed).
     std::vector<ContactState> inner_history_;
     bool inner_history_live_ = false;  ///< inner_history_ is the current state of the inner pairs
-    std::vector<std::int32_t> inner_slot_;  ///< build_inner_pairs' scratch: inner slot of each neighbour pair (−1: none)
     /// How the force loop splits the inner pairs over T chunks (plan_force_chunks). Chunk u owns
     /// the particles [chunk_particle_[u], chunk_particle_[u+1]) and the inner pairs whose lower
     /// index lies there (slots [chunk_slot_[u], chunk_slot_[u+1]); the list is ordered by lower
