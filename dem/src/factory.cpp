@@ -51,15 +51,30 @@ void Region::bounds(Vec3& l, Vec3& h) const {
 
 namespace {
 
-/// Hash grid of the particles near a region, for overlap checks while placing.
+/// Grid of the particles near a region, for overlap checks while placing. A dense array of cells
+/// over the region's bounds (± one largest diameter) with a linked list a cell; a hash map where
+/// that array would exceed kMaxDenseCells. A dynamic factory builds one each step it owes a
+/// particle and may try max_attempts placements in a crowded region, so the lookups are its
+/// cost (the hash map took half the quick heap's wall time in session 8's profile). Both answer
+/// every query alike: a cell outside the array holds no sphere, since only spheres inside the
+/// bounds are inserted.
 class PlacementGrid {
 public:
+    static constexpr std::size_t kMaxDenseCells = std::size_t{1} << 22;
     PlacementGrid(const Simulation& sim, const Region& region, double rmax) : sim_(sim) {
         region.bounds(lo_, hi_);
         cell_ = std::max(2.0 * rmax, 1e-12);
         const Vec3 m{2 * rmax, 2 * rmax, 2 * rmax};
         lo_ -= m;
         hi_ += m;
+        double cells = 1.0;
+        for (int k = 0; k < 3; ++k) {
+            const double c = std::floor((hi_[k] - lo_[k]) / cell_) + 1.0;
+            dims_[k] = c >= 1.0 && c < 1e7 ? static_cast<long>(c) : 0;
+            cells *= c;
+        }
+        dense_ = dims_[0] > 0 && dims_[1] > 0 && dims_[2] > 0 && cells <= static_cast<double>(kMaxDenseCells);
+        if (dense_) head_.assign(static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]), -1);
         for (std::size_t i = 0; i < sim.particles.size(); ++i) {
             const Vec3& x = sim.particles.x[i];
             if (x.x < lo_.x || x.y < lo_.y || x.z < lo_.z || x.x > hi_.x || x.y > hi_.y || x.z > hi_.z) continue;
@@ -86,25 +101,53 @@ public:
     }
     bool free_at(const Vec3& x, double r) const {
         const long ci = key_coord(x.x - lo_.x), cj = key_coord(x.y - lo_.y), ck = key_coord(x.z - lo_.z);
+        auto clear_of = [&](std::size_t s) {
+            const double rr = r + spheres_[s].second;
+            return !(norm2(spheres_[s].first - x) < rr * rr);
+        };
+        if (dense_) {
+            for (long a = std::max(ci - 1, 0L); a <= std::min(ci + 1, dims_[0] - 1); ++a)
+                for (long b = std::max(cj - 1, 0L); b <= std::min(cj + 1, dims_[1] - 1); ++b)
+                    for (long c = std::max(ck - 1, 0L); c <= std::min(ck + 1, dims_[2] - 1); ++c)
+                        for (std::int64_t s = head_[dense_index(a, b, c)]; s >= 0; s = next_[static_cast<std::size_t>(s)])
+                            if (!clear_of(static_cast<std::size_t>(s))) return false;
+            for (std::size_t s : outside_)
+                if (!clear_of(s)) return false;
+            return true;
+        }
         for (long a = ci - 1; a <= ci + 1; ++a)
             for (long b = cj - 1; b <= cj + 1; ++b)
                 for (long c = ck - 1; c <= ck + 1; ++c) {
                     auto it = cells_.find(key(a, b, c));
                     if (it == cells_.end()) continue;
-                    for (std::size_t s : it->second) {
-                        const double rr = r + spheres_[s].second;
-                        if (norm2(spheres_[s].first - x) < rr * rr) return false;
-                    }
+                    for (std::size_t s : it->second)
+                        if (!clear_of(s)) return false;
                 }
         return true;
     }
     void insert(const Vec3& x, double r) {
         spheres_.emplace_back(x, r);
-        cells_[key(key_coord(x.x - lo_.x), key_coord(x.y - lo_.y), key_coord(x.z - lo_.z))].push_back(spheres_.size() - 1);
+        const std::size_t s = spheres_.size() - 1;
+        const long a = key_coord(x.x - lo_.x), b = key_coord(x.y - lo_.y), c = key_coord(x.z - lo_.z);
+        if (dense_) {
+            next_.push_back(-1);
+            if (a < 0 || b < 0 || c < 0 || a >= dims_[0] || b >= dims_[1] || c >= dims_[2]) {
+                outside_.push_back(s);  // (not expected: placements lie in the region) checked always
+                return;
+            }
+            std::int64_t& h = head_[dense_index(a, b, c)];
+            next_[s] = h;
+            h = static_cast<std::int64_t>(s);
+            return;
+        }
+        cells_[key(a, b, c)].push_back(s);
     }
 
 private:
     long key_coord(double d) const { return static_cast<long>(std::floor(d / cell_)); }
+    std::size_t dense_index(long a, long b, long c) const {
+        return static_cast<std::size_t>((c * dims_[1] + b) * dims_[0] + a);
+    }
     static std::uint64_t key(long a, long b, long c) {
         return (static_cast<std::uint64_t>(a + (1 << 20)) << 42) ^ (static_cast<std::uint64_t>(b + (1 << 20)) << 21) ^
                static_cast<std::uint64_t>(c + (1 << 20));
@@ -112,6 +155,10 @@ private:
     const Simulation& sim_;
     Vec3 lo_, hi_;
     double cell_;
+    long dims_[3] = {0, 0, 0};
+    bool dense_ = false;
+    std::vector<std::int64_t> head_, next_;  // dense: first sphere of a cell, next sphere in its cell (-1: none)
+    std::vector<std::size_t> outside_;
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
     std::vector<std::pair<Vec3, double>> spheres_;
 };
