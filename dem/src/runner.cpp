@@ -30,7 +30,7 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 7;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning); 6: the tabulated law in the interaction table; 7: stiffness_check section
+constexpr std::uint64_t kCheckpointVersion = 8;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning); 6: the tabulated law in the interaction table; 7: stiffness_check section; 8: sleep section, ContactState.sleep_active (was padding)
 // Contact histories are written byte for byte: a change of their layout must bump the version.
 static_assert(sizeof(ContactState) == 88, "ContactState changed: bump kCheckpointVersion and update this size");
 
@@ -547,8 +547,9 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
                 const double frac = std::min(1.0, elapsed / S.max_duration_s);
                 const double sps = steps_this_run / std::max(wall, 1e-9);
                 const double eta = (S.max_duration_s - elapsed) / sim.dt / std::max(sps, 1e-9);
-                eprint("tabor: stage {}/{} '{}' {:5.1f}% t = {:.6g} s, {} particles, {:.0f} steps/s, stage ETA <= {}\n",
-                           st.stage + 1, sc.stages.size(), S.name, 100.0 * frac, sim.time, sim.particles.size(), sps, format_duration(eta));
+                const std::string asleep = sim.sleep.enabled ? fmt::format(" ({} asleep)", sim.asleep_count()) : std::string{};
+                eprint("tabor: stage {}/{} '{}' {:5.1f}% t = {:.6g} s, {} particles{}, {:.0f} steps/s, stage ETA <= {}\n",
+                           st.stage + 1, sc.stages.size(), S.name, 100.0 * frac, sim.time, sim.particles.size(), asleep, sps, format_duration(eta));
             }
         }
     }
@@ -588,6 +589,13 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     j["neighbour_list_builds"] = sim.neighbors.build_count();
     j["spatial_sort"] = sim.spatial_sort;
     j["spatial_sorts"] = sim.spatial_sorts();
+    if (sim.sleep.enabled)  // an accelerator (simulation.hpp, Sleep)
+        j["sleep"] = {{"enabled", true},
+                      {"speed_m_s", sim.sleep.speed_m_s},
+                      {"after_s", sim.sleep.after_s},
+                      {"asleep_at_end", sim.asleep_count()},
+                      {"asleep_fraction_of_particle_steps_this_invocation",
+                       particle_steps > 0 ? sim.asleep_particle_steps() / particle_steps : 0.0}};
     j["steps"] = sim.step;
     j["steps_this_invocation"] = steps_this_run;
     j["simulated_time_s"] = sim.time;

@@ -420,6 +420,13 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         const std::int64_t every = run.integer("stiffness_check_interval_steps", 50);
         if (every < 0) run.fail("stiffness_check_interval_steps", "an integer >= 0 (0: no stiffness check)", std::to_string(every));
         sim.stiffness_check.interval_steps = static_cast<std::uint64_t>(every);
+        // an accelerator, off by default (Simulation::Sleep; validation: README, Speed)
+        if (auto sl = run.optional_table("sleep")) {
+            sim.sleep.enabled = sl->boolean("enabled", false);
+            sim.sleep.speed_m_s = sl->positive("speed_m_s", sim.sleep.speed_m_s);
+            sim.sleep.after_s = sl->positive("after_s", sim.sleep.after_s);
+            sl->finish();
+        }
         run.finish();
     }
     // 2. domain

@@ -163,6 +163,7 @@ std::size_t Simulation::add_clump(int s, double d, const Vec3& x, const Quat& q_
 }
 
 void Simulation::remove_particles(const std::vector<char>& keep_in) {
+    wake_all();  // a sleeper may have rested on a particle that goes
     if (clumps.empty()) {
         particles.compact(keep_in);
         dirty_ = true;
@@ -298,6 +299,10 @@ void Simulation::build_inner_pairs() {
         inner_j_[sl] = neighbors.pj[inner_pairs_[sl]];
         inner_history_[sl] = neighbors.history[inner_pairs_[sl]];
     }
+    if (sleep.enabled) {
+        inner_active_.resize(inner_pairs_.size());
+        for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) inner_active_[sl] = inner_history_[sl].sleep_active ? 1 : 0;
+    }
     inner_history_live_ = true;
     plan_chunks_ = 0;
     inner_x_ref_ = p.x;
@@ -328,6 +333,7 @@ bool Simulation::inner_pairs_stale() const {
 }
 
 void Simulation::compute_forces() {
+    wake_all();  // an outside evaluation: positions, gravity or the laws may have changed
     drift_checked_step_ = kNoStep;  // positions may have been set from outside since the last drift
     v_pred_ = particles.v;
     omega_pred_ = particles.omega;
@@ -541,11 +547,19 @@ void Simulation::compute_pair_forces() {
     if (monitor) pair_stiffness_.assign(np, 0.0);
     const int chunks = static_cast<long>(ninner) > kParallelMin ? thread_count() : 1;
     if (plan_chunks_ != chunks) plan_force_chunks(chunks);
+    const bool sleeping = sleep.enabled;
+    if (sleeping && inner_active_.size() != ninner) {  // sleeping turned on after the inner pairs were made
+        inner_active_.resize(ninner);
+        for (std::size_t sl = 0; sl < ninner; ++sl) inner_active_[sl] = inner_history_[sl].sleep_active ? 1 : 0;
+    }
+    const bool skip_sleepers = sleeping && asleep_count_ > 0;
+    const std::uint8_t* asleep = p.asleep.data();
 
     // one pair's wrench; false (and its history reset) where it carries no force
     auto evaluate = [&](std::size_t sl, PairWrench& w) __attribute__((always_inline)) -> bool {
         const std::size_t k = inner_pairs_[sl];
         const std::uint32_t i = inner_i_[sl], j = inner_j_[sl];
+        if (skip_sleepers && (asleep[i] & asleep[j])) return false;  // two sleepers: frozen (Sleep)
         const Vec3 dx = domain.min_image(p.x[i] - p.x[j]);
         const double ri = p.radius_m[i], rj = p.radius_m[j];
         const double dist2 = norm2(dx);
@@ -553,6 +567,7 @@ void Simulation::compute_pair_forces() {
         ContactState& hist = inner_history_[sl];
         if (dist2 >= reach * reach) {
             if (!is_blank(hist)) hist = ContactState{};
+            if (sleeping) inner_active_[sl] = 0;
             return false;
         }
         const double dist = std::sqrt(dist2);
@@ -589,7 +604,15 @@ void Simulation::compute_pair_forces() {
         }
         if (!r.active) {
             if (!hist.remembered && !is_blank(hist)) hist = ContactState{};
+            if (sleeping) {
+                hist.sleep_active = 0;
+                inner_active_[sl] = 0;
+            }
             return false;
+        }
+        if (sleeping) {
+            hist.sleep_active = 1;
+            inner_active_[sl] = 1;
         }
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
         w = {r.force_on_i, r.torque_i, r.torque_j};
@@ -688,6 +711,8 @@ void Simulation::compute_wall_forces() {
     const double h = dt;
     const bool monitor = monitor_;
     if (monitor) wall_stiffness_.assign(n, 0.0);
+    const bool sleeping = sleep.enabled;
+    if (sleeping) wall_touch_.assign(n, 0);
 #pragma omp parallel num_threads(nt)
     {
         const int t = thread_id();
@@ -758,6 +783,7 @@ void Simulation::compute_wall_forces() {
                     }
                     particles.force[i] += r.force_on_i;
                     particles.torque[i] += r.torque_i;
+                    if (sleeping) wall_touch_[i] |= (norm2(vw) > 0.0 || norm2(q.omega_j) > 0.0) ? 3 : 1;  // 2: a moving wall
                     if (monitor) wall_stiffness_[i] += r.normal_stiffness_n_m;
                     gf[g] -= r.force_on_i;
                     gt[g] += cross(s.point - geometries[g]->position(), -r.force_on_i);
@@ -815,6 +841,11 @@ std::optional<Diagnosis> Simulation::advance() {
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         if (p.clump[i] >= 0) continue;  // moved with its clump below
+        if (p.asleep[i]) {              // at rest, not integrated (Sleep)
+            v_pred_[i] = Vec3{};
+            omega_pred_[i] = Vec3{};
+            continue;
+        }
         const Vec3 dv = (hh * p.inv_mass[i]) * p.force[i];
         const Vec3 dw = (hh * p.inv_inertia[i]) * p.torque[i];
         p.v[i] += dv;
@@ -841,7 +872,7 @@ std::optional<Diagnosis> Simulation::advance() {
 #pragma omp parallel for schedule(static) reduction(| : bad) if (static_cast<long>(n) > kParallelMin)
     for (long ii = 0; ii < static_cast<long>(n); ++ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
-        if (p.clump[i] < 0) {
+        if (p.clump[i] < 0 && !p.asleep[i]) {
             p.v[i] += (hh * p.inv_mass[i]) * p.force[i];
             p.omega[i] += (hh * p.inv_inertia[i]) * p.torque[i];
         }
@@ -849,6 +880,7 @@ std::optional<Diagnosis> Simulation::advance() {
             !domain.contains(p.x[i]))
             bad = 1;
     }
+    if (sleep.enabled && !bad) update_sleep();
     const StiffnessCheck& sc = stiffness_check;
     if (bad) {
         std::optional<Diagnosis> d = check_state();
@@ -869,6 +901,89 @@ std::optional<Diagnosis> Simulation::advance() {
         return d;
     }
     return std::nullopt;
+}
+
+void Simulation::wake_all() {
+    Particles& p = particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.asleep[i]) {
+            p.asleep[i] = 0;
+            p.calm_steps[i] = 0;
+            p.force[i] = Vec3{};
+            p.torque[i] = Vec3{};
+        }
+    asleep_count_ = 0;
+}
+
+void Simulation::update_sleep() {
+    // After the step's last kick (Simulation::Sleep): who was touched by a mover wakes, who has
+    // been calm for after_s falls asleep. Serial: the same decisions for any thread count.
+    Particles& p = particles;
+    const std::size_t n = p.size();
+    const double vs = sleep.speed_m_s, window = sleep.after_s;
+    const std::uint32_t calm_needed = static_cast<std::uint32_t>(std::max(1.0, std::ceil(window / dt)));
+    auto speed = [&](std::size_t i) { return norm(p.v[i]) + norm(p.omega[i]) * p.radius_m[i]; };
+    wake_.assign(n, 0);
+    touching_.assign(n, 0);
+    std::size_t frozen_active = 0;  // pairs of two sleepers, not evaluated: counted as they were
+    const std::size_t ninner = inner_pairs_.size();
+    if (inner_active_.size() != ninner) throw std::logic_error("update_sleep: the inner pairs' contact status is stale");
+    for (std::size_t sl = 0; sl < ninner; ++sl) {
+        if (!inner_active_[sl]) continue;
+        const std::uint32_t i = inner_i_[sl], j = inner_j_[sl];
+        touching_[i] |= 1;
+        touching_[j] |= 1;
+        const std::uint8_t ai = p.asleep[i], aj = p.asleep[j];
+        if (ai & aj) {
+            ++frozen_active;
+            touching_[i] |= 2;  // its force this step lacks this pair
+            touching_[j] |= 2;
+        } else if (ai != aj) {
+            const std::uint32_t s = ai ? i : j, k = ai ? j : i;
+            if (speed(k) > vs) wake_[s] = 1;
+        }
+    }
+    pair_contacts_ += frozen_active;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (p.clump[i] >= 0) continue;
+        const std::uint8_t wall = wall_touch_.size() == n ? wall_touch_[i] : 0;
+        if (p.asleep[i]) {
+            if (wake_[i] || (wall & 2)) {
+                p.asleep[i] = 0;
+                p.calm_steps[i] = 0;
+                if (touching_[i] & 2) {  // the sum lacked its sleeper pairs: a body at rest is in equilibrium
+                    p.force[i] = Vec3{};
+                    p.torque[i] = Vec3{};
+                } else {  // the sum is complete: the last half kick it missed asleep (exact for one at rest)
+                    p.v[i] += (0.5 * dt * p.inv_mass[i]) * p.force[i];
+                    p.omega[i] += (0.5 * dt * p.inv_inertia[i]) * p.torque[i];
+                }
+            } else {
+                ++count;
+            }
+            continue;
+        }
+        const bool exact_rest = norm2(p.v[i]) == 0.0 && norm2(p.omega[i]) == 0.0 && norm2(p.force[i]) == 0.0 &&
+                                norm2(p.torque[i]) == 0.0;
+        // No force or torque criterion: a particle at rest in a bed still vibrates in its contacts
+        // (velocity amplitude v at the contact frequency ω_c: acceleration ω_c v, far above
+        // speed/after_s), and type A rolling resistance chatters (±μr R Fn with the sign of ω).
+        // Staying below the speed for the whole window bounds the mean acceleration by 2 speed/after_s.
+        const bool calm = exact_rest || ((touching_[i] || wall) && speed(i) < vs);
+        if (!calm) {
+            p.calm_steps[i] = 0;
+            continue;
+        }
+        if (++p.calm_steps[i] >= calm_needed) {
+            p.asleep[i] = 1;
+            p.v[i] = Vec3{};
+            p.omega[i] = Vec3{};
+            ++count;
+        }
+    }
+    asleep_count_ = count;
+    asleep_particle_steps_ += static_cast<double>(count);
 }
 
 std::string Simulation::describe_contacts(std::size_t i) const {
@@ -1046,6 +1161,10 @@ void Simulation::save_state(BinaryWriter& w) const {
     w.write(c.max_omega_dt); w.write(c.max_at_time_s); w.write(c.max_at_step); w.write(c.max_particle_id);
     w.write(c.last_omega_dt); w.write(c.last_step); w.write(c.samples);
     w.end_section();
+    w.begin_section("sleep");
+    w.write_vector(p.asleep);
+    w.write_vector(p.calm_steps);
+    w.end_section();
 }
 
 void Simulation::load_state(BinaryReader& r) {
@@ -1106,10 +1225,15 @@ void Simulation::load_state(BinaryReader& r) {
     sc.max_particle_id = r.read<std::uint64_t>(); sc.last_omega_dt = r.read<double>(); sc.last_step = r.read<std::uint64_t>();
     sc.samples = r.read<std::uint64_t>();
     r.end_section();
+    r.expect_section("sleep");
+    p.asleep = r.read_vector<std::uint8_t>();
+    p.calm_steps = r.read_vector<std::uint32_t>();
+    r.end_section();
     const std::size_t np = particles.size();
     if (p.species.size() != np || p.x.size() != np || p.torque.size() != np || n.offsets.size() != n.ids_ref.size() + 1 ||
-        p.clump.size() != np || p.body_offset.size() != np)
+        p.clump.size() != np || p.body_offset.size() != np || p.asleep.size() != np || p.calm_steps.size() != np)
         throw CheckpointError("checkpoint: inconsistent array sizes");
+    asleep_count_ = static_cast<std::size_t>(std::count(p.asleep.begin(), p.asleep.end(), std::uint8_t{1}));
     for (const Clump& c : clumps)
         if (c.count == 0 || static_cast<std::size_t>(c.first) + c.count > np)
             throw CheckpointError("checkpoint: a clump's members lie outside the particle arrays");

@@ -9,7 +9,6 @@
 // test_engine's Determinism test are not.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <random>
 
 #ifdef _OPENMP
@@ -18,6 +17,7 @@
 
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
+#include "support/bitwise.hpp"
 
 using namespace tabor;
 using dem::Vec3;
@@ -66,11 +66,6 @@ std::unique_ptr<dem::Simulation> lattice_bed() {
     return sim;
 }
 
-template <class T>
-bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
 }  // namespace
 
 TEST(ForceChunks, AnyThreadCountGivesBitwiseTheOneThreadRun) {
@@ -88,15 +83,7 @@ TEST(ForceChunks, AnyThreadCountGivesBitwiseTheOneThreadRun) {
         omp_set_num_threads(threads);
         auto sim = lattice_bed();
         for (int s = 0; s < kSteps; ++s) ASSERT_FALSE(sim->advance()) << threads << " threads, step " << s;
-        const dem::Particles &p = sim->particles, &q = ref->particles;
-        EXPECT_TRUE(same_bytes(p.id, q.id)) << threads << " threads: particle order";
-        EXPECT_TRUE(same_bytes(p.x, q.x)) << threads << " threads: positions";
-        EXPECT_TRUE(same_bytes(p.v, q.v)) << threads << " threads: velocities";
-        EXPECT_TRUE(same_bytes(p.omega, q.omega)) << threads << " threads: spins";
-        EXPECT_TRUE(same_bytes(p.force, q.force)) << threads << " threads: forces";
-        EXPECT_TRUE(same_bytes(p.torque, q.torque)) << threads << " threads: torques";
-        EXPECT_TRUE(same_bytes(sim->neighbor_list().history, ref->neighbor_list().history)) << threads << " threads: histories";
-        EXPECT_EQ(sim->pair_contacts(), ref->pair_contacts());
+        test::expect_same_state(*sim, *ref, std::to_string(threads) + " threads");
     }
     omp_set_num_threads(saved);
 #endif

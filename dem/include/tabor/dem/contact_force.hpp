@@ -34,7 +34,10 @@ struct ContactState {
     /// permanent flat δ_p, no force until they touch again at δ ≥ δ_p; dropped once δ ≤ 0).
     /// The caller keeps such a record (checkpoint format 2) but does not count it as a contact.
     std::uint32_t remembered = 0;
-    std::uint32_t padding_ = 0;        ///< explicit, so that the checkpoint bytes are defined
+    /// 1 if the pair carried a force at its latest evaluation. Written only while sleeping is on
+    /// (Simulation::Sleep): a pair of two sleepers is not evaluated and keeps it (0 otherwise, so
+    /// that the checkpoint bytes are defined and a run without sleeping writes the bytes it did).
+    std::uint32_t sleep_active = 0;
 };
 
 /// True if every byte of `h` is zero (a default-constructed history). The force loop resets a

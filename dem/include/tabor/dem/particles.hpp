@@ -31,6 +31,10 @@ struct Particles {
     /// clump's principal frame (zero for a free sphere).
     std::vector<std::int32_t> clump;
     std::vector<Vec3> body_offset;
+    /// Sleeping settled particles (Simulation::Sleep, off by default): 1 while asleep (at rest,
+    /// not integrated); calm_steps counts the consecutive steps it met the sleep criterion.
+    std::vector<std::uint8_t> asleep;
+    std::vector<std::uint32_t> calm_steps;
 
     std::size_t size() const { return id.size(); }
 
@@ -53,6 +57,8 @@ struct Particles {
         torque.push_back({});
         clump.push_back(-1);
         body_offset.push_back({});
+        asleep.push_back(0);
+        calm_steps.push_back(0);
     }
 
     /// Keep the particles for which keep[i] is true, preserving order.
@@ -64,11 +70,13 @@ struct Particles {
             inertia_kg_m2[k] = inertia_kg_m2[i]; inv_mass[k] = inv_mass[i]; inv_inertia[k] = inv_inertia[i];
             x[k] = x[i]; v[k] = v[i]; omega[k] = omega[i]; force[k] = force[i]; torque[k] = torque[i];
             clump[k] = clump[i]; body_offset[k] = body_offset[i];
+            asleep[k] = asleep[i]; calm_steps[k] = calm_steps[i];
             ++k;
         }
         id.resize(k); species.resize(k); radius_m.resize(k); mass_kg.resize(k); inertia_kg_m2.resize(k);
         inv_mass.resize(k); inv_inertia.resize(k); x.resize(k); v.resize(k); omega.resize(k);
         force.resize(k); torque.resize(k); clump.resize(k); body_offset.resize(k);
+        asleep.resize(k); calm_steps.resize(k);
     }
 
     /// Reorder: the particle at index k afterwards is the one at index order[k] before (`order` a
@@ -79,6 +87,7 @@ struct Particles {
         permute_array(inv_inertia, order); permute_array(x, order); permute_array(v, order);
         permute_array(omega, order); permute_array(force, order); permute_array(torque, order);
         permute_array(clump, order); permute_array(body_offset, order);
+        permute_array(asleep, order); permute_array(calm_steps, order);
     }
 
     bool is_member(std::size_t i) const { return clump[i] >= 0; }

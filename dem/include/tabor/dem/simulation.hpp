@@ -118,6 +118,38 @@ public:
         std::uint64_t samples = 0;
     } stiffness_check;
 
+    /// Sleeping settled particles: an ACCELERATOR, OFF by default (run.sleep). A free sphere falls
+    /// asleep once its speed |v| + |ω| r stayed below `speed_m_s` for `after_s` without a break
+    /// while it touched a particle or a wall, or once it sat exactly at rest (v = ω = F = τ = 0:
+    /// the skip then leaves it bitwise as integration would). Staying that slow for the window
+    /// bounds its mean acceleration by 2 speed_m_s / after_s; under gravity g a free particle
+    /// cannot pass when g after_s > 2 speed_m_s (defaults: 4.9e-4 > 2e-4 m/s). There is no force
+    /// criterion: a particle at rest in a bed still vibrates in its contacts (acceleration ω_c v
+    /// at the contact frequency ω_c), and type A rolling resistance chatters at rest.
+    /// Asleep it keeps its position with v = ω = 0 and is not integrated; the pairs of two
+    /// sleepers are not evaluated (their histories and contact status stay as they were); a pair
+    /// with one sleeper, and every wall contact, are evaluated as usual (so wall loads stay
+    /// complete), the sleeper acting as a fixed body. It wakes when a particle faster than
+    /// `speed_m_s` or a moving geometry touches it: if it had frozen sleeper pairs its force and
+    /// torque are zeroed (a body at rest is in equilibrium, and the sum lacked them), otherwise
+    /// the sum is complete and it gets the half kick it missed (so a particle that slept exactly
+    /// at rest goes on bitwise as without sleeping: tests/dem/test_sleep.cpp); and
+    /// everybody wakes at compute_forces() (a stage start, positions set from outside) and
+    /// remove_particles(). Clump members never sleep. What it costs in physics: motion slower
+    /// than speed_m_s of a particle whose neighbours are all that slow stops (creep), and a
+    /// sleeper's contact forces with other sleepers are frozen. Validation: README, Speed.
+    struct Sleep {
+        bool enabled = false;
+        double speed_m_s = 1e-4;
+        double after_s = 5e-5;
+    } sleep;
+    /// Particles asleep now (0 when sleep is off).
+    std::size_t asleep_count() const { return asleep_count_; }
+    /// Particle-steps skipped so far by sleeping (in this process).
+    double asleep_particle_steps() const { return asleep_particle_steps_; }
+    /// Wake every sleeper (force and torque zeroed).
+    void wake_all();
+
     // ---- state -------------------------------------------------------------------------------
     Particles particles;
     double time = 0.0;
@@ -222,6 +254,7 @@ private:
     void compute_wall_forces();
     std::string describe_contacts(std::size_t i) const;
     void measure_stiffness();
+    void update_sleep();
 
     bool dirty_ = true;
     bool initialized_ = false;
@@ -229,6 +262,14 @@ private:
     std::string law_error_;  ///< first tabulated-law error of a force evaluation (thrown after the loop)
     std::size_t pair_contacts_ = 0;
     std::size_t spatial_sorts_ = 0;
+    std::size_t asleep_count_ = 0;
+    double asleep_particle_steps_ = 0.0;
+    /// per inner pair: 1 if it carried a force at its latest evaluation (a pair of two sleepers
+    /// keeps the value it had when the second fell asleep)
+    std::vector<std::uint8_t> inner_active_;
+    std::vector<std::uint8_t> wake_;        ///< per particle: touched by a mover this step (sleep)
+    std::vector<std::uint8_t> touching_;    ///< per particle: 1 if a pair touched it this step (sleep)
+    std::vector<std::uint8_t> wall_touch_;  ///< per particle: 1 a wall touched it, 3 a moving one (sleep)
     // scratch (kept between steps: no allocation in the step loop once sizes settle)
     /// force and the torques on i and j of one pair (i = the pair's i, the lower id)
     struct PairWrench {
