@@ -62,6 +62,7 @@ std::vector<std::string> timeseries_columns(const Simulation& sim) {
         for (const char* k : {"force_x_n", "force_y_n", "force_z_n", "torque_x_nm", "torque_y_nm", "torque_z_nm", "position_x_m",
                               "position_y_m", "position_z_m"})
             c.push_back(g->name() + "_" + k);
+    if (sim.sleep.enabled) c.push_back("asleep");  // (last: the geometry columns keep their indices)
     return c;
 }
 
@@ -79,6 +80,7 @@ std::vector<double> timeseries_row(const Simulation& sim, std::uint64_t stage) {
         const Vec3 f = g->force(), m = g->torque(), x = g->position();
         for (double v : {f.x, f.y, f.z, m.x, m.y, m.z, x.x, x.y, x.z}) r.push_back(v);
     }
+    if (sim.sleep.enabled) r.push_back(static_cast<double>(sim.asleep_count()));
     return r;
 }
 

@@ -16,6 +16,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -25,6 +28,7 @@
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
 #include "support/bitwise.hpp"
+#include "support/run_file.hpp"
 
 using namespace tabor;
 using dem::Vec3;
@@ -236,4 +240,77 @@ TEST(Sleep, RestartAndThreadsAreBitwiseWithSleepers) {
     EXPECT_TRUE(same_bytes(two->particles.asleep, ref->particles.asleep));
     omp_set_num_threads(saved);
 #endif
+}
+
+// Through the runner: with [run.sleep] on, the time series gains a last column `asleep` and the
+// summary a `sleep` block; spheres of a static fill in zero gravity sit exactly at rest, so all of
+// them sleep (the count is known); and a run stopped and restarted from its checkpoint writes the
+// same time series byte for byte as the uninterrupted one.
+TEST(Sleep, RunnerReportsSleepersAndRestartsBitwise) {
+    const auto dir = std::filesystem::temp_directory_path() / "tabor_test_sleep_runner";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "fill.toml";
+    std::ofstream(file) << R"(
+[run]
+name = "sleep_fill"
+seed = 3
+timestep_s = 1e-7
+[run.sleep]
+enabled = true
+after_s = 1e-6
+
+[domain]
+min_m = [0.0, 0.0, 0.0]
+max_m = [4e-3, 4e-3, 4e-3]
+
+[output]
+timeseries_interval_s = 2e-6
+checkpoint_interval_s = 0.0
+vtk = false
+
+[[materials]]
+name = "pa6"
+youngs_modulus_pa = 3.4e9
+poisson_ratio = 0.35
+density_kg_m3 = 1140.0
+
+[[species]]
+name = "powder"
+material = "pa6"
+size_distribution = { kind = "mono", diameter_m = 2e-4 }
+
+[[interactions]]
+between = ["powder", "powder"]
+normal_model = "hertz"
+restitution = 0.5
+sliding_friction = 0.5
+
+[[factories]]
+name = "fill"
+kind = "static"
+species = "powder"
+region = { kind = "box", min_m = [0.5e-3, 0.5e-3, 0.5e-3], max_m = [3.5e-3, 3.5e-3, 3.5e-3] }
+count = 30
+
+[[stages]]
+name = "rest"
+gravity_m_s2 = [0.0, 0.0, 0.0]
+factories = ["fill"]
+max_duration_s = 1e-4
+)";
+    const auto a = tabor::test::run_file(file, dir / "a", 1);
+    ASSERT_EQ(a.status, dem::RunStatus::finished) << a.message;
+    const std::string series = tabor::test::read_file(dir / "a" / "timeseries.csv");
+    const std::string header = series.substr(0, series.find('\n'));
+    EXPECT_EQ(header.substr(header.rfind(',') + 1), "asleep");
+    const std::string last = series.substr(series.rfind('\n', series.size() - 2) + 1);
+    EXPECT_EQ(std::stod(last.substr(last.rfind(',') + 1)), 30.0) << "all 30 spheres sit exactly at rest: " << last;
+    EXPECT_NE(tabor::test::read_file(dir / "a" / "summary.json").find("\"asleep_at_end\""), std::string::npos);
+    const auto b1 = tabor::test::run_file(file, dir / "b", 1, 200);
+    ASSERT_EQ(b1.status, dem::RunStatus::step_limit) << b1.message;
+    const auto b2 = tabor::test::run_file(file, dir / "b", 1, 0, (dir / "b" / "checkpoint.tabor").string());
+    ASSERT_EQ(b2.status, dem::RunStatus::finished) << b2.message;
+    EXPECT_EQ(tabor::test::read_file(dir / "b" / "timeseries.csv"), series);
+    std::filesystem::remove_all(dir);
 }
