@@ -69,6 +69,32 @@ public:
         for (const auto& s : r.sectors) angles.push_back(s.valid ? nlohmann::json(s.angle_deg) : nlohmann::json(nullptr));
         j["heap_sector_angles_deg"] = angles;
 
+        // Was the heap at rest when measured? The protocol's closing rest stages (those that stop
+        // on kinetic energy or speed, after its last stage that does not) must have ended on their
+        // criterion; one that ended at its max_duration_s did not see it met (session 8: none of
+        // the quick heap's did). Reported, not judged: heap_ok is about the geometry.
+        const Simulation& sim = run.scenario.sim;
+        j["final_translational_kinetic_energy_j"] = sim.translational_kinetic_energy();
+        j["final_max_speed_m_s"] = sim.max_speed();
+        bool at_rest = true;
+        int rest_stages = 0;
+        nlohmann::json unmet = nlohmann::json::array();
+        for (auto rec = run.stages.rbegin(); rec != run.stages.rend(); ++rec) {
+            const auto it = std::find_if(run.scenario.stages.begin(), run.scenario.stages.end(), [&](const Stage& st) { return st.name == rec->name; });
+            const bool rest = it != run.scenario.stages.end() && std::any_of(it->stop.begin(), it->stop.end(), [](const StopCondition& c) {
+                return c.kind == StopCondition::Kind::kinetic_energy || c.kind == StopCondition::Kind::max_speed;
+            });
+            if (!rest) break;
+            ++rest_stages;
+            if (rec->end_reason.rfind("max_duration_s", 0) == 0) {
+                at_rest = false;
+                unmet.insert(unmet.begin(), rec->name);
+            }
+        }
+        j["heap_rest_stages"] = rest_stages;
+        j["heap_at_rest"] = rest_stages > 0 ? nlohmann::json(at_rest) : nlohmann::json(nullptr);  // null: no rest stage to judge by
+        if (!unmet.empty()) j["heap_rest_unmet_stages"] = unmet;
+
         // profile file: per sector the plain "highest top per radial bin" points (for plotting;
         // the fit itself uses measure_heap's near-equal-area cells) and the fitted line
         const double w = r.radial_bin_m > 0 ? r.radial_bin_m : 1e-4;

@@ -82,6 +82,18 @@ TEST(ScenarioDrivers, HeapQuickReadout) {
     EXPECT_GT(s.at("heap_base_radius_m").get<double>(), 0.0);
     EXPECT_LT(s.at("heap_base_radius_m").get<double>(), 1.2e-3);
     EXPECT_GT(s.at("particles").get<int>(), 0);
+    // the rest report agrees with the stage records of the same summary (the closing stages 2
+    // and 3 stop on kinetic energy and speed; the base stage's criterion does not count, the pour
+    // follows it)
+    ASSERT_EQ(s.at("heap_rest_stages").get<int>(), 2);
+    bool met = true;
+    for (const auto& st : s.at("stages"))
+        if ((st.at("name") == "rest_energy" || st.at("name") == "rest_speed") &&
+            st.at("end_reason").get<std::string>().rfind("max_duration_s", 0) == 0)
+            met = false;
+    EXPECT_EQ(s.at("heap_at_rest").get<bool>(), met);
+    EXPECT_EQ(s.contains("heap_rest_unmet_stages"), !met);
+    EXPECT_GE(s.at("final_max_speed_m_s").get<double>(), 0.0);
     EXPECT_TRUE(fs::exists(out / "heap_profile.json"));
     if (fs::exists("/usr/bin/python3")) {
         EXPECT_TRUE(s.at("heap_figure").contains("file")) << s.at("heap_figure").dump();
