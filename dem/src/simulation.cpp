@@ -299,10 +299,7 @@ void Simulation::build_inner_pairs() {
         inner_j_[sl] = neighbors.pj[inner_pairs_[sl]];
         inner_history_[sl] = neighbors.history[inner_pairs_[sl]];
     }
-    if (sleep.enabled) {
-        inner_active_.resize(inner_pairs_.size());
-        for (std::size_t sl = 0; sl < inner_pairs_.size(); ++sl) inner_active_[sl] = inner_history_[sl].sleep_active ? 1 : 0;
-    }
+    inner_active_.clear();  // remade from the histories by the next force evaluation (sleep)
     inner_history_live_ = true;
     plan_chunks_ = 0;
     inner_x_ref_ = p.x;
@@ -548,7 +545,7 @@ void Simulation::compute_pair_forces() {
     const int chunks = static_cast<long>(ninner) > kParallelMin ? thread_count() : 1;
     if (plan_chunks_ != chunks) plan_force_chunks(chunks);
     const bool sleeping = sleep.enabled;
-    if (sleeping && inner_active_.size() != ninner) {  // sleeping turned on after the inner pairs were made
+    if (sleeping && inner_active_.size() != ninner) {  // inner pairs remade (or sleeping just turned on)
         inner_active_.resize(ninner);
         for (std::size_t sl = 0; sl < ninner; ++sl) inner_active_[sl] = inner_history_[sl].sleep_active ? 1 : 0;
     }

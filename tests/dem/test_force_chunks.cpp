@@ -18,13 +18,14 @@
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
 #include "support/bitwise.hpp"
+#include "support/lattice_laws.hpp"
 
 using namespace tabor;
 using dem::Vec3;
 
 namespace {
 
-const dem::Material kPa6{"pa6", 3.4e8, 0.35, 1140.0};
+const dem::Material& kPa6 = test::kPa6Soft;
 
 /// 8 × 8 × 10 spheres (R = 34–37 µm) on a 70 µm lattice above a floor, periodic in x and y:
 /// neighbours overlap by up to 4 µm, so contacts (adhesive, frictional, rolling) exist from the
@@ -37,20 +38,9 @@ std::unique_ptr<dem::Simulation> lattice_bed() {
     sim->domain.hi = {8 * a, 8 * a, 1.5e-3};
     sim->domain.periodic[0] = sim->domain.periodic[1] = true;
     sim->geometries.push_back(std::make_unique<dem::Plane>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, "floor", 0));
-    sim->table = dem::InteractionTable({kPa6}, {dem::Material{"steel", 2e11, 0.3, 7800.0}});
-    dem::Interaction pp;
-    pp.normal = dem::NormalModel::jkr_edem_v1;
-    pp.work_of_adhesion_j_m2 = 0.02;
-    pp.restitution = 0.5;
-    pp.sliding_friction = 0.5;
-    pp.rolling_friction = 0.1;
-    sim->table.set_pair(0, 0, pp);
-    dem::Interaction pw;
-    pw.normal = dem::NormalModel::hertz;
-    pw.restitution = 0.5;
-    pw.sliding_friction = 0.4;
-    pw.rolling_friction = 0.1;
-    sim->table.set_wall(0, 0, pw);
+    sim->table = dem::InteractionTable({kPa6}, {test::kSteel});
+    sim->table.set_pair(0, 0, test::adhesive_pair());
+    sim->table.set_wall(0, 0, test::hertz_wall());
     sim->gravity = {0, 0, -9.81};
     sim->timestep_fraction = 0.2;
     std::mt19937_64 rng(11);

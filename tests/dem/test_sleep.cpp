@@ -28,6 +28,7 @@
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
 #include "support/bitwise.hpp"
+#include "support/lattice_laws.hpp"
 #include "support/run_file.hpp"
 
 using namespace tabor;
@@ -37,26 +38,7 @@ using test::same_bytes;
 
 namespace {
 
-const dem::Material kPa6{"pa6", 3.4e8, 0.35, 1140.0};
-
-dem::Interaction adhesive_pair() {
-    dem::Interaction pp;
-    pp.normal = dem::NormalModel::jkr_edem_v1;
-    pp.work_of_adhesion_j_m2 = 0.02;
-    pp.restitution = 0.5;
-    pp.sliding_friction = 0.5;
-    pp.rolling_friction = 0.1;
-    return pp;
-}
-
-dem::Interaction hertz_wall() {
-    dem::Interaction pw;
-    pw.normal = dem::NormalModel::hertz;
-    pw.restitution = 0.5;
-    pw.sliding_friction = 0.4;
-    pw.rolling_friction = 0.1;
-    return pw;
-}
+const dem::Material& kPa6 = test::kPa6Soft;
 
 /// Two layers of spheres (R = 35 µm) on a floor, periodic in x and y: a square layer (lattice
 /// 70 µm, neighbours just touching) 0.1 µm above the floor and a second layer in its hollows
@@ -71,9 +53,9 @@ std::unique_ptr<dem::Simulation> pyramid_bed(bool sleep, int cells = 8) {
     sim->domain.hi = {cells * a, cells * a, 1.5e-3};
     sim->domain.periodic[0] = sim->domain.periodic[1] = true;
     sim->geometries.push_back(std::make_unique<dem::Plane>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, "floor", 0));
-    sim->table = dem::InteractionTable({kPa6}, {dem::Material{"steel", 2e11, 0.3, 7800.0}});
+    sim->table = dem::InteractionTable({kPa6}, {test::kSteel});
     sim->timestep_fraction = 0.2;
-    dem::Interaction pp = adhesive_pair(), pw = hertz_wall();
+    dem::Interaction pp = test::adhesive_pair(), pw = test::hertz_wall();
     // Rings down to ~1e-13 m/s within 10 000 steps. Not with type A rolling resistance (μr = 0.1)
     // and sliding friction together: speeds then grow to 2 cm/s in 35 000 steps (about √(2gh) of
     // a fall by one layer), not a bed at rest; sleeping is about rest.
@@ -107,7 +89,7 @@ TEST(Sleep, ExactRestSleepersGoOnBitwiseAsWithoutSleeping) {
         sim->domain.lo = {-1e-3, -1e-3, -1e-3};
         sim->domain.hi = {1e-3, 1e-3, 1e-3};
         sim->table = dem::InteractionTable({kPa6}, {});
-        sim->table.set_pair(0, 0, adhesive_pair());
+        sim->table.set_pair(0, 0, test::adhesive_pair());
         sim->timestep_fraction = 0.2;
         sim->sleep.enabled = sleep;
         sim->sleep.speed_m_s = 1e-12;
