@@ -34,13 +34,16 @@ test: build
 # bench: Tabor at N = 2 000 and 20 000 on 1 and 2 threads, unsorted and with the spatial sort (the
 # default of tabor run); the cost per particle-step against N
 # (the N = 2 000 bed tiled up to 7 x 7 = 98 000 particles); then LAMMPS and LIGGGHTS on the same
-# beds, ending with the `ratio tabor/<peer> N=... threads=1: R` lines. About 20 min on 2 cores
-# once the beds are cached (preparing them the first time: about 30 min more).
+# beds, ending with the `ratio tabor/<peer> N=... threads=1: R` lines; last, the three codes' cost
+# against N on the N = 2 000 bed tiled 1x1, 3x3 and 7x7 (`scaling <code> ...` lines). About 30 min
+# on 2 cores once the beds are cached (preparing them the first time: about 30 min more).
 bench: build
 	@scripts/install_deps.sh core bench
 	cd $(BUILD) && ./bench/bench_settle --cache bench_cache --n 2000,20000 --threads 1,2 --steps 2000 --repeats 3 --sort both
 	cd $(BUILD) && ./bench/bench_settle --cache bench_cache --n 2000 --tiles 1,2,3,5,7 --threads 1 --steps 1000 --repeats 3
 	/usr/bin/python3 bench/peers/run_peers.py --n 2000,20000 --steps 2000 --repeats 5 --bench $(BUILD)/bench/bench_settle \
+	    --cache $(BUILD)/bench_cache --workdir $(BUILD)/bench_peers
+	/usr/bin/python3 bench/peers/run_peers.py --n 2000 --tiles 1,3,7 --steps 1000 --repeats 3 --bench $(BUILD)/bench/bench_settle \
 	    --cache $(BUILD)/bench_cache --workdir $(BUILD)/bench_peers
 
 clean:

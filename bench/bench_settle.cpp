@@ -269,7 +269,7 @@ double measure(const std::vector<std::byte>& image, const std::function<std::uni
         omp_set_num_threads(static_cast<int>(t));
 #endif
         std::vector<double> rates;
-        double contacts = 0.0, list_pairs = 0.0;
+        double contacts = 0.0, list_pairs = 0.0, inner_pairs = 0.0;
         for (long r = 0; r < repeats; ++r) {
             const double rss0 = resident_bytes();
             auto s = make();
@@ -287,6 +287,7 @@ double measure(const std::vector<std::byte>& image, const std::function<std::uni
             rates.push_back(static_cast<double>(n) * steps / wall);
             contacts = 2.0 * s->pair_contacts() / n;
             list_pairs = 2.0 * s->neighbors.pair_count() / n;
+            inner_pairs = 2.0 * s->inner_pair_count() / n;
             bytes_per_particle = std::max(bytes_per_particle, (resident_bytes() - rss0) / n);  // upper bound: allocator slack
         }
         std::sort(rates.begin(), rates.end());
@@ -297,8 +298,8 @@ double measure(const std::vector<std::byte>& image, const std::function<std::uni
                                    std::to_string(med / static_cast<double>(shape.members.size())) + ")"
                              : "";
         std::printf("tabor settle N=%ld threads=%ld contacts/particle=%.2f list-pairs/particle=%.2f particle-steps/s=%.4g "
-                    "ns/particle-step=%.1f memory<=%.0fB/particle (median of %ld x %ld steps%s%s)%s%s\n",
-                    n, t, contacts, list_pairs, med, 1e9 / med, bytes_per_particle, repeats, steps, what.c_str(),
+                    "ns/particle-step=%.1f memory<=%.0fB/particle inner-pairs/particle=%.2f (median of %ld x %ld steps%s%s)%s%s\n",
+                    n, t, contacts, list_pairs, med, 1e9 / med, bytes_per_particle, inner_pairs, repeats, steps, what.c_str(),
                     sort ? ", spatial sort" : ", unsorted",
                     t == threads.front() ? "" : (" speed-up " + std::to_string(med / base_rate)).c_str(), clump_rate.c_str());
         std::fflush(stdout);

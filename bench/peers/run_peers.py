@@ -3,7 +3,7 @@
 
     /usr/bin/python3 bench/peers/run_peers.py [--n 2000[,20000]] [--steps 1000] [--repeats 3]
         [--timeout 600] [--bench build/bench/bench_settle] [--cache build/bench_cache]
-        [--workdir build/bench_peers] [--lmp lmp] [--liggghts liggghts]
+        [--workdir build/bench_peers] [--lmp lmp] [--liggghts liggghts] [--tiles 1,3,7]
 
 For each N: `bench_settle --export` writes workdir/bed_N.data (LAMMPS data file, atom_style
 sphere, with velocities) and workdir/bed_N.json (dt, material, floor, gravity); the script writes
@@ -17,6 +17,12 @@ N·S/X. It prints a table (median and range over the rounds) and the lines
 round (this VM's speed drifts by up to 1.6× for minutes at a time: runs next to each other in
 time compare best). A peer that fails prints
 its error tail; the others go on.
+
+--tiles K1,K2,... (with one --n): the cost per particle-step against N for all three codes. The
+N bed is repeated K x K times side by side in its periodic x-y box (Tabor: `bench_settle --tiles K`;
+LAMMPS and LIGGGHTS: a data file of the tiled bed, tile_data_file), each size in interleaved rounds as above;
+it prints ns/particle-step per code and size and one line per code,
+`scaling <code> N=2000..98000 threads=1: ns/particle-step A..B, largest/smallest R`.
 
 Where the physics differ (a speed figure compares laws of different cost):
 - Tabor: JKR after EDEM V1 between particles (w = 4e-3 J/m², EDEM Γ = 2e-3), Hertz–Mindlin
@@ -72,7 +78,7 @@ def parse_args(argv):
          "bench": os.path.join(ROOT, "build", "bench", "bench_settle"),
          "cache": os.path.join(ROOT, "build", "bench_cache"),
          "workdir": os.path.join(ROOT, "build", "bench_peers"),
-         "lmp": "lmp", "liggghts": "liggghts"}
+         "lmp": "lmp", "liggghts": "liggghts", "tiles": ""}
     i = 1
     while i < len(argv):
         k = argv[i]
@@ -85,6 +91,10 @@ def parse_args(argv):
     a["n"] = [int(x) for x in a["n"].split(",") if x]
     for k in ("steps", "repeats", "timeout"):
         a[k] = int(a[k])
+    a["tiles"] = [int(x) for x in a["tiles"].split(",") if x]
+    if a["tiles"] and (len(a["n"]) != 1 or min(a["tiles"]) < 1):
+        sys.stderr.write("run_peers: --tiles needs one --n and tile counts >= 1\n")
+        sys.exit(2)
     return a
 
 
@@ -108,6 +118,45 @@ def tail(text, lines=15):
 
 def effective_modulus(e1, nu1, e2, nu2):
     return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2)
+
+
+def tile_data_file(src, dst, k):
+    """Write the LAMMPS data file `src` (atom_style sphere, with Velocities, as bench_settle
+    --export writes it) repeated k x k times side by side in x and y: the box grows to k Lx by
+    k Ly, copy (ix, iy) is shifted by (ix Lx, iy Ly) and numbered after the copies before it.
+    (LIGGGHTS 3.8's `replicate` refuses every argument list, so both peers read this file.)"""
+    with open(src) as f:
+        lines = f.read().splitlines()
+    box, atoms, vels, section = {}, [], [], None
+    for l in lines[1:]:
+        t = l.split()
+        if len(t) == 4 and t[2:] in (["xlo", "xhi"], ["ylo", "yhi"], ["zlo", "zhi"]):
+            box[t[2][0]] = (float(t[0]), float(t[1]))
+        elif t[:1] == ["Atoms"]:
+            section = atoms
+        elif t[:1] == ["Velocities"]:
+            section = vels
+        elif t and section is not None:
+            section.append(t)
+    n = len(atoms)
+    if n == 0 or len(vels) != n or set(box) != {"x", "y", "z"}:
+        raise ValueError("%s: expected a box, an Atoms and a Velocities section of equal length" % src)
+    lx, ly = box["x"][1] - box["x"][0], box["y"][1] - box["y"][0]
+    out = ["%s (tiled %d x %d by run_peers.py)" % (lines[0], k, k), "", "%d atoms" % (n * k * k), "1 atom types", "",
+           "%.17g %.17g xlo xhi" % (box["x"][0], box["x"][0] + k * lx),
+           "%.17g %.17g ylo yhi" % (box["y"][0], box["y"][0] + k * ly),
+           "%.17g %.17g zlo zhi" % box["z"], "", "Atoms # sphere", ""]
+    copies = [(ix, iy) for iy in range(k) for ix in range(k)]
+    for c, (ix, iy) in enumerate(copies):
+        for t in atoms:  # id type diameter density x y z
+            out.append("%d %s %s %s %.17g %.17g %s" % (int(t[0]) + c * n, t[1], t[2], t[3],
+                                                       float(t[4]) + ix * lx, float(t[5]) + iy * ly, t[6]))
+    out += ["", "Velocities", ""]
+    for c in range(len(copies)):
+        for t in vels:
+            out.append(" ".join([str(int(t[0]) + c * n)] + t[1:]))
+    with open(dst, "w") as f:
+        f.write("\n".join(out) + "\n")
 
 
 def lammps_input(cfg, steps):
@@ -217,19 +266,61 @@ def time_peer_once(name, exe, infile, workdir, timeout):
     return atoms * steps / x, last_contacts(out, atoms), None
 
 
-def time_tabor_once(a, n):
+def time_tabor_once(a, n, tiles=0):
+    extra = ["--tiles", str(tiles)] if tiles else []
     rc, out = run([a["bench"], "--n", str(n), "--threads", "1", "--steps", str(a["steps"]),
-                   "--repeats", "1", "--cache", a["cache"]], ROOT, a["timeout"])
+                   "--repeats", "1", "--cache", a["cache"]] + extra, ROOT, a["timeout"])
     m = TABOR_RE.search(out)
     if rc == 0 and m:
         return float(m.group(4)), float(m.group(3)), None
     return None, None, "tabor failed (rc %d):\n%s" % (rc, tail(out))
 
 
+def interleaved_rounds(codes, repeats, label):
+    """Run every code once per round, in an order rotated from round to round, so that a drift
+    of the machine's speed (this VM switches between two speeds for minutes at a time) reaches
+    all codes alike. Returns (rates per code, contacts per code, failed codes)."""
+    names = list(codes)
+    rates = {k: [] for k in names}
+    contacts, failed = {}, set()
+    for r in range(repeats):
+        order = names[r % len(names):] + names[:r % len(names)]
+        for name in order:
+            if name in failed:
+                continue
+            rate, c, err = codes[name]()
+            if err:
+                print(err)
+                failed.add(name)
+                continue
+            rates[name].append(rate)
+            if c is not None:
+                contacts[name] = c
+        sys.stderr.write("run_peers: %s round %d/%d: %s\n" % (label, r + 1, repeats, ", ".join(
+            "%s %.3g" % (k, rates[k][-1]) for k in names if k not in failed and len(rates[k]) == r + 1)))
+    return rates, contacts, failed
+
+
+def peer_codes(a, cfg, n, tiles):
+    """The three codes on the N bed repeated tiles x tiles times (1: the bed itself)."""
+    codes = {"tabor": lambda: time_tabor_once(a, n, tiles if a["tiles"] else 0)}
+    suffix = "_x%d" % tiles if tiles > 1 else ""
+    if tiles > 1:
+        cfg = dict(cfg, data_file="bed_%d%s.data" % (n, suffix))
+        tile_data_file(os.path.join(a["workdir"], "bed_%d.data" % n), os.path.join(a["workdir"], cfg["data_file"]), tiles)
+    for name, exe, make in (("lammps", a["lmp"], lammps_input), ("liggghts", a["liggghts"], liggghts_input)):
+        infile = os.path.join(a["workdir"], "in.%s_%d%s" % (name, n, suffix))
+        with open(infile, "w") as f:
+            f.write(make(cfg, a["steps"]))
+        codes[name] = (lambda name=name, exe=exe, infile=infile:
+                       time_peer_once(name, exe, os.path.basename(infile), a["workdir"], a["timeout"]))
+    return codes
+
+
 def main():
     a = parse_args(sys.argv)
     os.makedirs(a["workdir"], exist_ok=True)
-    rows, ratios = [], []
+    rows, ratios, scaling = [], [], []
     for n in a["n"]:
         rc, out = run([a["bench"], "--n", str(n), "--threads", "1", "--steps", "1", "--repeats", "1",
                        "--cache", a["cache"], "--export", a["workdir"]], ROOT, 3 * 3600)
@@ -239,48 +330,33 @@ def main():
             continue
         with open(cfg_path) as f:
             cfg = json.load(f)
-        codes = {"tabor": lambda: time_tabor_once(a, n)}
-        for name, exe, make in (("lammps", a["lmp"], lammps_input), ("liggghts", a["liggghts"], liggghts_input)):
-            infile = os.path.join(a["workdir"], "in.%s_%d" % (name, n))
-            with open(infile, "w") as f:
-                f.write(make(cfg, a["steps"]))
-            codes[name] = (lambda name=name, exe=exe, infile=infile:
-                           time_peer_once(name, exe, os.path.basename(infile), a["workdir"], a["timeout"]))
-        # Interleaved rounds: each round runs every code once, in an order rotated from round to
-        # round, so that a drift of the machine's speed (this VM switches between two speeds for
-        # minutes at a time) reaches all codes alike; a ratio is taken within each round, where
-        # the runs lie next to each other in time, and its median over the rounds is printed.
-        names = list(codes)
-        rates = {k: [] for k in names}
-        contacts, failed = {}, set()
-        for r in range(a["repeats"]):
-            order = names[r % len(names):] + names[:r % len(names)]
-            for name in order:
-                if name in failed:
-                    continue
-                rate, c, err = codes[name]()
-                if err:
-                    print(err)
-                    failed.add(name)
-                    continue
-                rates[name].append(rate)
-                if c is not None:
-                    contacts[name] = c
-            sys.stderr.write("run_peers: N=%d round %d/%d: %s\n" % (n, r + 1, a["repeats"], ", ".join(
-                "%s %.3g" % (k, rates[k][-1]) for k in names if k not in failed and len(rates[k]) == r + 1)))
-        for name in names:
-            if name not in failed and rates[name]:
-                rows.append((name, n, statistics.median(rates[name]), contacts.get(name), min(rates[name]), max(rates[name])))
-        if "tabor" not in failed:
-            for peer in ("lammps", "liggghts"):
-                if peer not in failed and rates[peer]:
-                    per_round = [t / p for t, p in zip(rates["tabor"], rates[peer])]
-                    ratios.append("ratio tabor/%s N=%d threads=1: %.2f (per round %s)" % (
-                        peer, n, statistics.median(per_round), ", ".join("%.2f" % x for x in per_round)))
-    print("%-9s %7s %8s %18s %24s %20s" % ("code", "N", "threads", "particle-steps/s", "range over rounds", "contacts/particle"))
+        # A ratio is taken within each round, where the runs lie next to each other in time, and
+        # its median over the rounds is printed.
+        for tiles in (a["tiles"] or [1]):
+            nk = n * tiles * tiles
+            rates, contacts, failed = interleaved_rounds(peer_codes(a, cfg, n, tiles), a["repeats"], "N=%d" % nk)
+            for name in rates:
+                if name not in failed and rates[name]:
+                    rows.append((name, nk, statistics.median(rates[name]), contacts.get(name), min(rates[name]), max(rates[name])))
+            if "tabor" not in failed:
+                for peer in ("lammps", "liggghts"):
+                    if peer not in failed and rates[peer]:
+                        per_round = [t / p for t, p in zip(rates["tabor"], rates[peer])]
+                        ratios.append("ratio tabor/%s N=%d threads=1: %.2f (per round %s)" % (
+                            peer, nk, statistics.median(per_round), ", ".join("%.2f" % x for x in per_round)))
+    print("%-9s %7s %8s %18s %24s %20s %18s" % ("code", "N", "threads", "particle-steps/s", "range over rounds",
+                                               "contacts/particle", "ns/particle-step"))
     for code, n, rate, c, lo, hi in rows:
-        print("%-9s %7d %8d %18.4g %24s %20s" % (code, n, 1, rate, "%.3g-%.3g" % (lo, hi), "%.2f" % c if c is not None else "n/a"))
-    for r in ratios:
+        print("%-9s %7d %8d %18.4g %24s %20s %18.1f" % (code, n, 1, rate, "%.3g-%.3g" % (lo, hi),
+                                                       "%.2f" % c if c is not None else "n/a", 1e9 / rate))
+    if len(a["tiles"]) > 1:
+        for code in ("tabor", "lammps", "liggghts"):
+            pts = sorted((n, 1e9 / rate) for c, n, rate, _, _, _ in rows if c == code)
+            if len(pts) > 1:
+                costs = [x for _, x in pts]
+                scaling.append("scaling %s N=%d..%d threads=1: ns/particle-step %.1f..%.1f, largest/smallest %.2f" % (
+                    code, pts[0][0], pts[-1][0], min(costs), max(costs), max(costs) / min(costs)))
+    for r in ratios + scaling:
         print(r)
     return 0
 

@@ -28,6 +28,20 @@ RollingModel parse_rolling_model(std::string_view name) {
                                 "' (expected one of: none, type_a, type_c)");
 }
 
+SlipRule parse_slip_rule(std::string_view name) {
+    if (name == "spring_carries_cap") return SlipRule::spring_carries_cap;
+    if (name == "spring_capped") return SlipRule::spring_capped;
+    throw std::invalid_argument("unknown slip rule '" + std::string(name) + "' (expected one of: spring_carries_cap, spring_capped)");
+}
+
+std::string_view to_string(SlipRule r) {
+    switch (r) {
+        case SlipRule::spring_carries_cap: return "spring_carries_cap";
+        case SlipRule::spring_capped: return "spring_capped";
+    }
+    return "?";
+}
+
 std::string_view to_string(NormalModel m) {
     switch (m) {
         case NormalModel::hertz: return "hertz";

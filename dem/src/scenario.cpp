@@ -199,6 +199,7 @@ void read_interaction_fields(const TableReader& t, InteractionChange& c) {
     if (t.has("equilibrium_distance_m")) c.equilibrium_distance_m = t.in_range("equilibrium_distance_m", 0.0, false, INFINITY, true);
     if (t.has("tabulated_tabor_tolerance")) c.tabulated_tabor_tolerance = t.in_range("tabulated_tabor_tolerance", 0.0, false, INFINITY, true);
     if (t.has("rolling_model")) c.rolling = parse_rolling_model(t.choice("rolling_model", {"none", "type_a", "type_c"}));
+    if (t.has("slip_rule")) c.slip_rule = parse_slip_rule(t.choice("slip_rule", {"spring_carries_cap", "spring_capped"}));
     // Thornton–Ning: the limiting contact pressure (Pa)
     if (t.has("yield_pressure_pa")) c.yield_pressure_pa = t.in_range("yield_pressure_pa", 0.0, true, INFINITY, true);
     // EEPA (Thakur et al. 2014): k1 in N/m^n, λ_p, n, f0 in N (≤ 0), k_adh in N/m^χ, χ
@@ -210,7 +211,7 @@ void read_interaction_fields(const TableReader& t, InteractionChange& c) {
         c.eepa_adhesion_stiffness = t.non_negative("eepa_adhesion_stiffness_n_per_m_pow_chi");
     if (t.has("eepa_adhesion_exponent")) c.eepa_adhesion_exponent = t.in_range("eepa_adhesion_exponent", 0.0, true, INFINITY, true);
     for (const char* k : {"restitution", "sliding_friction", "rolling_friction", "rolling_damping_ratio", "work_of_adhesion_j_m2",
-                          "edem_interfacial_energy_j_m2", "normal_model", "rolling_model", "yield_pressure_pa", "eepa_k1_n_per_m_pow_n",
+                          "edem_interfacial_energy_j_m2", "normal_model", "rolling_model", "slip_rule", "yield_pressure_pa", "eepa_k1_n_per_m_pow_n",
                           "eepa_plasticity_ratio", "eepa_exponent", "eepa_constant_pull_off_n", "eepa_adhesion_stiffness_n_per_m_pow_chi",
                           "eepa_adhesion_exponent", "tabulated_law_file", "equilibrium_distance_m", "tabulated_tabor_tolerance"})
         (void)t.has(k);
@@ -657,6 +658,7 @@ Interaction InteractionChange::apply(Interaction in) const {
     if (rolling_damping_ratio) in.rolling_damping_ratio = *rolling_damping_ratio;
     if (normal) in.normal = *normal;
     if (rolling) in.rolling = *rolling;
+    if (slip_rule) in.slip_rule = *slip_rule;
     if (yield_pressure_pa) in.yield_pressure_pa = *yield_pressure_pa;
     if (eepa_k1) in.eepa.k1 = *eepa_k1;
     if (eepa_plasticity_ratio) in.eepa.plasticity_ratio = *eepa_plasticity_ratio;

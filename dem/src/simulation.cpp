@@ -1073,6 +1073,7 @@ void write_interaction(BinaryWriter& w, const Interaction& in) {
         w.write_vector(t.contact_force().y());
         w.write_vector(radius(coupling::Branch::contact, t.contact_force().x()));
     }
+    w.write(static_cast<std::uint64_t>(in.slip_rule));  // checkpoint version 9
 }
 Interaction read_interaction(BinaryReader& r) {
     Interaction in;
@@ -1101,6 +1102,9 @@ Interaction read_interaction(BinaryReader& r) {
         law->source_file = in.tabulated_law_file;
         in.tabulated = std::move(law);
     }
+    const std::uint64_t slip = r.read<std::uint64_t>();
+    if (slip > static_cast<std::uint64_t>(SlipRule::spring_capped)) throw std::runtime_error("checkpoint: unknown slip rule " + std::to_string(slip));
+    in.slip_rule = static_cast<SlipRule>(slip);
     return in;
 }
 }  // namespace

@@ -41,9 +41,11 @@ nlohmann::json verification_block(const std::vector<Interaction>& used, double f
     nlohmann::json laws = nlohmann::json::array();
     bool all_within = true;
     std::set<NormalModel> seen;
-    bool tangential = false, rolling = false;
+    bool tangential = false, rolling = false, capped = false;
     for (const Interaction& in : used) {
         tangential = tangential || in.sliding_friction > 0.0;
+        // spring_capped differs from the verified rule only with tangential damping (e < 1)
+        capped = capped || (in.sliding_friction > 0.0 && in.slip_rule == SlipRule::spring_capped && in.restitution < 1.0);
         rolling = rolling || (in.rolling_friction > 0.0 && in.rolling != RollingModel::none);
         // JKR and DMT with w = 0 are Hertz in the force loop
         const bool hertz_in_disguise = in.work_of_adhesion_j_m2 <= 0.0 && (in.normal == NormalModel::jkr_edem_v1 ||
@@ -96,6 +98,13 @@ nlohmann::json verification_block(const std::vector<Interaction>& used, double f
             all_within = false;
             warnings.push_back(fmt::format("the time step is {:.3g} of the Rayleigh step, but friction and rolling resistance are verified only at {:g}",
                                            fraction, kTangentialAndRollingVerifiedFraction));
+        }
+        j["tangential_and_rolling"]["slip_rule_verified"] = !capped;
+        if (capped) {
+            j["tangential_and_rolling"]["within_verified_range"] = false;
+            all_within = false;
+            warnings.push_back("slip_rule 'spring_capped' with tangential damping has no oblique-impact reference (the verification covers "
+                               "'spring_carries_cap'): its friction results are unverified");
         }
     }
     j["within_verified_range"] = all_within;

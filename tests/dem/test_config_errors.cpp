@@ -319,6 +319,17 @@ TEST_F(ConfigErrors, NegativeFriction) {
     expect_refused(t2, "interactions[1].rolling_friction", line_of(t2, "rolling_friction = -0.01"), "a number >= 0", "-0.01");
 }
 
+TEST_F(ConfigErrors, SlipRule) {
+    const std::string t = replace(kBase, "edem_interfacial_energy_j_m2 = 2e-3", "edem_interfacial_energy_j_m2 = 2e-3\nslip_rule = \"spring_only\"");
+    expect_refused(t, "interactions[0].slip_rule", line_of(t, "slip_rule"), "one of: spring_carries_cap, spring_capped", "\"spring_only\"");
+    auto sc = accepted(replace(kBase, "edem_interfacial_energy_j_m2 = 2e-3", "edem_interfacial_energy_j_m2 = 2e-3\nslip_rule = \"spring_capped\""));
+    ASSERT_TRUE(sc);
+    EXPECT_EQ(sc->sim.table.pair_interaction(0, 0).slip_rule, SlipRule::spring_capped);
+    auto sc2 = accepted(kBase);  // the default: the verified rule
+    ASSERT_TRUE(sc2);
+    EXPECT_EQ(sc2->sim.table.pair_interaction(0, 0).slip_rule, SlipRule::spring_carries_cap);
+}
+
 TEST_F(ConfigErrors, NegativeAdhesion) {
     const std::string t = replace(kBase, "edem_interfacial_energy_j_m2 = 2e-3", "edem_interfacial_energy_j_m2 = -2e-3");
     expect_refused(t, "interactions[0].edem_interfacial_energy_j_m2", line_of(t, "edem_interfacial_energy_j_m2"), "a number >= 0", "-0.002");

@@ -29,6 +29,7 @@
 #include "tabor/dem/simulation.hpp"
 #include "support/bitwise.hpp"
 #include "support/lattice_laws.hpp"
+#include "support/pyramid_bed.hpp"
 #include "support/run_file.hpp"
 
 using namespace tabor;
@@ -47,18 +48,12 @@ const dem::Material& kPa6 = test::kPa6Soft;
 /// did not come to rest within 20 000 steps: speeds stayed near 3e-4 m/s.)
 std::unique_ptr<dem::Simulation> pyramid_bed(bool sleep, int cells = 8) {
     auto sim = std::make_unique<dem::Simulation>();
-    sim->species.push_back({"sphere", kPa6, dem::SizeDistribution::mono(70e-6)});
-    const double a = 70e-6, r = 35e-6, dz = r * std::sqrt(2.0);
-    sim->domain.lo = {0.0, 0.0, -0.1e-3};
-    sim->domain.hi = {cells * a, cells * a, 1.5e-3};
-    sim->domain.periodic[0] = sim->domain.periodic[1] = true;
-    sim->geometries.push_back(std::make_unique<dem::Plane>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, "floor", 0));
-    sim->table = dem::InteractionTable({kPa6}, {test::kSteel});
+    test::add_pyramid_bed(*sim, cells);
     sim->timestep_fraction = 0.2;
     dem::Interaction pp = test::adhesive_pair(), pw = test::hertz_wall();
     // Rings down to ~1e-13 m/s within 10 000 steps. Not with type A rolling resistance (μr = 0.1)
-    // and sliding friction together: speeds then grow to 2 cm/s in 35 000 steps (about √(2gh) of
-    // a fall by one layer), not a bed at rest; sleeping is about rest.
+    // and sliding friction together under the default slip rule: speeds then grow to 2 cm/s in
+    // 35 000 steps, energy that rule makes (test_slip_rule.cpp); sleeping is about rest.
     pp.restitution = pw.restitution = 0.1;
     pp.work_of_adhesion_j_m2 = 0.002;
     pp.rolling_friction = pw.rolling_friction = 0.0;
@@ -66,11 +61,6 @@ std::unique_ptr<dem::Simulation> pyramid_bed(bool sleep, int cells = 8) {
     sim->table.set_wall(0, 0, pw);
     sim->gravity = {0, 0, -9.81};
     sim->sleep.enabled = sleep;
-    for (int k = 0; k < 2; ++k) {
-        const double shift = (k % 2) ? 0.0 : 0.5;
-        for (int j = 0; j < cells; ++j)
-            for (int i = 0; i < cells; ++i) sim->add_particle(0, r, Vec3{(i + shift) * a, (j + shift) * a, r + 0.1e-6 + k * dz});
-    }
     sim->initialize();
     return sim;
 }

@@ -89,4 +89,24 @@ TEST(VerificationBlock, FlagsARunOutsideTheRange) {
     const nlohmann::json h = dem::verification_block({jkr}, 0.2, w);
     EXPECT_EQ(h["normal_laws"][0]["law"], "hertz");
     EXPECT_TRUE(h["within_verified_range"].get<bool>());
+    EXPECT_TRUE(h["tangential_and_rolling"]["slip_rule_verified"].get<bool>());
+}
+
+// The verification covers the default slip rule; spring_capped with tangential damping is flagged.
+// Without damping (e = 1) the two rules are the same rule, and nothing is flagged.
+TEST(VerificationBlock, FlagsTheUnverifiedSlipRule) {
+    dem::Interaction in;
+    in.normal = dem::NormalModel::hertz;
+    in.sliding_friction = 0.5;
+    in.slip_rule = dem::SlipRule::spring_capped;
+    std::vector<std::string> w;
+    const nlohmann::json j = dem::verification_block({in}, 0.1, w);
+    EXPECT_FALSE(j["within_verified_range"].get<bool>());
+    EXPECT_FALSE(j["tangential_and_rolling"]["slip_rule_verified"].get<bool>());
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("spring_capped"), std::string::npos);
+    in.restitution = 1.0;
+    w.clear();
+    EXPECT_TRUE(dem::verification_block({in}, 0.1, w)["within_verified_range"].get<bool>());
+    EXPECT_TRUE(w.empty());
 }

@@ -118,7 +118,8 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
 /// Tangential slot (Mindlin no-slip, EDEM): F_t = −S_t ξ − 2√(5/6) β √(S_t m*) v_t, S_t = 8G*a,
 /// Coulomb cap μ N with N = max(F_n + F_offset, 0), F_offset = 2F_c = 3πwR* for JKR (Thornton 1991:
 /// μ|F_JKR + 2F_c|), 2πwR* for DMT, 0 for Hertz. On slip the force is the cap along the trial
-/// force and ξ is reset so that the spring alone carries it (no tangential damping while sliding).
+/// force (no tangential damping while sliding); ξ is then reset so that the spring alone carries
+/// the cap (SlipRule::spring_carries_cap, the default) or only shortened to it (spring_capped).
 /// Thornton–Ning (contact::thornton_ning_force, history δ_max = max_overlap_m): forms at δ = 0 like
 /// jkr_hysteretic, breaks at δ_sep = δ_p + δ_c(R_p); damping stiffness S_n = 2E*a with its current
 /// contact radius; Coulomb offset 2 × (3/2)πwR_p = 3πwR_p (Thornton 1991's rule with the current R_p).
@@ -303,13 +304,20 @@ inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactIn
         const double ftn = norm(ft);
         h.sliding = 0;
         if (ftn > cap) {
-            // Slip: the force is the Coulomb cap along the trial force, carried by the spring alone
-            // (ξ = −F_t/S_t; no damping while sliding). Resetting the spring so that spring +
-            // damping equal the cap (the LAMMPS rule) makes ξ ∝ a^{-1/2} at first touch, where
-            // c_t|v_t| ≫ μN, and the trial force then flips from step to step: verified against
-            // CVODE, that rule lost 10–13 % of the sliding impulse of Chung & Ooi tests 6 and 8.
+            // Slip: the force is the Coulomb cap along the trial force (no damping while sliding).
+            // spring_carries_cap: the spring alone carries it (ξ = −F_t/S_t). Resetting the spring
+            // so that spring + damping equal the cap (the LAMMPS rule) makes ξ ∝ a^{-1/2} at first
+            // touch, where c_t|v_t| ≫ μN, and the trial force then flips from step to step:
+            // verified against CVODE, that rule lost 10–13 % of the sliding impulse of Chung & Ooi
+            // tests 6 and 8. spring_capped: the spring is only shortened, along its own direction,
+            // to the cap (SlipRule: spring_carries_cap stores the damping force as spring energy).
             ft = (ftn > 0.0 ? cap / ftn : 0.0) * ft;
-            xi = -ft / s_t;
+            if (in.slip_rule == SlipRule::spring_carries_cap) {
+                xi = -ft / s_t;
+            } else {
+                const double spring = s_t * norm(xi);
+                if (spring > cap) xi *= cap / spring;
+            }
             h.sliding = 1;
         }
         h.tangential_displacement_m = xi;

@@ -37,10 +37,28 @@ enum class RollingModel {
     type_c,  ///< elastic–plastic spring–dashpot (Ai et al. 2011, model C / EPSD)
 };
 
+/// What the Mindlin spring keeps when a step's trial force F_t = −S_t ξ − c_t v_t exceeds the
+/// Coulomb cap μN. Both return the cap along the trial force for that step; they differ in ξ.
+enum class SlipRule {
+    /// ξ = −F_t/S_t: the spring alone is set to the cap (contact_force.hpp; verified against the
+    /// CVODE oblique-impact reference, SlipRule::spring_carries_cap there). Where the trial force
+    /// was over the cap only through its damping part (|S_t ξ| < μN < |F_t|) this LENGTHENS the
+    /// spring: the damping force is stored as elastic energy. In a static adhesive packing with
+    /// strong damping each stick-slip onset then adds energy, and the packing can heat up and fall
+    /// apart (tests/dem/test_slip_rule.cpp: a two-layer bed at e = 0.1 reaches cm/s).
+    spring_carries_cap,
+    /// The spring is only ever shortened: if |S_t ξ| > μN it is scaled along its own direction to
+    /// μN, otherwise it is kept. A slip never raises the stored energy ½S_t|ξ|². Without tangential
+    /// damping the two rules are identical. No oblique-impact reference for this rule yet.
+    spring_capped,
+};
+
 NormalModel parse_normal_model(std::string_view name);    ///< throws std::invalid_argument listing the choices
 RollingModel parse_rolling_model(std::string_view name);  ///< throws std::invalid_argument listing the choices
 std::string_view to_string(NormalModel m);
 std::string_view to_string(RollingModel m);
+SlipRule parse_slip_rule(std::string_view name);          ///< throws std::invalid_argument listing the choices
+std::string_view to_string(SlipRule r);
 
 /// Coefficients of one interaction (a species pair, or a species with one geometry).
 /// Adhesion is stored as the work of adhesion w (J/m²) only; EDEM's interfacial energy Γ = w/2 is
@@ -53,6 +71,7 @@ struct Interaction {
     NormalModel normal = NormalModel::hertz;
     RollingModel rolling = RollingModel::type_a;
     double rolling_damping_ratio = 0.3; ///< η_r of type C (fraction of the critical rolling damping)
+    SlipRule slip_rule = SlipRule::spring_carries_cap;  ///< the Mindlin spring on slip (SlipRule)
     /// thornton_ning: limiting contact pressure p_y (Pa, > 0); uses work_of_adhesion_j_m2 for adhesion.
     double yield_pressure_pa = 0.0;
     /// eepa: k1, λ_p, n, f0, k_adh, χ (contact::EepaParameters documents each and its unit).

@@ -73,6 +73,7 @@ struct InteractionChange {
         eepa_adhesion_exponent;  ///< eepa (contact::EepaParameters)
     std::optional<NormalModel> normal;
     std::optional<RollingModel> rolling;
+    std::optional<SlipRule> slip_rule;
     /// tabulated: the table read at set-up (file kept for messages), z0, tolerance on μ
     std::shared_ptr<const coupling::TabulatedLaw> tabulated;
     std::optional<std::string> tabulated_law_file;
