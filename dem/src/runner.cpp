@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
@@ -406,8 +407,8 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
         eprint("tabor: WARNING: outside the verified range: {}\n", w);
     if (opt.strict && !verification_warnings.empty())
         throw ConfigError(fmt::format("{}: --strict: the run is outside the verified range ({}); lower run.timestep_fraction_of_rayleigh "
-                                      "or run without --strict",
-                                      sc.file, verification_warnings.front()));
+                                      "or use a verified law and slip rule, as the warnings say, or run without --strict",
+                                      sc.file, fmt::join(verification_warnings, "; ")));
     const std::uint64_t ts_every = every_steps(sc.output.timeseries_interval_s, sim.dt, 1000);
     const std::uint64_t vtk_every = sc.output.vtk ? every_steps(sc.output.vtk_interval_s, sim.dt, 0) : 0;
     const std::uint64_t ckp_every = every_steps(sc.output.checkpoint_interval_s, sim.dt, 0);

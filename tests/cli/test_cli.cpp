@@ -188,6 +188,14 @@ TEST(Cli, StrictRefusesARunOutsideTheVerifiedRange) {
     EXPECT_GT(j["stiffness_check"]["samples"].get<int>(), 0);
     EXPECT_GE(j["stiffness_check"]["max_omega_dt"].get<double>(), 0.0);
     EXPECT_EQ(j["stiffness_check"]["within_limit"].get<bool>(), j["stiffness_check"]["max_omega_dt"].get<double>() <= 1.0);
+
+    // at the preset's own 20 %, the unverified slip rule alone is refused, and the message says why
+    const std::string slip = run_capture(std::string(TABOR_CLI) + " run " + demo + " --quiet --strict --out " + (dir / "c").string() +
+                                             " --set 'interactions.0.slip_rule=\"spring_capped\"' 2>&1",
+                                         rc);
+    EXPECT_EQ(rc, 2) << slip;
+    EXPECT_NE(slip.find("spring_capped"), std::string::npos) << slip;
+    EXPECT_FALSE(std::filesystem::exists(dir / "c"));
     std::filesystem::remove_all(dir);
 }
 
