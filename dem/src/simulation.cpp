@@ -299,7 +299,6 @@ void Simulation::build_inner_pairs() {
         inner_j_[sl] = neighbors.pj[inner_pairs_[sl]];
         inner_history_[sl] = neighbors.history[inner_pairs_[sl]];
     }
-    inner_active_.clear();  // remade from the histories by the next force evaluation (sleep)
     inner_history_live_ = true;
     plan_chunks_ = 0;
     inner_x_ref_ = p.x;
@@ -545,10 +544,6 @@ void Simulation::compute_pair_forces() {
     const int chunks = static_cast<long>(ninner) > kParallelMin ? thread_count() : 1;
     if (plan_chunks_ != chunks) plan_force_chunks(chunks);
     const bool sleeping = sleep.enabled;
-    if (sleeping && inner_active_.size() != ninner) {  // inner pairs remade (or sleeping just turned on)
-        inner_active_.resize(ninner);
-        for (std::size_t sl = 0; sl < ninner; ++sl) inner_active_[sl] = inner_history_[sl].sleep_active ? 1 : 0;
-    }
     const bool skip_sleepers = sleeping && asleep_count_ > 0;
     const std::uint8_t* asleep = p.asleep.data();
 
@@ -563,8 +558,7 @@ void Simulation::compute_pair_forces() {
         const double reach = ri + rj + range;
         ContactState& hist = inner_history_[sl];
         if (dist2 >= reach * reach) {
-            if (!is_blank(hist)) hist = ContactState{};
-            if (sleeping) inner_active_[sl] = 0;
+            if (!is_blank(hist)) hist = ContactState{};  // (a blank history has sleep_active = 0)
             return false;
         }
         const double dist = std::sqrt(dist2);
@@ -601,16 +595,10 @@ void Simulation::compute_pair_forces() {
         }
         if (!r.active) {
             if (!hist.remembered && !is_blank(hist)) hist = ContactState{};
-            if (sleeping) {
-                hist.sleep_active = 0;
-                inner_active_[sl] = 0;
-            }
+            if (sleeping) hist.sleep_active = 0;
             return false;
         }
-        if (sleeping) {
-            hist.sleep_active = 1;
-            inner_active_[sl] = 1;
-        }
+        if (sleeping) hist.sleep_active = 1;
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
         w = {r.force_on_i, r.torque_i, r.torque_j};
         return true;
@@ -924,9 +912,9 @@ void Simulation::update_sleep() {
     touching_.assign(n, 0);
     std::size_t frozen_active = 0;  // pairs of two sleepers, not evaluated: counted as they were
     const std::size_t ninner = inner_pairs_.size();
-    if (inner_active_.size() != ninner) throw std::logic_error("update_sleep: the inner pairs' contact status is stale");
+    if (!inner_history_live_) throw std::logic_error("update_sleep: the inner pairs' histories are not current");
     for (std::size_t sl = 0; sl < ninner; ++sl) {
-        if (!inner_active_[sl]) continue;
+        if (!inner_history_[sl].sleep_active) continue;  // written by the force loop; frozen for two sleepers
         const std::uint32_t i = inner_i_[sl], j = inner_j_[sl];
         touching_[i] |= 1;
         touching_[j] |= 1;

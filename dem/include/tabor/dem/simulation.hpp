@@ -264,9 +264,6 @@ private:
     std::size_t spatial_sorts_ = 0;
     std::size_t asleep_count_ = 0;
     double asleep_particle_steps_ = 0.0;
-    /// per inner pair: 1 if it carried a force at its latest evaluation (a pair of two sleepers
-    /// keeps the value it had when the second fell asleep)
-    std::vector<std::uint8_t> inner_active_;
     std::vector<std::uint8_t> wake_;        ///< per particle: touched by a mover this step (sleep)
     std::vector<std::uint8_t> touching_;    ///< per particle: 1 if a pair touched it this step (sleep)
     std::vector<std::uint8_t> wall_touch_;  ///< per particle: 1 a wall touched it, 3 a moving one (sleep)
