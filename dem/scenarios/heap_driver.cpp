@@ -76,13 +76,18 @@ public:
         const Simulation& sim = run.scenario.sim;
         j["final_translational_kinetic_energy_j"] = sim.translational_kinetic_energy();
         j["final_max_speed_m_s"] = sim.max_speed();
+        // the speed distribution: a few rollers on the floor can hold the energy and the top speed
+        // while the heap body is at rest (session 8), which the quantiles show
+        j["final_speed_quantiles_m_s"] = {{"0.5", sim.speed_quantile(0.5)}, {"0.9", sim.speed_quantile(0.9)},
+                                          {"0.99", sim.speed_quantile(0.99)}};
         bool at_rest = true;
         int rest_stages = 0;
         nlohmann::json unmet = nlohmann::json::array();
         for (auto rec = run.stages.rbegin(); rec != run.stages.rend(); ++rec) {
             const auto it = std::find_if(run.scenario.stages.begin(), run.scenario.stages.end(), [&](const Stage& st) { return st.name == rec->name; });
             const bool rest = it != run.scenario.stages.end() && std::any_of(it->stop.begin(), it->stop.end(), [](const StopCondition& c) {
-                return c.kind == StopCondition::Kind::kinetic_energy || c.kind == StopCondition::Kind::max_speed;
+                return c.kind == StopCondition::Kind::kinetic_energy || c.kind == StopCondition::Kind::max_speed ||
+                       c.kind == StopCondition::Kind::speed_quantile;
             });
             if (!rest) break;
             ++rest_stages;

@@ -310,7 +310,7 @@ Region read_region(const TableReader& t) {
 StopCondition read_stop(const TableReader& t, const Names& names) {
     StopCondition s;
     const std::string kind = t.choice("kind", {"elapsed", "geometry_stress", "geometry_force", "geometry_position", "kinetic_energy",
-                                               "max_speed", "particle_count", "force_rise_after_plateau"});
+                                               "max_speed", "speed_quantile", "particle_count", "force_rise_after_plateau"});
     s.after_s = t.non_negative("after_s", 0.0);
     auto threshold = [&](const std::string& unit) {
         const std::string which = t.one_of({"above_" + unit, "below_" + unit});
@@ -363,6 +363,11 @@ StopCondition read_stop(const TableReader& t, const Names& names) {
         s.kind = StopCondition::Kind::max_speed;
         threshold("m_s");
         label = fmt::format("max speed {} {:g} m/s", s.above ? ">=" : "<=", s.value);
+    } else if (kind == "speed_quantile") {
+        s.kind = StopCondition::Kind::speed_quantile;
+        s.quantile = t.in_range("quantile", 0.0, true, 1.0, false);
+        threshold("m_s");
+        label = fmt::format("speed quantile {:g} {} {:g} m/s", s.quantile, s.above ? ">=" : "<=", s.value);
     } else if (kind == "force_rise_after_plateau") {
         s.kind = StopCondition::Kind::force_rise_after_plateau;
         const std::string g = geometry();
@@ -684,6 +689,7 @@ double StopCondition::measure(const Simulation& sim) const {
                    : energy_part == EnergyPart::translational ? sim.translational_kinetic_energy()
                                                               : sim.rotational_kinetic_energy();
         case Kind::max_speed: return sim.max_speed();
+        case Kind::speed_quantile: return sim.speed_quantile(quantile);
         case Kind::particle_count: {  // bodies, as the factories count them: a clump once
             std::size_t members = 0;
             for (const Clump& c : sim.clumps) members += c.count;

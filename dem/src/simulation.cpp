@@ -1261,6 +1261,20 @@ double Simulation::max_speed() const {
     return std::sqrt(v2);
 }
 
+double Simulation::speed_quantile(double q) const {
+    if (!(q > 0.0 && q <= 1.0)) throw std::invalid_argument(fmt::format("speed_quantile: q = {} (expected 0 < q <= 1)", q));
+    const std::size_t n = particles.size();
+    if (n == 0) return 0.0;
+    std::vector<double> v2(n);
+    for (std::size_t i = 0; i < n; ++i) v2[i] = norm2(particles.v[i]);
+    // ⌈q n⌉-th smallest, 1-based (the rounding guard keeps q n = 98.0000000001 at 98)
+    const double qn = q * static_cast<double>(n);
+    std::size_t k = static_cast<std::size_t>(std::ceil(qn - 1e-9 * qn));
+    k = std::clamp<std::size_t>(k, 1, n);
+    std::nth_element(v2.begin(), v2.begin() + static_cast<std::ptrdiff_t>(k - 1), v2.end());
+    return std::sqrt(v2[k - 1]);
+}
+
 std::vector<double> solid_volume_weights(const Simulation& sim) {
     const Particles& p = sim.particles;
     std::vector<double> w(p.size(), 1.0);

@@ -330,6 +330,27 @@ TEST_F(ConfigErrors, SlipRule) {
     EXPECT_EQ(sc2->sim.table.pair_interaction(0, 0).slip_rule, SlipRule::spring_carries_cap);
 }
 
+// speed_quantile (session 10): the fraction is required and in (0, 1]; a threshold as for max_speed
+TEST_F(ConfigErrors, SpeedQuantileStop) {
+    const std::string stop = "stop = [{ kind = \"kinetic_energy\", below_j = 1e-14, after_s = 2e-3 }]";
+    for (const std::string v : {"0.0", "1.5", "-0.2"}) {
+        const std::string t = replace(kBase, stop, "stop = [{ kind = \"speed_quantile\", quantile = " + v + ", below_m_s = 5e-3 }]");
+        expect_refused(t, "stages[0].stop[0].quantile", line_of(t, "stop = ["), "a number in (0, 1]", "");
+    }
+    const std::string t = replace(kBase, stop, "stop = [{ kind = \"speed_quantile\", below_m_s = 5e-3 }]");
+    expect_refused(t, "stages[0].stop[0].quantile", line_of(t, "stop = ["), "required", "nothing");
+    const std::string t2 = replace(kBase, stop, "stop = [{ kind = \"speed_quantile\", quantile = 0.98 }]");
+    expect_refused(t2, "stages[0].stop[0]", line_of(t2, "stop = ["), "below_m_s", "");
+    auto sc = accepted(replace(kBase, stop, "stop = [{ kind = \"speed_quantile\", quantile = 0.98, below_m_s = 5e-3, after_s = 1e-3 }]"));
+    ASSERT_TRUE(sc);
+    const StopCondition& c = sc->stages.at(0).stop.at(0);
+    EXPECT_EQ(c.kind, StopCondition::Kind::speed_quantile);
+    EXPECT_EQ(c.quantile, 0.98);
+    EXPECT_EQ(c.value, 5e-3);
+    EXPECT_FALSE(c.above);
+    EXPECT_EQ(c.label, "speed quantile 0.98 <= 0.005 m/s (after 0.001 s)");
+}
+
 TEST_F(ConfigErrors, NegativeAdhesion) {
     const std::string t = replace(kBase, "edem_interfacial_energy_j_m2 = 2e-3", "edem_interfacial_energy_j_m2 = -2e-3");
     expect_refused(t, "interactions[0].edem_interfacial_energy_j_m2", line_of(t, "edem_interfacial_energy_j_m2"), "a number >= 0", "-0.002");

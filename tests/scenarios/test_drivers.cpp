@@ -94,6 +94,11 @@ TEST(ScenarioDrivers, HeapQuickReadout) {
     EXPECT_EQ(s.at("heap_at_rest").get<bool>(), met);
     EXPECT_EQ(s.contains("heap_rest_unmet_stages"), !met);
     EXPECT_GE(s.at("final_max_speed_m_s").get<double>(), 0.0);
+    // the speed quantiles (Simulation::speed_quantile) are ordered and bounded by the top speed
+    const auto& qs = s.at("final_speed_quantiles_m_s");
+    EXPECT_LE(qs.at("0.5").get<double>(), qs.at("0.9").get<double>());
+    EXPECT_LE(qs.at("0.9").get<double>(), qs.at("0.99").get<double>());
+    EXPECT_LE(qs.at("0.99").get<double>(), s.at("final_max_speed_m_s").get<double>());
     EXPECT_TRUE(fs::exists(out / "heap_profile.json"));
     if (fs::exists("/usr/bin/python3")) {
         EXPECT_TRUE(s.at("heap_figure").contains("file")) << s.at("heap_figure").dump();

@@ -21,6 +21,9 @@ struct StopCondition {
         geometry_position,   ///< position·direction compared with value (m)
         kinetic_energy,      ///< total kinetic energy compared with value (J)
         max_speed,           ///< largest particle speed compared with value (m/s)
+        /// the speed that a fraction `quantile` of the particles do not exceed (m/s): a stage can
+        /// judge a heap at rest while a few particles still roll away on the floor (session 10)
+        speed_quantile,
         particle_count,      ///< number of bodies (free spheres, and each clump once, as factories count) compared with value
         /// The compressive force on `geometry` rose again after a plateau, judged on the stage's
         /// history (timeseries rows): see rise_after_plateau().
@@ -36,6 +39,7 @@ struct StopCondition {
     /// kinetic_energy: which part (spheres spinning about a contact normal keep their spin when no
     /// twisting resistance acts, so "at rest" is usually judged on the translational part)
     enum class EnergyPart { total, translational, rotational } energy_part = EnergyPart::total;
+    double quantile = 1.0;    ///< speed_quantile: the fraction q in (0, 1] (Simulation::speed_quantile)
     std::string label;        ///< e.g. "lid stress >= 988 Pa", for logs and summary.json
     /// force_rise_after_plateau parameters (see rise_after_plateau()).
     double rise_rel = 0.2;        ///< the smoothed force must exceed (1 + rise_rel) × plateau mean

@@ -198,6 +198,10 @@ public:
     double translational_kinetic_energy() const;  ///< Σ ½ m v² (J)
     double rotational_kinetic_energy() const;     ///< Σ ½ I ω² (J)
     double max_speed() const;       ///< m/s
+    /// The q-quantile of the particle speeds |v| (m/s), 0 < q ≤ 1: the smallest speed that at least
+    /// a fraction q of the particles do not exceed, i.e. the ⌈q n⌉-th smallest (q = 1: max_speed).
+    /// Clump members count as particles, as in max_speed. 0 without particles. O(n) (nth_element).
+    double speed_quantile(double q) const;
     std::size_t pair_contacts() const { return pair_contacts_; }
     /// Pairs the force loop visits (the inner pairs); it runs on several threads above kParallelMin.
     std::size_t inner_pair_count() const { return inner_pairs_.size(); }
