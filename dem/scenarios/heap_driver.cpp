@@ -42,6 +42,8 @@ public:
         const std::int64_t mp = t.integer("min_fit_points", 4);
         if (mp < 2) t.fail("min_fit_points", "an integer >= 2", std::to_string(mp));
         o_.min_fit_points = static_cast<int>(mp);
+        o_.exclude_detached = t.boolean("exclude_detached", true);  // session 10: off reproduces earlier readouts
+        o_.touch_tolerance = t.in_range("touch_tolerance", 0.0, false, 0.5, false, 0.02);
         figures_ = t.boolean("figures", true);
         t.finish();
     }
@@ -65,6 +67,7 @@ public:
         j["heap_radial_bin_m"] = r.radial_bin_m;
         j["heap_valid_sectors"] = r.valid_sectors;
         j["particles"] = r.particles;
+        j["heap_detached_particles"] = r.detached_particles;
         nlohmann::json angles = nlohmann::json::array();
         for (const auto& s : r.sectors) angles.push_back(s.valid ? nlohmann::json(s.angle_deg) : nlohmann::json(nullptr));
         j["heap_sector_angles_deg"] = angles;

@@ -2,6 +2,8 @@
 #include "tabor/dem/scenarios/readouts.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 
@@ -58,6 +60,63 @@ double median_of(std::vector<double> v) {
     return m;
 }
 
+/// touching[i]: particle i touches another particle (centre distance <= (1 + tol)(r_i + r_j)).
+/// Uniform grid of cells one (1 + tol) × largest diameter wide: touching pairs lie in the same
+/// or neighbouring cells. Non-finite or non-positive entries touch nothing.
+std::vector<char> touching_flags(const std::vector<Vec3>& x, const std::vector<double>& r, double tol) {
+    const std::size_t n = x.size();
+    std::vector<char> touch(n, 0);
+    double rmax = 0.0;
+    Vec3 lo{1e300, 1e300, 1e300};
+    std::vector<std::size_t> ok;
+    ok.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!is_finite(x[i]) || !std::isfinite(r[i]) || r[i] <= 0.0) continue;
+        ok.push_back(i);
+        rmax = std::max(rmax, r[i]);
+        lo = {std::min(lo.x, x[i].x), std::min(lo.y, x[i].y), std::min(lo.z, x[i].z)};
+    }
+    if (ok.size() < 2) return touch;
+    const double cell = 2.0 * rmax * (1.0 + tol);
+    struct Entry {
+        std::int64_t key;
+        std::size_t i;
+    };
+    auto cell_of = [&](const Vec3& p) {
+        return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor((p.x - lo.x) / cell)),
+                                           static_cast<std::int64_t>(std::floor((p.y - lo.y) / cell)),
+                                           static_cast<std::int64_t>(std::floor((p.z - lo.z) / cell))};
+    };
+    constexpr std::int64_t kSpan = 1 << 20;  // cells per axis in the key (a heap is ~1e3 cells wide)
+    auto key_of = [&](std::int64_t a, std::int64_t b, std::int64_t c) { return (a * kSpan + b) * kSpan + c; };
+    std::vector<Entry> e;
+    e.reserve(ok.size());
+    for (std::size_t i : ok) {
+        const auto c = cell_of(x[i]);
+        e.push_back({key_of(c[0], c[1], c[2]), i});
+    }
+    std::sort(e.begin(), e.end(), [](const Entry& a, const Entry& b) { return a.key < b.key || (a.key == b.key && a.i < b.i); });
+    for (std::size_t i : ok) {
+        const auto c = cell_of(x[i]);
+        for (int dx = -1; dx <= 1 && !touch[i]; ++dx)
+            for (int dy = -1; dy <= 1 && !touch[i]; ++dy)
+                for (int dz = -1; dz <= 1 && !touch[i]; ++dz) {
+                    const std::int64_t k = key_of(c[0] + dx, c[1] + dy, c[2] + dz);
+                    auto it = std::lower_bound(e.begin(), e.end(), k, [](const Entry& a, std::int64_t v) { return a.key < v; });
+                    for (; it != e.end() && it->key == k; ++it) {
+                        const std::size_t j = it->i;
+                        if (j == i) continue;
+                        const double reach = (1.0 + tol) * (r[i] + r[j]);
+                        if (norm2(x[i] - x[j]) <= reach * reach) {
+                            touch[i] = 1;
+                            break;
+                        }
+                    }
+                }
+    }
+    return touch;
+}
+
 }  // namespace
 
 HeapReadout measure_heap(const std::vector<Vec3>& positions, const std::vector<double>& radii,
@@ -78,10 +137,15 @@ HeapReadout measure_heap(const std::vector<Vec3>& positions, const std::vector<d
     std::vector<Polar> pp;
     pp.reserve(positions.size());
     double rsum = 0.0, rho_max = 0.0, apex = -1e300;
+    const std::vector<char> touch = opt.exclude_detached ? touching_flags(positions, radii, opt.touch_tolerance) : std::vector<char>{};
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const Vec3& p = positions[i];
         const double r = radii[i];
         if (!is_finite(p) || !std::isfinite(r) || r <= 0.0) continue;
+        if (opt.exclude_detached && !touch[i]) {
+            ++out.detached_particles;
+            continue;
+        }
         if (p.z > opt.max_centre_z_m) continue;
         const double dx = p.x - axis_x_m, dy = p.y - axis_y_m;
         const double rho = std::hypot(dx, dy);

@@ -214,6 +214,45 @@ TEST(HeapReadout, ExplicitBaseLevelHopperCutAndFailures) {
     EXPECT_FALSE(f.ok);
 }
 
+// Detached particles (session 10): spheres rolling on the floor beyond the base layer set rho_max,
+// and so the ring the base level is estimated from; HeapOptions::exclude_detached ignores them.
+// References: the lattice base layer's tops lie at z = d, the rollers' (diameter 0.6 d, on the
+// floor) at 0.6 d; a readout that ignores the rollers must equal the clean heap's bit for bit.
+TEST(HeapReadout, DetachedRollersDoNotMoveTheBaseLevel) {
+    const double d = 55e-6, R = 1.5e-3;
+    std::mt19937_64 rng(3);
+    Cloud c;
+    add_base_layer(c, 1.4 * R, d, false, rng);
+    const Cone cone{d, R * std::tan(37 * kDeg), 37 * kDeg, 37 * kDeg};
+    add_lattice_cone(c, cone, d);
+    Cloud rolled = c;
+    for (int k = 0; k < 8; ++k) {  // 1.7R..1.98R from the axis, ~2 mm apart: touching nothing
+        const double rho = (1.7 + 0.04 * k) * R, ph = 0.785 * k;
+        rolled.add({rho * std::cos(ph), rho * std::sin(ph), 0.3 * d}, 0.3 * d);
+    }
+    sc::HeapOptions on;
+    on.exclude_detached = true;
+    const auto ref = sc::measure_heap(c.pos, c.rad, 0.0, 0.0, 0.0);
+    const auto ref_on = sc::measure_heap(c.pos, c.rad, 0.0, 0.0, 0.0, on);
+    const auto bad = sc::measure_heap(rolled.pos, rolled.rad, 0.0, 0.0, 0.0);
+    const auto good = sc::measure_heap(rolled.pos, rolled.rad, 0.0, 0.0, 0.0, on);
+    ASSERT_TRUE(ref.ok) << ref.reason;
+    EXPECT_NEAR(ref.base_level_m, d, 1e-12);
+    EXPECT_NEAR(ref.angle_of_repose_deg, 37.0, 0.5);
+    // every sphere of the lattice heap touches a neighbour: the option changes nothing
+    EXPECT_EQ(ref_on.detached_particles, 0u);
+    EXPECT_EQ(ref_on.particles, ref.particles);
+    EXPECT_EQ(ref_on.angle_of_repose_deg, ref.angle_of_repose_deg);
+    // the rollers alone make the outer ring: the estimated base drops to their tops
+    EXPECT_NEAR(bad.base_level_m, 0.6 * d, 1e-12);
+    // ignored as detached, they leave the clean heap's readout
+    EXPECT_EQ(good.detached_particles, 8u);
+    EXPECT_EQ(good.particles, ref.particles);
+    EXPECT_EQ(good.base_level_m, ref.base_level_m);
+    EXPECT_EQ(good.angle_of_repose_deg, ref.angle_of_repose_deg);
+    EXPECT_EQ(good.heap_height_m, ref.heap_height_m);
+}
+
 // ------------------------------------------------------------------------------------------------
 // Uniaxial tests
 // ------------------------------------------------------------------------------------------------

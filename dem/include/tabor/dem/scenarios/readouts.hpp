@@ -50,6 +50,15 @@ struct HeapOptions {
     double max_radius_m = 1e300;
     /// A sector needs at least this many surface points in its fit range to be valid.
     int min_fit_points = 4;
+    /// Ignore detached particles: those that touch no other particle (centre distance above
+    /// (1 + touch_tolerance)(r_i + r_j) for every other one), such as a sphere rolling away on the
+    /// floor. Otherwise a few of them beyond the base layer set rho_max, and with it the ring of
+    /// the base-level estimate (session 10: a dozen rollers moved the quick heap's estimated base
+    /// from 53 um to the floor and its angle by 3.8 deg while the heap itself stood still).
+    /// Periodic images are not searched: a particle whose only neighbours lie across a periodic
+    /// face counts as detached. The heap driver turns this on (scenario key exclude_detached).
+    bool exclude_detached = false;
+    double touch_tolerance = 0.02;
 };
 
 /// Per-sector result. The fitted line is z_surface(rho) = intercept_m + slope * rho (absolute z).
@@ -69,7 +78,8 @@ struct HeapSector {
 struct HeapReadout {
     bool ok = false;             ///< at least 2 valid sectors
     std::string reason;          ///< why not ok
-    std::size_t particles = 0;   ///< particles used (after the z / radius cut)
+    std::size_t particles = 0;   ///< particles used (after the z / radius cut and, if on, the detached cut)
+    std::size_t detached_particles = 0;  ///< ignored as detached (HeapOptions::exclude_detached)
     double floor_z_m = 0.0;
     double base_level_m = 0.0;   ///< absolute z of the base-layer surface (given or estimated)
     bool base_level_estimated = false;
@@ -87,7 +97,9 @@ struct HeapReadout {
 /// Angle of repose of a heap around the vertical axis through (axis_x_m, axis_y_m).
 ///
 /// Algorithm:
-///  1. Keep particles with centre z <= max_centre_z_m and centre radius <= max_radius_m.
+///  1. Keep particles with centre z <= max_centre_z_m and centre radius <= max_radius_m (and,
+///     with exclude_detached, that touch another particle; a uniform grid of cells one largest
+///     diameter wide finds the touching pairs in O(n)).
 ///     rho = hypot(x - axis_x, y - axis_y); sector from the azimuth (HeapOptions::sectors);
 ///     radial bin b = floor(rho / w), w = radial_bin_m (default: mean diameter); azimuthal
 ///     sub-cell within the sector (HeapOptions::surface_cell_arc_m).
