@@ -142,14 +142,14 @@ HeapReadout measure_heap(const std::vector<Vec3>& positions, const std::vector<d
         const Vec3& p = positions[i];
         const double r = radii[i];
         if (!is_finite(p) || !std::isfinite(r) || r <= 0.0) continue;
-        if (opt.exclude_detached && !touch[i]) {
-            ++out.detached_particles;
-            continue;
-        }
         if (p.z > opt.max_centre_z_m) continue;
         const double dx = p.x - axis_x_m, dy = p.y - axis_y_m;
         const double rho = std::hypot(dx, dy);
         if (rho > opt.max_radius_m) continue;
+        if (opt.exclude_detached && !touch[i]) {  // (touching is judged against all particles)
+            ++out.detached_particles;
+            continue;
+        }
         double phi = std::atan2(dy, dx) - opt.sector_offset_rad;
         phi = std::fmod(phi, 2.0 * std::numbers::pi);
         if (phi < 0.0) phi += 2.0 * std::numbers::pi;

@@ -79,7 +79,7 @@ struct HeapReadout {
     bool ok = false;             ///< at least 2 valid sectors
     std::string reason;          ///< why not ok
     std::size_t particles = 0;   ///< particles used (after the z / radius cut and, if on, the detached cut)
-    std::size_t detached_particles = 0;  ///< ignored as detached (HeapOptions::exclude_detached)
+    std::size_t detached_particles = 0;  ///< within the z / radius cut, ignored as detached (HeapOptions::exclude_detached)
     double floor_z_m = 0.0;
     double base_level_m = 0.0;   ///< absolute z of the base-layer surface (given or estimated)
     bool base_level_estimated = false;
