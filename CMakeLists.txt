@@ -53,8 +53,12 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3 -fno-math-errno)
 endif()
 
-add_subdirectory(coupling)
+# Libraries, bottom up (docs/architecture.md): core and laws use no other Tabor library; the
+# engine uses both; scenarios use the engine; the FEM reference uses core and laws only.
+add_subdirectory(core)
+add_subdirectory(laws)
 add_subdirectory(dem)
+add_subdirectory(scenarios)
 if(TABOR_WITH_FEM)
   add_subdirectory(fem_reference)
 endif()
@@ -69,7 +73,17 @@ if(TABOR_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# --- exported targets: find_package(Tabor) gives tabor::dem ------------------------------------
+# --- the report renderers: `tabor` finds them at run time in share/tabor/reports beside its own
+# folder (cli/report_scripts.hpp), in the build tree as in an installed tree ----------------------
+file(GLOB TABOR_REPORT_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/reports/*.py)
+add_custom_target(tabor_reports ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/tabor/reports
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${TABOR_REPORT_SCRIPTS} ${PROJECT_BINARY_DIR}/share/tabor/reports
+  COMMENT "Copying the report renderers to share/tabor/reports")
+add_dependencies(tabor tabor_reports)
+install(FILES ${TABOR_REPORT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/tabor/reports)
+
+# --- exported targets: find_package(Tabor) gives tabor::core, laws, dem, scenarios, ... --------
 include(CMakePackageConfigHelpers)
 install(EXPORT TaborTargets NAMESPACE tabor:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tabor)
 configure_package_config_file(cmake/TaborConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/TaborConfig.cmake

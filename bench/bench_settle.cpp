@@ -48,7 +48,7 @@
 #include <omp.h>
 #endif
 
-#include "tabor/dem/binary_io.hpp"
+#include "tabor/core/binary_io.hpp"
 #include "tabor/dem/factory.hpp"
 #include "tabor/dem/simulation.hpp"
 

@@ -1,8 +1,8 @@
-file(GLOB TABOR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(tabor ${TABOR_CLI_SOURCES})
+# The one `tabor` program: subcommands over the libraries, and the only place that starts the
+# Python report renderers (report_scripts.hpp).
+add_executable(tabor main.cpp report_scripts.cpp)
 target_compile_options(tabor PRIVATE ${TABOR_WARNINGS})
-target_link_libraries(tabor PRIVATE tabor::dem CLI11::CLI11)
-target_compile_definitions(tabor PRIVATE TABOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tabor PRIVATE tabor::scenarios CLI11::CLI11)
 install(TARGETS tabor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET tabor_verification)
   target_link_libraries(tabor PRIVATE tabor_verification)

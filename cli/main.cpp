@@ -21,14 +21,16 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "tabor/dem/binary_io.hpp"
-#include "tabor/dem/config.hpp"
+#include "report_scripts.hpp"
+#include "tabor/core/binary_io.hpp"
+#include "tabor/core/config.hpp"
+#include "tabor/core/files.hpp"
+#include "tabor/core/stderr_log.hpp"
 #include "tabor/dem/contact_force.hpp"
-#include "tabor/dem/contact_laws.hpp"
-#include "tabor/dem/report_scripts.hpp"
 #include "tabor/dem/scenario.hpp"
-#include "tabor/dem/stderr_log.hpp"
-#include "tabor/dem/vtk_output.hpp"
+#include "tabor/laws/contact_laws.hpp"
+#include "tabor/scenarios/drivers.hpp"
+#include "tabor/scenarios/run.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
 #endif
@@ -36,32 +38,43 @@
 #include "tabor/fem/input.hpp"
 #endif
 
+using namespace tabor;
 using namespace tabor::dem;
 
 namespace {
 
-/// One `tabor run` of a loaded scenario; returns the exit code (0 finished, 1 failed, 2 bad input, 3 stopped).
-int run_one(Scenario& sc, const RunOptions& opt) {
-    RunResult r;
-    try {
-        r = run_scenario(sc, opt);
-    } catch (const CheckpointError& e) {
-        eprint("tabor: cannot restart: {}\n", e.what());
-        return 2;
-    } catch (const ConfigError& e) {
-        eprint("tabor: bad input: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        eprint("tabor: {}\n", e.what());
-        return 2;
-    }
+/// Draw a scenario figure (reports/scenario_figures.py KIND OUT_DIR, its output in
+/// OUT_DIR/figures.log). Returns {"file": PNG} or {"error": why}: a missing python, matplotlib or
+/// script never fails the run.
+nlohmann::json render_figure(const FigureRequest& f, const std::filesystem::path& out_dir) {
+    namespace fs = std::filesystem;
+    if (tabor::cli::find_report_script("scenario_figures.py").empty()) return {{"error", "reports/scenario_figures.py not found"}};
+    std::error_code ec;
+    fs::remove(out_dir / f.png_name, ec);
+    const int rc = tabor::cli::run_report_script("scenario_figures.py", {f.kind, out_dir.string()}, out_dir / "figures.log");
+    if (rc != 0 || !fs::exists(out_dir / f.png_name))
+        return {{"error", "scenario_figures.py failed (exit " + std::to_string(rc) + "), see figures.log"}};
+    return {{"file", f.png_name}};
+}
+
+/// The figures a finished run's driver asks for, each outcome recorded in its summary.json.
+void draw_figures(const tabor::scenarios::RunOutcome& o) {
+    if (!o.finished() || o.figures.empty()) return;
+    nlohmann::json summary = o.result.summary;
+    for (const FigureRequest& f : o.figures) summary[f.summary_key] = render_figure(f, o.out_dir);
+    write_text_file_atomic(o.out_dir / "summary.json", summary.dump(2) + "\n");
+}
+
+/// The exit code of a run (0 finished, 1 failed, 3 stopped), with its message on stderr.
+int report_outcome(const tabor::scenarios::RunOutcome& o) {
+    const RunResult& r = o.result;
     switch (r.status) {
         case RunStatus::finished:
-            eprint("tabor: {}\ntabor: results in {}\n", r.message, opt.out_dir.string());
+            eprint("tabor: {}\ntabor: results in {}\n", r.message, o.out_dir.string());
             return 0;
         case RunStatus::failed:
-            eprint("tabor: run failed: {}\ntabor: state written to {}/failed_state.tabor; last good checkpoint (if any) {}\n",
-                       r.message, opt.out_dir.string(), (opt.out_dir / "checkpoint.tabor").string());
+            eprint("tabor: run failed: {}\ntabor: state written to {}/failed_state.tabor; last good checkpoint (if any) {}\n", r.message,
+                   o.out_dir.string(), (o.out_dir / "checkpoint.tabor").string());
             return 1;
         case RunStatus::interrupted:
         case RunStatus::step_limit:
@@ -73,11 +86,12 @@ int run_one(Scenario& sc, const RunOptions& opt) {
 
 int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int threads,
             const std::string& restart, std::uint64_t max_steps, bool quiet, bool strict, int seeds) {
+    namespace ts = tabor::scenarios;
     // A closed stderr pipe must not end a run (or a --seeds series) by SIGPIPE: see stderr_log.hpp.
     std::signal(SIGPIPE, SIG_IGN);
     std::unique_ptr<Scenario> sc;
     try {
-        sc = load_scenario(file, sets);
+        sc = ts::load(file, sets);
     } catch (const ConfigError& e) {
         eprint("tabor: bad input: {}\n", e.what());
         return 2;
@@ -89,53 +103,49 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
     opt.max_steps = max_steps;
     opt.quiet = quiet;
     opt.strict = strict;
-    if (seeds <= 1) return run_one(*sc, opt);
-
-    // ---- --seeds K: the same input with seeds s0, s0+1, …, each in OUT/seed_<s>/ ----------------
-    if (!restart.empty() || max_steps > 0) {
+    if (seeds > 1 && (!restart.empty() || max_steps > 0)) {
         eprint("tabor: bad input: --seeds cannot be combined with --restart or --max-steps (restart one seed's run instead)\n");
         return 2;
     }
-    const std::uint64_t seed0 = sc->seed;
-    std::vector<nlohmann::json> summaries;
-    nlohmann::json runs = nlohmann::json::array();
-    for (int k = 0; k < seeds; ++k) {
-        const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(k);
-        std::vector<std::string> sk = sets;
-        sk.push_back(fmt::format("run.seed={}", seed));
-        std::unique_ptr<Scenario> one;
-        try {
-            one = load_scenario(file, sk);
-        } catch (const ConfigError& e) {
-            eprint("tabor: bad input: {}\n", e.what());
-            return 2;
+    try {
+        if (seeds <= 1) {
+            ts::RunOutcome o;
+            o.out_dir = opt.out_dir;
+            o.seed = sc->seed;
+            o.figures = sc->driver->figures();
+            o.result = run_scenario(*sc, opt);
+            draw_figures(o);
+            return report_outcome(o);
         }
-        RunOptions o = opt;
-        o.out_dir = opt.out_dir / fmt::format("seed_{}", seed);
-        eprint("tabor: seed {} ({} of {}) -> {}\n", seed, k + 1, seeds, o.out_dir.string());
-        const int rc = run_one(*one, o);
-        if (rc != 0) {
-            eprint("tabor: the run with seed {} did not finish (exit {}); the runs before it are kept in {}\n", seed, rc,
-                       opt.out_dir.string());
+        // --seeds K: the same input with seeds s0, s0+1, …, each in OUT/seed_<s>/
+        std::vector<std::uint64_t> list;
+        for (int k = 0; k < seeds; ++k) list.push_back(sc->seed + static_cast<std::uint64_t>(k));
+        sc.reset();
+        const ts::EnsembleOutcome e = ts::run_ensemble(file, sets, list, opt);
+        for (const ts::RunOutcome& o : e.runs) draw_figures(o);
+        if (!e.finished()) {
+            const ts::RunOutcome& last = e.runs.back();
+            const int rc = report_outcome(last);
+            eprint("tabor: the run with seed {} did not finish (exit {}); the runs before it are kept in {}\n", last.seed, rc,
+                   opt.out_dir.string());
             return rc;
         }
-        std::ifstream in(o.out_dir / "summary.json");
-        summaries.push_back(nlohmann::json::parse(in));
-        runs.push_back(fmt::format("seed_{}/summary.json", seed));
+        for (const ts::RunOutcome& o : e.runs) report_outcome(o);
+        eprint("tabor: {} seeds, mean ± standard deviation:\n", seeds);
+        for (const auto& [k, v] : e.summary["observables"].items())
+            eprint("  {:40s} {:.6g} ± {:.3g}\n", k, v["mean"].get<double>(), v["std"].get<double>());
+        eprint("tabor: summary in {}\n", (opt.out_dir / "summary.json").string());
+        return 0;
+    } catch (const CheckpointError& e) {
+        eprint("tabor: cannot restart: {}\n", e.what());
+        return 2;
+    } catch (const ConfigError& e) {
+        eprint("tabor: bad input: {}\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        eprint("tabor: {}\n", e.what());
+        return 2;
     }
-    nlohmann::json j = aggregate_seed_summaries(summaries);
-    j["tabor_version"] = TABOR_VERSION;
-    j["scenario"] = sc->name;
-    j["input_file"] = file;
-    j["overrides"] = sets;
-    j["runs"] = runs;
-    j["verification"] = summaries.front().value("verification", nlohmann::json::object());
-    write_text_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
-    eprint("tabor: {} seeds, mean ± standard deviation:\n", seeds);
-    for (const auto& [k, v] : j["observables"].items())
-        eprint("  {:40s} {:.6g} ± {:.3g}\n", k, v["mean"].get<double>(), v["std"].get<double>());
-    eprint("tabor: summary in {}\n", (opt.out_dir / "summary.json").string());
-    return 0;
 }
 
 struct ContactOptions {
@@ -286,11 +296,12 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
 }
 
 int cmd_report(const std::string& dir) {
-    if (find_report_script("render_report.py").empty()) {
-        fmt::print(stderr, "tabor report: reports/render_report.py not found\n");
+    if (tabor::cli::find_report_script("render_report.py").empty()) {
+        fmt::print(stderr, "tabor report: render_report.py not found in {} (set TABOR_REPORTS_DIR to the reports/ folder)\n",
+                   tabor::cli::reports_dir().string());
         return 2;
     }
-    return run_report_script("render_report.py", {dir});
+    return tabor::cli::run_report_script("render_report.py", {dir});
 }
 
 }  // namespace
@@ -309,7 +320,7 @@ int main(int argc, char** argv) {
     bool quiet = false;
     auto* run = app.add_subcommand("run", "Run a scenario file (TOML). Writes OUT/summary.json, OUT/timeseries.csv, "
                                           "ParaView files OUT/particles.pvd + OUT/vtk/*.vtu, OUT/checkpoint.tabor.");
-    run->add_option("file", file, "scenario file (TOML); see README.md, section 'Scenario files'")->required()->check(CLI::ExistingFile);
+    run->add_option("file", file, "scenario file (TOML); every key in docs/input_reference.md")->required()->check(CLI::ExistingFile);
     run->add_option("--set", sets, "override a key: --set stages.0.max_duration_s=0.01 (TOML value syntax; repeatable)");
     run->add_option("--out", out, "output directory (default out/<run.name>)");
     run->add_option("--threads", threads, "OpenMP threads (default: all cores); same seed and thread count give bitwise-identical results")
@@ -388,7 +399,10 @@ int main(int argc, char** argv) {
         vo.quick = verify_quick;
         vo.out_dir = verify_out;
         try {
-            return tabor::verification::run_verification(vo) == 0 ? 0 : 1;
+            const int failed = tabor::verification::run_verification(vo);
+            if (tabor::cli::run_report_script("render_verification.py", {vo.out_dir.string()}) != 0)
+                fmt::print(stderr, "tabor verify: rendering verification.html failed (the JSON is written)\n");
+            return failed == 0 ? 0 : 1;
         } catch (const std::invalid_argument& e) {
             fmt::print(stderr, "tabor verify: {}\n", e.what());
             return 2;

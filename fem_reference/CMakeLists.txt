@@ -11,7 +11,7 @@ target_include_directories(tabor_fem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(tabor_fem PRIVATE ${TABOR_WARNINGS})
-target_link_libraries(tabor_fem PUBLIC tabor::dem)
+target_link_libraries(tabor_fem PUBLIC tabor::laws tabor::core nlohmann_json::nlohmann_json)  # not the engine it checks
 # deal.II's own headers (and the MPI/Trilinos/PETSc ones they pull in) as system headers: our
 # warnings stay on for our code only. deal.II's imported target carries the link line.
 target_include_directories(tabor_fem SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})

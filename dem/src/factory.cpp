@@ -55,7 +55,7 @@ namespace {
 /// over the region's bounds (± one largest diameter) with a linked list a cell; a hash map where
 /// that array would exceed kMaxDenseCells. A dynamic factory builds one each step it owes a
 /// particle and may try max_attempts placements in a crowded region, so the lookups are its
-/// cost (the hash map took half the quick heap's wall time in session 8's profile). Both answer
+/// cost (a hash map took half the quick heap's wall time in a profile). Both answer
 /// every query alike: a cell outside the array holds no sphere, since only spheres inside the
 /// bounds are inserted.
 class PlacementGrid {

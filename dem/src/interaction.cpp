@@ -4,7 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 namespace tabor::dem {
 

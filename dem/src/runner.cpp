@@ -19,10 +19,11 @@
 #include <omp.h>
 #endif
 
-#include "tabor/dem/binary_io.hpp"
-#include "tabor/dem/config.hpp"
+#include "tabor/core/binary_io.hpp"
+#include "tabor/core/files.hpp"
+#include "tabor/core/config.hpp"
 #include "tabor/dem/scenario.hpp"
-#include "tabor/dem/stderr_log.hpp"
+#include "tabor/core/stderr_log.hpp"
 #include "tabor/dem/verified_range.hpp"
 #include "tabor/dem/vtk_output.hpp"
 
@@ -273,25 +274,6 @@ std::string format_duration(double s) {
     return fmt::format("{:.1f} h", s / 3600);
 }
 
-/// force_rise_after_plateau: the lid travel and compressive force of the current stage's rows.
-bool history_rise(const Simulation& sim, const RunnerState& st, const StopCondition& c) {
-    const std::size_t base = 9 + 9 * static_cast<std::size_t>(c.geometry);
-    std::size_t first = st.rows.size();
-    while (first > 0 && st.rows[first - 1][2] == static_cast<double>(st.stage)) --first;
-    std::vector<double> travel, force;
-    travel.reserve(st.rows.size() - first);
-    force.reserve(st.rows.size() - first);
-    const auto& r0 = st.rows[first];
-    const Vec3 p0{r0[base + 6], r0[base + 7], r0[base + 8]};
-    for (std::size_t k = first; k < st.rows.size(); ++k) {
-        const auto& r = st.rows[k];
-        travel.push_back(dot(Vec3{r[base + 6], r[base + 7], r[base + 8]} - p0, c.direction));
-        force.push_back(-dot(Vec3{r[base], r[base + 1], r[base + 2]}, c.direction));
-    }
-    (void)sim;
-    return c.rise_after_plateau(travel, force);
-}
-
 }  // namespace
 
 void request_stop() { g_stop.store(true); }
@@ -331,44 +313,361 @@ nlohmann::json scenario_verification(const Scenario& sc, std::vector<std::string
     return verification_block(used, fraction, warnings);
 }
 
-nlohmann::json aggregate_seed_summaries(const std::vector<nlohmann::json>& summaries) {
-    static const std::set<std::string> bookkeeping = {"seed", "threads", "steps", "steps_this_invocation", "wall_time_s",
-                                                      "particle_steps_per_second", "neighbour_list_builds", "neighbour_skin_m", "spatial_sorts",
-                                                      "time_step_s", "rayleigh_time_step_s", "time_step_fraction_of_rayleigh"};
-    std::map<std::string, std::vector<double>> values;
-    std::vector<std::string> order;
-    auto add = [&](const std::string& key, const nlohmann::json& v) {
-        if (!v.is_number() || v.is_boolean()) return;
-        const double x = v.get<double>();
-        if (!std::isfinite(x)) return;
-        if (!values.count(key)) order.push_back(key);
-        values[key].push_back(x);
-    };
-    for (const nlohmann::json& s : summaries) {
-        for (const auto& [k, v] : s.items()) {
-            if (bookkeeping.count(k)) continue;
-            add(k, v);
+namespace {
+
+/// One execution of a scenario's stages: the algorithm of `run_scenario`, in named steps. The
+/// outputs (time series, snapshots, checkpoints) are opened lazily, so bad input found before
+/// the first stage starts writes nothing.
+class Runner {
+public:
+    Runner(Scenario& sc, const RunOptions& opt, int threads)
+        : sc_(sc), sim_(sc.sim), opt_(opt), threads_(threads), out_(opt.out_dir), ckp_(out_ / "checkpoint.tabor") {
+        st_.rng.seed(sc.seed);
+    }
+
+    RunResult run() {
+        if (!opt_.restart_file.empty()) read_checkpoint(opt_.restart_file, sc_, st_);
+        else sim_.initialize(false);
+        check_verified_range();
+        ts_every_ = every_steps(sc_.output.timeseries_interval_s, sim_.dt, 1000);
+        vtk_every_ = sc_.output.vtk ? every_steps(sc_.output.vtk_interval_s, sim_.dt, 0) : 0;
+        ckp_every_ = every_steps(sc_.output.checkpoint_interval_s, sim_.dt, 0);
+        wall0_ = std::chrono::steady_clock::now();
+        if (opt_.strict) sim_.stiffness_check.abort_above = Simulation::kStiffnessWarnAbove;
+        stiffness_warned_ = sim_.stiffness_check.max_omega_dt > Simulation::kStiffnessWarnAbove;
+
+        while (st_.stage < sc_.stages.size()) {
+            const Stage& S = sc_.stages[st_.stage];
+            if (!st_.stage_started) start_stage(S);
+            open_outputs();
+            std::string reason;
+            while (reason.empty()) {
+                if (!advance(S)) return result_;
+                const double elapsed = sim_.time - st_.stage_start_time;
+                const bool row_added = sim_.step % ts_every_ == 0;
+                if (row_added) add_row();
+                if (vtk_every_ && sim_.step % vtk_every_ == 0) write_snapshot(out_, sim_, st_);
+                reason = stop_reason(S, elapsed, row_added);
+                if (!reason.empty()) end_stage(S, reason);
+                if (ckp_every_ && sim_.step % ckp_every_ == 0) checkpoint(ckp_);
+                if (paused()) return result_;
+                progress(S, elapsed);
+            }
         }
-        if (s.contains("final"))
-            for (const auto& [k, v] : s["final"].items()) add("final." + k, v);
+        return finish();
     }
-    nlohmann::json obs = nlohmann::json::object();
-    for (const std::string& k : order) {
-        const std::vector<double>& x = values[k];
-        double mean = 0.0;
-        for (double v : x) mean += v;
-        mean /= static_cast<double>(x.size());
-        double ss = 0.0;
-        for (double v : x) ss += (v - mean) * (v - mean);
-        const double sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : 0.0;
-        obs[k] = {{"mean", mean}, {"std", sd}, {"count", x.size()}, {"values", x}};
+
+private:
+    double wall_elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count(); }
+
+    /// The laws' verified range at this time step: warnings, or (--strict) refusal before anything is written.
+    void check_verified_range() {
+        std::vector<std::string> warnings;
+        verification_ = scenario_verification(sc_, warnings);
+        for (const std::string& w : warnings) eprint("tabor: WARNING: outside the verified range: {}\n", w);
+        if (opt_.strict && !warnings.empty())
+            throw ConfigError(fmt::format("{}: --strict: the run is outside the verified range ({}); lower run.timestep_fraction_of_rayleigh "
+                                          "or use a verified law and slip rule, as the warnings say, or run without --strict",
+                                          sc_.file, fmt::join(warnings, "; ")));
     }
-    nlohmann::json j;
-    j["seeds"] = nlohmann::json::array();
-    for (const nlohmann::json& s : summaries) j["seeds"].push_back(s.value("seed", 0));
-    j["observables"] = obs;
-    return j;
-}
+
+    void open_outputs() {
+        if (out_ready_) return;
+        std::filesystem::create_directories(out_);
+        // (re)write the time series up to now, then append
+        std::string text = csv_header(sim_);
+        for (const auto& r : st_.rows) text += csv_line(r);
+        write_text_file_atomic(out_ / "timeseries.csv", text);
+        csv_.open(out_ / "timeseries.csv", std::ios::app);
+        if (st_.vtk_entries.size()) PvdSeries(out_ / "particles.pvd", st_.vtk_entries).write();
+        out_ready_ = true;
+    }
+
+    void add_row() {
+        st_.rows.push_back(timeseries_row(sim_, st_.stage));
+        if (out_ready_) csv_ << csv_line(st_.rows.back());
+    }
+
+    void checkpoint(const std::filesystem::path& path) {
+        open_outputs();
+        csv_.flush();
+        write_checkpoint(path, sc_, st_);
+        result_.checkpoint = path;
+    }
+
+    /// A stage's start: gravity, prescribed motions (geometries not listed stand still), its
+    /// interaction switches, its static factories; then fresh neighbours and forces.
+    void start_stage(const Stage& S) {
+        if (S.gravity_m_s2) sim_.gravity = *S.gravity_m_s2;
+        for (auto& g : sim_.geometries) {
+            g->set_velocity({});
+            g->set_angular_velocity({}, g->position());
+        }
+        for (const Motion& m : S.motions) {
+            Geometry& g = *sim_.geometries[static_cast<std::size_t>(m.geometry)];
+            g.set_velocity(m.velocity_m_s);
+            g.set_angular_velocity(m.angular_velocity_rad_s, m.rotation_centre_m.value_or(g.position()));
+        }
+        for (const InteractionChange& c : S.interactions) {
+            const auto a = static_cast<std::size_t>(c.a), b = static_cast<std::size_t>(c.b);
+            if (c.wall) sim_.table.set_wall(a, b, c.apply(sim_.table.wall_interaction(a, b)));
+            else sim_.table.set_pair(a, b, c.apply(sim_.table.pair_interaction(a, b)));
+        }
+        sim_.refresh_interaction_ranges();
+        if (!S.interactions.empty()) sim_.invalidate_contact_law_caches();
+        for (int fi : S.factories) {
+            Factory& f = sc_.factories[static_cast<std::size_t>(fi)];
+            if (!f.dynamic && !f.done) run_static_factory(sim_, f, st_.rng);
+        }
+        sim_.invalidate_neighbors();
+        sim_.compute_forces();
+        st_.stage_started = true;
+        st_.stage_start_time = sim_.time;
+        st_.stage_start_step = sim_.step;
+        open_outputs();
+        add_row();
+        if (vtk_every_ || st_.vtk_entries.empty()) write_snapshot(out_, sim_, st_);
+        if (!opt_.quiet)
+            eprint("tabor: stage {}/{} '{}' started at t = {:.6g} s with {} particles\n", st_.stage + 1, sc_.stages.size(), S.name, sim_.time,
+                   sim_.particles.size());
+    }
+
+    /// One time step of stage S (its dynamic factories first). False when the state became
+    /// invalid: the failed state and its diagnosis are written and result_ says why.
+    bool advance(const Stage& S) {
+        for (int fi : S.factories) {
+            Factory& f = sc_.factories[static_cast<std::size_t>(fi)];
+            if (f.dynamic) run_dynamic_factory(sim_, f, st_.rng, sim_.dt);
+        }
+        particle_steps_ += static_cast<double>(sim_.particles.size());
+        if (auto diag = sim_.advance()) {
+            add_row();
+            csv_.flush();
+            write_snapshot(out_, sim_, st_);
+            write_checkpoint(out_ / "failed_state.tabor", sc_, st_);
+            write_text_file_atomic(out_ / "diagnosis.txt", diag->message + "\n");
+            result_.status = RunStatus::failed;
+            result_.message = diag->message;
+            return false;
+        }
+        ++steps_this_run_;
+        warn_stiffness(S);
+        return true;
+    }
+
+    /// The first time the stiffness check bounds ω_max Δt above the warning level: say so once.
+    void warn_stiffness(const Stage& S) {
+        const Simulation::StiffnessCheck& c = sim_.stiffness_check;
+        if (stiffness_warned_ || c.last_step != sim_.step || c.last_omega_dt <= Simulation::kStiffnessWarnAbove) return;
+        stiffness_warned_ = true;
+        eprint("tabor: WARNING: stiffness check at t = {:.6g} s (stage '{}'): the contact springs bound ω_max Δt by {:.3g} "
+               "(particle {}), above {:g}; velocity Verlet is unstable above 2 (1.62 at e = 0.5). The Rayleigh step does "
+               "not bound this stiffness: lower run.timestep_fraction_of_rayleigh (--strict makes this an error)\n",
+               sim_.time, S.name, c.last_omega_dt, c.max_particle_id, Simulation::kStiffnessWarnAbove);
+    }
+
+    /// The label of the first of S's stop conditions that holds, else its guard, else "".
+    std::string stop_reason(const Stage& S, double elapsed, bool row_added) const {
+        for (const StopCondition& c : S.stop) {
+            if (elapsed < c.after_s) continue;
+            if (c.kind == StopCondition::Kind::history) {
+                // judged on this stage's rows (checkpointed), only when a row was added
+                if (row_added && history_holds(c)) return c.label;
+                continue;
+            }
+            const double q = c.kind == StopCondition::Kind::elapsed ? elapsed : c.measure(sim_);
+            if (c.above ? q >= c.value : q <= c.value) return c.label;
+        }
+        if (elapsed >= S.max_duration_s * (1.0 - 1e-12)) return fmt::format("max_duration_s = {:g} s reached", S.max_duration_s);
+        return {};
+    }
+
+    /// A history stop condition on the travel and compressive force of its geometry at this stage's rows.
+    bool history_holds(const StopCondition& c) const {
+        const std::size_t base = 9 + 9 * static_cast<std::size_t>(c.geometry);
+        std::size_t first = st_.rows.size();
+        while (first > 0 && st_.rows[first - 1][2] == static_cast<double>(st_.stage)) --first;
+        std::vector<double> travel, force;
+        travel.reserve(st_.rows.size() - first);
+        force.reserve(st_.rows.size() - first);
+        const auto& r0 = st_.rows[first];
+        const Vec3 p0{r0[base + 6], r0[base + 7], r0[base + 8]};
+        for (std::size_t k = first; k < st_.rows.size(); ++k) {
+            const auto& r = st_.rows[k];
+            travel.push_back(dot(Vec3{r[base + 6], r[base + 7], r[base + 8]} - p0, c.direction));
+            force.push_back(-dot(Vec3{r[base], r[base + 1], r[base + 2]}, c.direction));
+        }
+        return c.judge(travel, force);
+    }
+
+    void end_stage(const Stage& S, const std::string& reason) {
+        st_.records.push_back({S.name, reason, st_.stage_start_time, sim_.time, st_.stage_start_step, sim_.step});
+        if (sim_.step % ts_every_ != 0) add_row();
+        if (!opt_.quiet) eprint("tabor: stage '{}' ended at t = {:.6g} s: {}\n", S.name, sim_.time, reason);
+        ++st_.stage;
+        st_.stage_started = false;
+    }
+
+    /// A signal or --max-steps: checkpoint and stop (true), with result_ saying how to continue.
+    bool paused() {
+        if (g_stop.load()) {
+            checkpoint(ckp_);
+            result_.status = RunStatus::interrupted;
+            result_.message = fmt::format("interrupted at t = {:.9g} s (step {}); continue with --restart {}", sim_.time, sim_.step, ckp_.string());
+            return true;
+        }
+        if (opt_.max_steps && steps_this_run_ >= opt_.max_steps) {
+            checkpoint(ckp_);
+            result_.status = RunStatus::step_limit;
+            result_.message =
+                fmt::format("stopped after {} steps at t = {:.9g} s; continue with --restart {}", steps_this_run_, sim_.time, ckp_.string());
+            return true;
+        }
+        return false;
+    }
+
+    /// The progress line on stderr, every output.progress_interval_s of wall time. `S` and
+    /// `elapsed` are of the stage that ran this step (st_.stage may already name the next one).
+    void progress(const Stage& S, double elapsed) {
+        const double wall = wall_elapsed();
+        if (!opt_.progress || opt_.quiet || wall - last_progress_ < sc_.output.progress_interval_wall_s) return;
+        last_progress_ = wall;
+        const double frac = std::min(1.0, elapsed / S.max_duration_s);
+        const double sps = steps_this_run_ / std::max(wall, 1e-9);
+        const double eta = (S.max_duration_s - elapsed) / sim_.dt / std::max(sps, 1e-9);
+        const std::string asleep = sim_.sleep.enabled ? fmt::format(" ({} asleep)", sim_.asleep_count()) : std::string{};
+        eprint("tabor: stage {}/{} '{}' {:5.1f}% t = {:.6g} s, {} particles{}, {:.0f} steps/s, stage ETA <= {}\n", st_.stage + 1,
+               sc_.stages.size(), S.name, 100.0 * frac, sim_.time, sim_.particles.size(), asleep, sps, format_duration(eta));
+    }
+
+    /// The end of the last stage: final snapshot, series, checkpoint, the readout and summary.json.
+    RunResult finish() {
+        const double wall = wall_elapsed();
+        if (!vtk_every_ || sim_.step % vtk_every_ != 0) write_snapshot(out_, sim_, st_);
+        checkpoint(ckp_);
+        csv_.close();
+        nlohmann::json j = summary(wall);
+        result_.readout = nlohmann::json::object();
+        if (sc_.driver) {
+            const std::vector<std::string> columns = timeseries_columns(sim_);
+            const RunData data{sc_, columns, st_.rows, st_.records, out_};
+            j["scenario_kind"] = sc_.driver->kind();
+            try {
+                result_.readout = sc_.driver->readout(data);
+                for (const auto& [k, v] : result_.readout.items()) j[k] = v;
+            } catch (const std::exception& e) {
+                // the run itself is kept: its summary, series and checkpoint are still written
+                j["readout_error"] = e.what();
+                if (!opt_.quiet) eprint("tabor: readout of the '{}' scenario failed: {}\n", sc_.driver->kind(), e.what());
+            }
+        }
+        j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"paraview_geometry", "geometry.pvd"}, {"checkpoint", "checkpoint.tabor"}};
+        if (std::any_of(sim_.species.begin(), sim_.species.end(), [](const Species& s) { return s.shape.is_clump(); }))
+            j["files"]["paraview_clumps"] = "clumps.pvd";
+        write_text_file_atomic(out_ / "summary.json", j.dump(2) + "\n");
+        result_.summary = std::move(j);
+        result_.status = RunStatus::finished;
+        result_.message = fmt::format("finished: {} stages, {} steps, t = {:.6g} s, {:.3g} particle-steps/s, wall {:.1f} s", st_.records.size(),
+                                      sim_.step, sim_.time, wall > 0 ? particle_steps_ / wall : 0.0, wall);
+        return result_;
+    }
+
+    /// summary.json without the driver's readout: inputs, time step, checks, cost, stages, final state.
+    nlohmann::json summary(double wall) const {
+        nlohmann::json j;
+        j["tabor_version"] = TABOR_VERSION;
+        j["status"] = "finished";
+        j["scenario"] = sc_.name;
+        j["input_file"] = sc_.file;
+        j["inputs"] = toml_to_json(sc_.effective_config);
+        j["restarted_from"] = opt_.restart_file;
+        j["threads"] = threads_;
+        j["seed"] = sc_.seed;
+        j["time_step_s"] = sim_.dt;
+        j["rayleigh_time_step_s"] = sim_.rayleigh_time_step();
+        j["time_step_fraction_of_rayleigh"] = sim_.dt / sim_.rayleigh_time_step();
+        j["verification"] = verification_;
+        const Simulation::StiffnessCheck& c = sim_.stiffness_check;
+        j["stiffness_check"] = {{"what", "Gershgorin bound of omega_max * dt over the normal contact springs (simulation.hpp)"},
+                                {"interval_steps", c.interval_steps},
+                                {"samples", c.samples},
+                                {"max_omega_dt", c.max_omega_dt},
+                                {"max_at_time_s", c.max_at_time_s},
+                                {"max_at_particle", c.max_particle_id},
+                                {"warn_above", Simulation::kStiffnessWarnAbove},
+                                {"verlet_stability_limit_undamped", 2.0},
+                                {"within_limit", c.max_omega_dt <= Simulation::kStiffnessWarnAbove}};
+        j["neighbour_skin_m"] = sim_.skin_m;
+        j["neighbour_list_builds"] = sim_.neighbors.build_count();
+        j["spatial_sort"] = sim_.spatial_sort;
+        j["spatial_sorts"] = sim_.spatial_sorts();
+        if (sim_.sleep.enabled)  // an accelerator (simulation.hpp, Sleep)
+            j["sleep"] = {{"enabled", true},
+                          {"speed_m_s", sim_.sleep.speed_m_s},
+                          {"after_s", sim_.sleep.after_s},
+                          {"asleep_at_end", sim_.asleep_count()},
+                          {"asleep_fraction_of_particle_steps_this_invocation",
+                           particle_steps_ > 0 ? sim_.asleep_particle_steps() / particle_steps_ : 0.0}};
+        j["steps"] = sim_.step;
+        j["steps_this_invocation"] = steps_this_run_;
+        j["simulated_time_s"] = sim_.time;
+        j["wall_time_s"] = wall;
+        j["particle_steps_per_second"] = wall > 0 ? particle_steps_ / wall : 0.0;
+        nlohmann::json stages = nlohmann::json::array();
+        for (const StageRecord& r : st_.records)
+            stages.push_back({{"name", r.name}, {"end_reason", r.end_reason}, {"start_time_s", r.start_time_s}, {"end_time_s", r.end_time_s},
+                              {"steps", r.end_step - r.start_step}});
+        j["stages"] = stages;
+        j["final"] = final_state();
+        nlohmann::json factories = nlohmann::json::object();
+        for (const Factory& f : sc_.factories) factories[f.name] = {{"created", f.created}, {"created_mass_kg", f.created_mass_kg}};
+        j["factories"] = factories;
+        return j;
+    }
+
+    /// The `final` block of summary.json: counts, energies, contacts, bed top, geometry loads.
+    nlohmann::json final_state() const {
+        nlohmann::json fin;
+        fin["particles"] = sim_.particles.size();  // spheres, clump members included
+        fin["clumps"] = sim_.clumps.size();
+        fin["total_mass_kg"] = sim_.particles.total_mass();
+        fin["kinetic_energy_j"] = sim_.kinetic_energy();
+        fin["max_speed_m_s"] = sim_.max_speed();
+        fin["pair_contacts"] = sim_.pair_contacts();
+        fin["wall_contacts"] = sim_.wall_contact_count();
+        fin["contacts_per_particle"] =
+            sim_.particles.size() ? 2.0 * static_cast<double>(sim_.pair_contacts()) / static_cast<double>(sim_.particles.size()) : 0.0;
+        double zmax = -INFINITY;
+        for (std::size_t i = 0; i < sim_.particles.size(); ++i) zmax = std::max(zmax, sim_.particles.x[i].z + sim_.particles.radius_m[i]);
+        fin["bed_top_z_m"] = sim_.particles.size() ? zmax : 0.0;
+        nlohmann::json geos = nlohmann::json::object();
+        for (const auto& g : sim_.geometries) {
+            const Vec3 f = g->force(), m = g->torque(), x = g->position();
+            geos[g->name()] = {{"force_n", {f.x, f.y, f.z}}, {"torque_nm", {m.x, m.y, m.z}}, {"position_m", {x.x, x.y, x.z}}};
+        }
+        fin["geometries"] = geos;
+        return fin;
+    }
+
+    Scenario& sc_;
+    Simulation& sim_;
+    const RunOptions& opt_;
+    const int threads_;
+    const std::filesystem::path out_, ckp_;
+    RunnerState st_;
+    RunResult result_;
+    nlohmann::json verification_;
+    std::uint64_t ts_every_ = 1000, vtk_every_ = 0, ckp_every_ = 0;
+    bool out_ready_ = false;
+    std::ofstream csv_;
+    std::chrono::steady_clock::time_point wall0_;
+    double last_progress_ = 0.0;
+    double particle_steps_ = 0.0;
+    std::uint64_t steps_this_run_ = 0;
+    bool stiffness_warned_ = false;
+};
+
+}  // namespace
 
 RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
 #ifdef _OPENMP
@@ -387,273 +686,13 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
         decltype(old_int) a, b, c;
         ~Restore() { std::signal(SIGINT, a); std::signal(SIGTERM, b); std::signal(SIGPIPE, c); }
     } restore{old_int, old_term, old_pipe};
+    return Runner(sc, opt, threads).run();
+}
 
-    Simulation& sim = sc.sim;
-    RunnerState st;
-    st.rng.seed(sc.seed);
-    const std::filesystem::path out = opt.out_dir;
-    const std::filesystem::path ckp = out / "checkpoint.tabor";
-    RunResult result;
-
-    if (!opt.restart_file.empty()) {
-        read_checkpoint(opt.restart_file, sc, st);
-    } else {
-        sim.initialize(false);
-    }
-    // ---- verified parameters: before anything is written ----------------------------------------
-    std::vector<std::string> verification_warnings;
-    const nlohmann::json verification = scenario_verification(sc, verification_warnings);
-    for (const std::string& w : verification_warnings)
-        eprint("tabor: WARNING: outside the verified range: {}\n", w);
-    if (opt.strict && !verification_warnings.empty())
-        throw ConfigError(fmt::format("{}: --strict: the run is outside the verified range ({}); lower run.timestep_fraction_of_rayleigh "
-                                      "or use a verified law and slip rule, as the warnings say, or run without --strict",
-                                      sc.file, fmt::join(verification_warnings, "; ")));
-    const std::uint64_t ts_every = every_steps(sc.output.timeseries_interval_s, sim.dt, 1000);
-    const std::uint64_t vtk_every = sc.output.vtk ? every_steps(sc.output.vtk_interval_s, sim.dt, 0) : 0;
-    const std::uint64_t ckp_every = every_steps(sc.output.checkpoint_interval_s, sim.dt, 0);
-
-    bool out_ready = false;
-    std::ofstream csv;
-    auto open_outputs = [&]() {
-        if (out_ready) return;
-        std::filesystem::create_directories(out);
-        // (re)write the time series up to now, then append
-        std::string text = csv_header(sim);
-        for (const auto& r : st.rows) text += csv_line(r);
-        write_text_file_atomic(out / "timeseries.csv", text);
-        csv.open(out / "timeseries.csv", std::ios::app);
-        if (st.vtk_entries.size()) {
-            PvdSeries(out / "particles.pvd", st.vtk_entries).write();
-        }
-        out_ready = true;
-    };
-    auto add_row = [&]() {
-        st.rows.push_back(timeseries_row(sim, st.stage));
-        if (out_ready) csv << csv_line(st.rows.back());
-    };
-    auto checkpoint = [&](const std::filesystem::path& path) {
-        open_outputs();
-        csv.flush();
-        write_checkpoint(path, sc, st);
-        result.checkpoint = path;
-    };
-
-    const auto wall0 = std::chrono::steady_clock::now();
-    auto wall_elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
-    double last_progress = 0.0;
-    double particle_steps = 0.0;
-    std::uint64_t steps_this_run = 0;
-    if (opt.strict) sim.stiffness_check.abort_above = Simulation::kStiffnessWarnAbove;
-    bool stiffness_warned = sim.stiffness_check.max_omega_dt > Simulation::kStiffnessWarnAbove;
-
-    while (st.stage < sc.stages.size()) {
-        const Stage& S = sc.stages[st.stage];
-        if (!st.stage_started) {
-            if (S.gravity_m_s2) sim.gravity = *S.gravity_m_s2;
-            for (auto& g : sim.geometries) {
-                g->set_velocity({});
-                g->set_angular_velocity({}, g->position());
-            }
-            for (const Motion& m : S.motions) {
-                Geometry& g = *sim.geometries[static_cast<std::size_t>(m.geometry)];
-                g.set_velocity(m.velocity_m_s);
-                g.set_angular_velocity(m.angular_velocity_rad_s, m.rotation_centre_m.value_or(g.position()));
-            }
-            for (const InteractionChange& c : S.interactions) {
-                if (c.wall) sim.table.set_wall(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), c.apply(sim.table.wall_interaction(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b))));
-                else sim.table.set_pair(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), c.apply(sim.table.pair_interaction(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b))));
-            }
-            sim.refresh_interaction_ranges();
-            if (!S.interactions.empty()) sim.invalidate_contact_law_caches();
-            for (int fi : S.factories) {
-                Factory& f = sc.factories[static_cast<std::size_t>(fi)];
-                if (!f.dynamic && !f.done) run_static_factory(sim, f, st.rng);
-            }
-            sim.invalidate_neighbors();
-            sim.compute_forces();
-            st.stage_started = true;
-            st.stage_start_time = sim.time;
-            st.stage_start_step = sim.step;
-            open_outputs();
-            add_row();
-            if (vtk_every || st.vtk_entries.empty()) write_snapshot(out, sim, st);
-            if (!opt.quiet) eprint("tabor: stage {}/{} '{}' started at t = {:.6g} s with {} particles\n", st.stage + 1, sc.stages.size(), S.name, sim.time, sim.particles.size());
-        }
-        open_outputs();
-        std::string reason;
-        while (reason.empty()) {
-            for (int fi : S.factories) {
-                Factory& f = sc.factories[static_cast<std::size_t>(fi)];
-                if (f.dynamic) run_dynamic_factory(sim, f, st.rng, sim.dt);
-            }
-            particle_steps += static_cast<double>(sim.particles.size());
-            if (auto diag = sim.advance()) {
-                add_row();
-                csv.flush();
-                write_snapshot(out, sim, st);
-                write_checkpoint(out / "failed_state.tabor", sc, st);
-                write_text_file_atomic(out / "diagnosis.txt", diag->message + "\n");
-                result.status = RunStatus::failed;
-                result.message = diag->message;
-                return result;
-            }
-            ++steps_this_run;
-            if (!stiffness_warned && sim.stiffness_check.last_step == sim.step &&
-                sim.stiffness_check.last_omega_dt > Simulation::kStiffnessWarnAbove) {
-                stiffness_warned = true;
-                eprint(
-                           "tabor: WARNING: stiffness check at t = {:.6g} s (stage '{}'): the contact springs bound ω_max Δt by {:.3g} "
-                           "(particle {}), above {:g}; velocity Verlet is unstable above 2 (1.62 at e = 0.5). The Rayleigh step does "
-                           "not bound this stiffness: lower run.timestep_fraction_of_rayleigh (--strict makes this an error)\n",
-                           sim.time, S.name, sim.stiffness_check.last_omega_dt, sim.stiffness_check.max_particle_id,
-                           Simulation::kStiffnessWarnAbove);
-            }
-            const double elapsed = sim.time - st.stage_start_time;
-            const bool row_added = sim.step % ts_every == 0;
-            if (row_added) add_row();
-            if (vtk_every && sim.step % vtk_every == 0) write_snapshot(out, sim, st);
-            for (const StopCondition& c : S.stop) {
-                if (elapsed < c.after_s) continue;
-                if (c.kind == StopCondition::Kind::force_rise_after_plateau) {
-                    // judged on this stage's rows (checkpointed), only when a row was added
-                    if (row_added && history_rise(sim, st, c)) { reason = c.label; break; }
-                    continue;
-                }
-                const double q = c.kind == StopCondition::Kind::elapsed ? elapsed : c.measure(sim);
-                if (c.above ? q >= c.value : q <= c.value) { reason = c.label; break; }
-            }
-            if (reason.empty() && elapsed >= S.max_duration_s * (1.0 - 1e-12)) reason = fmt::format("max_duration_s = {:g} s reached", S.max_duration_s);
-            if (!reason.empty()) {
-                st.records.push_back({S.name, reason, st.stage_start_time, sim.time, st.stage_start_step, sim.step});
-                if (sim.step % ts_every != 0) add_row();
-                if (!opt.quiet) eprint("tabor: stage '{}' ended at t = {:.6g} s: {}\n", S.name, sim.time, reason);
-                ++st.stage;
-                st.stage_started = false;
-            }
-            if (ckp_every && sim.step % ckp_every == 0) checkpoint(ckp);
-            if (g_stop.load()) {
-                checkpoint(ckp);
-                result.status = RunStatus::interrupted;
-                result.message = fmt::format("interrupted at t = {:.9g} s (step {}); continue with --restart {}", sim.time, sim.step, ckp.string());
-                return result;
-            }
-            if (opt.max_steps && steps_this_run >= opt.max_steps) {
-                checkpoint(ckp);
-                result.status = RunStatus::step_limit;
-                result.message = fmt::format("stopped after {} steps at t = {:.9g} s; continue with --restart {}", steps_this_run, sim.time, ckp.string());
-                return result;
-            }
-            const double wall = wall_elapsed();
-            if (opt.progress && !opt.quiet && wall - last_progress >= sc.output.progress_interval_wall_s) {
-                last_progress = wall;
-                const double frac = std::min(1.0, elapsed / S.max_duration_s);
-                const double sps = steps_this_run / std::max(wall, 1e-9);
-                const double eta = (S.max_duration_s - elapsed) / sim.dt / std::max(sps, 1e-9);
-                const std::string asleep = sim.sleep.enabled ? fmt::format(" ({} asleep)", sim.asleep_count()) : std::string{};
-                eprint("tabor: stage {}/{} '{}' {:5.1f}% t = {:.6g} s, {} particles{}, {:.0f} steps/s, stage ETA <= {}\n",
-                           st.stage + 1, sc.stages.size(), S.name, 100.0 * frac, sim.time, sim.particles.size(), asleep, sps, format_duration(eta));
-            }
-        }
-    }
-
-    // ---- the end: final snapshot, series, checkpoint, summary ---------------------------------
-    const double wall = wall_elapsed();
-    if (!vtk_every || sim.step % vtk_every != 0) write_snapshot(out, sim, st);
-    checkpoint(ckp);
-    csv.close();
-
-    nlohmann::json j;
-    j["tabor_version"] = TABOR_VERSION;
-    j["status"] = "finished";
-    j["scenario"] = sc.name;
-    j["input_file"] = sc.file;
-    j["inputs"] = toml_to_json(sc.effective_config);
-    j["restarted_from"] = opt.restart_file;
-    j["threads"] = threads;
-    j["seed"] = sc.seed;
-    j["time_step_s"] = sim.dt;
-    j["rayleigh_time_step_s"] = sim.rayleigh_time_step();
-    j["time_step_fraction_of_rayleigh"] = sim.dt / sim.rayleigh_time_step();
-    j["verification"] = verification;
-    {
-        const Simulation::StiffnessCheck& c = sim.stiffness_check;
-        j["stiffness_check"] = {{"what", "Gershgorin bound of omega_max * dt over the normal contact springs (simulation.hpp)"},
-                                {"interval_steps", c.interval_steps},
-                                {"samples", c.samples},
-                                {"max_omega_dt", c.max_omega_dt},
-                                {"max_at_time_s", c.max_at_time_s},
-                                {"max_at_particle", c.max_particle_id},
-                                {"warn_above", Simulation::kStiffnessWarnAbove},
-                                {"verlet_stability_limit_undamped", 2.0},
-                                {"within_limit", c.max_omega_dt <= Simulation::kStiffnessWarnAbove}};
-    }
-    j["neighbour_skin_m"] = sim.skin_m;
-    j["neighbour_list_builds"] = sim.neighbors.build_count();
-    j["spatial_sort"] = sim.spatial_sort;
-    j["spatial_sorts"] = sim.spatial_sorts();
-    if (sim.sleep.enabled)  // an accelerator (simulation.hpp, Sleep)
-        j["sleep"] = {{"enabled", true},
-                      {"speed_m_s", sim.sleep.speed_m_s},
-                      {"after_s", sim.sleep.after_s},
-                      {"asleep_at_end", sim.asleep_count()},
-                      {"asleep_fraction_of_particle_steps_this_invocation",
-                       particle_steps > 0 ? sim.asleep_particle_steps() / particle_steps : 0.0}};
-    j["steps"] = sim.step;
-    j["steps_this_invocation"] = steps_this_run;
-    j["simulated_time_s"] = sim.time;
-    j["wall_time_s"] = wall;
-    j["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.0;
-    nlohmann::json stages = nlohmann::json::array();
-    for (const StageRecord& r : st.records)
-        stages.push_back({{"name", r.name}, {"end_reason", r.end_reason}, {"start_time_s", r.start_time_s}, {"end_time_s", r.end_time_s},
-                          {"steps", r.end_step - r.start_step}});
-    j["stages"] = stages;
-    nlohmann::json fin;
-    fin["particles"] = sim.particles.size();  // spheres, clump members included
-    fin["clumps"] = sim.clumps.size();
-    fin["total_mass_kg"] = sim.particles.total_mass();
-    fin["kinetic_energy_j"] = sim.kinetic_energy();
-    fin["max_speed_m_s"] = sim.max_speed();
-    fin["pair_contacts"] = sim.pair_contacts();
-    fin["wall_contacts"] = sim.wall_contact_count();
-    fin["contacts_per_particle"] = sim.particles.size() ? 2.0 * static_cast<double>(sim.pair_contacts()) / static_cast<double>(sim.particles.size()) : 0.0;
-    double zmax = -INFINITY;
-    for (std::size_t i = 0; i < sim.particles.size(); ++i) zmax = std::max(zmax, sim.particles.x[i].z + sim.particles.radius_m[i]);
-    fin["bed_top_z_m"] = sim.particles.size() ? zmax : 0.0;
-    nlohmann::json geos = nlohmann::json::object();
-    for (const auto& g : sim.geometries) {
-        const Vec3 f = g->force(), m = g->torque(), x = g->position();
-        geos[g->name()] = {{"force_n", {f.x, f.y, f.z}}, {"torque_nm", {m.x, m.y, m.z}}, {"position_m", {x.x, x.y, x.z}}};
-    }
-    fin["geometries"] = geos;
-    j["final"] = fin;
-    nlohmann::json factories = nlohmann::json::object();
-    for (const Factory& f : sc.factories) factories[f.name] = {{"created", f.created}, {"created_mass_kg", f.created_mass_kg}};
-    j["factories"] = factories;
-    if (sc.driver) {
-        const std::vector<std::string> columns = timeseries_columns(sim);
-        const RunData data{sc, columns, st.rows, st.records, out};
-        j["scenario_kind"] = sc.driver->kind();
-        try {
-            // keep the readout alive: a range-for over `readout(data).items()` would iterate a
-            // destroyed temporary
-            const nlohmann::json keys = sc.driver->readout(data);
-            for (const auto& [k, v] : keys.items()) j[k] = v;
-        } catch (const std::exception& e) {
-            // the run itself is kept: its summary, series and checkpoint are still written
-            j["readout_error"] = e.what();
-            if (!opt.quiet) eprint("tabor: readout of the '{}' scenario failed: {}\n", sc.driver->kind(), e.what());
-        }
-    }
-    j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"paraview_geometry", "geometry.pvd"}, {"checkpoint", "checkpoint.tabor"}};
-    if (std::any_of(sim.species.begin(), sim.species.end(), [](const Species& s) { return s.shape.is_clump(); }))
-        j["files"]["paraview_clumps"] = "clumps.pvd";
-    write_text_file_atomic(out / "summary.json", j.dump(2) + "\n");
-    result.status = RunStatus::finished;
-    result.message = fmt::format("finished: {} stages, {} steps, t = {:.6g} s, {:.3g} particle-steps/s, wall {:.1f} s", st.records.size(), sim.step, sim.time,
-                                 wall > 0 ? particle_steps / wall : 0.0, wall);
-    return result;
+std::size_t RunData::column(const std::string& name) const {
+    for (std::size_t k = 0; k < columns.size(); ++k)
+        if (columns[k] == name) return k;
+    throw std::out_of_range("timeseries has no column '" + name + "'");
 }
 
 }  // namespace tabor::dem

@@ -1,5 +1,5 @@
-// Reading a scenario file. The schema is documented in README.md ("Scenario files"); every key
-// read here is validated and every unknown key refused.
+// Reading a scenario file. The schema is documented in docs/input_reference.md; every key read
+// here is validated and every unknown key refused.
 #include "tabor/dem/scenario.hpp"
 
 #include <cmath>
@@ -10,9 +10,8 @@
 
 #include <fmt/format.h>
 
-#include "tabor/dem/config.hpp"
-#include "tabor/dem/contact_laws.hpp"
-#include "tabor/dem/scenarios/readouts.hpp"
+#include "tabor/core/config.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 namespace tabor::dem {
 
@@ -183,14 +182,14 @@ void read_interaction_fields(const TableReader& t, InteractionChange& c) {
     if (t.has("normal_model"))
         c.normal = parse_normal_model(
             t.choice("normal_model", {"hertz", "jkr_edem_v1", "jkr_hysteretic", "dmt", "thornton_ning", "eepa", "tabulated"}));
-    // tabulated (coupling/tabulated_law.hpp): the FEM table (path relative to this input file), the
+    // tabulated (laws/tabulated_law.hpp): the FEM table (path relative to this input file), the
     // LJ range z0 of the pair, and the allowed relative difference of a contact's μ from the table's
     if (t.has("tabulated_law_file")) {
         std::filesystem::path file = t.string("tabulated_law_file");
         if (file.is_relative()) file = std::filesystem::path(t.file()).parent_path() / file;
         try {
-            c.tabulated = std::make_shared<const coupling::TabulatedLaw>(coupling::read_tabulated_law(file));
-        } catch (const coupling::TableError& e) {
+            c.tabulated = std::make_shared<const contact::TabulatedLaw>(contact::read_tabulated_law(file));
+        } catch (const contact::TableError& e) {
             throw ConfigError(t.file(), t.line_of("tabulated_law_file"), t.key_path("tabulated_law_file"),
                               "a readable tabulated law (CSV written by `tabor fem`)", e.what());
         }
@@ -307,10 +306,12 @@ Region read_region(const TableReader& t) {
     return r;
 }
 
-StopCondition read_stop(const TableReader& t, const Names& names) {
+StopCondition read_stop(const TableReader& t, const Names& names, const ScenarioPlugins& plugins) {
     StopCondition s;
-    const std::string kind = t.choice("kind", {"elapsed", "geometry_stress", "geometry_force", "geometry_position", "kinetic_energy",
-                                               "max_speed", "speed_quantile", "particle_count", "force_rise_after_plateau"});
+    std::vector<std::string> kinds = {"elapsed", "geometry_stress", "geometry_force", "geometry_position", "kinetic_energy",
+                                      "max_speed", "speed_quantile", "particle_count"};
+    for (const auto& [name, reader] : plugins.history_stops) kinds.push_back(name);
+    const std::string kind = t.choice("kind", kinds);
     s.after_s = t.non_negative("after_s", 0.0);
     auto threshold = [&](const std::string& unit) {
         const std::string which = t.one_of({"above_" + unit, "below_" + unit});
@@ -368,18 +369,13 @@ StopCondition read_stop(const TableReader& t, const Names& names) {
         s.quantile = t.in_range("quantile", 0.0, true, 1.0, false);
         threshold("m_s");
         label = fmt::format("speed quantile {:g} {} {:g} m/s", s.quantile, s.above ? ">=" : "<=", s.value);
-    } else if (kind == "force_rise_after_plateau") {
-        s.kind = StopCondition::Kind::force_rise_after_plateau;
+    } else if (plugins.history_stops.count(kind)) {
+        s.kind = StopCondition::Kind::history;
         const std::string g = geometry();
-        s.rise_rel = t.positive("rise_rel", 0.2);
-        s.min_plateau_m = t.positive("min_plateau_m");
-        s.band_rel = t.positive("band_rel", 0.10);
-        s.max_relative_slope = t.positive("max_relative_slope", 0.30);
-        const std::int64_t w = t.integer("median_window", 0);
-        if (w < 0 || w > 100001) t.fail("median_window", "an integer in [0, 100001] (0: automatic)", std::to_string(w));
-        s.median_window = static_cast<int>(w);
-        label = fmt::format("{} force rose {:g} % above its plateau", g, 100.0 * s.rise_rel);
-    } else {
+        HistoryStop h = plugins.history_stops.at(kind)(t, g);
+        s.judge = std::move(h.judge);
+        label = std::move(h.label);
+    } else if (kind == "particle_count") {
         s.kind = StopCondition::Kind::particle_count;
         s.above = true;
         s.value = static_cast<double>(t.integer("at_least"));
@@ -397,19 +393,35 @@ std::string toml_text(const toml::table& t) {
     return os.str();
 }
 
-}  // namespace
+/// The reader behind load_scenario: one member per table of the input, in the order they are read
+/// (a later table refers to names an earlier one defined).
+class ScenarioReader {
+public:
+    ScenarioReader(const std::string& path, const std::vector<std::string>& overrides, const ScenarioPlugins& plugins)
+        : path(path), plugins(plugins), root_table(parse_config_file(path, overrides)), root(root_table, path), sc(std::make_unique<Scenario>()),
+          sim(sc->sim) {
+        sc->file = path;
+        sc->effective_config = toml_text(root_table);
+    }
 
-std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
-    const toml::table root_table = parse_config_file(path, overrides);
-    TableReader root(root_table, path);
-    auto sc = std::make_unique<Scenario>();
-    sc->file = path;
-    sc->effective_config = toml_text(root_table);
-    Simulation& sim = sc->sim;
-    Names names;
+    std::unique_ptr<Scenario> read() {
+        read_run();
+        read_domain();
+        read_output();
+        read_materials();
+        read_species();
+        read_geometries();
+        read_interactions();
+        read_factories();
+        read_stages();
+        read_driver();
+        check_consistency();
+        return std::move(sc);
+    }
 
-    // 1. run
-    {
+private:
+    /// `[run]`: name, seed, time step, neighbour skin, spatial sort, stiffness check, sleeping.
+    void read_run() {
         const TableReader run = root.table("run");
         sc->name = run.string("name", std::filesystem::path(path).stem().string());
         const std::int64_t seed = run.integer("seed", 1);
@@ -426,7 +438,7 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         const std::int64_t every = run.integer("stiffness_check_interval_steps", 50);
         if (every < 0) run.fail("stiffness_check_interval_steps", "an integer >= 0 (0: no stiffness check)", std::to_string(every));
         sim.stiffness_check.interval_steps = static_cast<std::uint64_t>(every);
-        // an accelerator, off by default (Simulation::Sleep; validation: README, Speed)
+        // an accelerator, off by default (Simulation::Sleep; validation: docs/performance.md)
         if (auto sl = run.optional_table("sleep")) {
             sim.sleep.enabled = sl->boolean("enabled", false);
             sim.sleep.speed_m_s = sl->positive("speed_m_s", sim.sleep.speed_m_s);
@@ -435,9 +447,9 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         }
         run.finish();
     }
-    // 2. domain
-    int periodic_line = 0;
-    {
+
+    /// `[domain]`: box and periodic axes.
+    void read_domain() {
         const TableReader d = root.table("domain");
         sim.domain.lo = d.vec3("min_m");
         sim.domain.hi = d.vec3("max_m");
@@ -449,210 +461,258 @@ std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vect
         for (int k = 0; k < 3; ++k) sim.domain.periodic[k] = per[static_cast<std::size_t>(k)];
         d.finish();
     }
-    // 3. output
-    if (auto o = root.optional_table("output")) {
-        sc->output.timeseries_interval_s = o->non_negative("timeseries_interval_s", 0.0);
-        sc->output.vtk_interval_s = o->non_negative("vtk_interval_s", 0.0);
-        sc->output.checkpoint_interval_s = o->non_negative("checkpoint_interval_s", 0.0);
-        sc->output.progress_interval_wall_s = o->non_negative("progress_interval_s", 2.0);
-        sc->output.vtk = o->boolean("vtk", true);
-        o->finish();
+
+    /// `[output]`: intervals of the time series, snapshots, checkpoints and progress lines.
+    void read_output() {
+        if (auto o = root.optional_table("output")) {
+            sc->output.timeseries_interval_s = o->non_negative("timeseries_interval_s", 0.0);
+            sc->output.vtk_interval_s = o->non_negative("vtk_interval_s", 0.0);
+            sc->output.checkpoint_interval_s = o->non_negative("checkpoint_interval_s", 0.0);
+            sc->output.progress_interval_wall_s = o->non_negative("progress_interval_s", 2.0);
+            sc->output.vtk = o->boolean("vtk", true);
+            o->finish();
+        }
     }
-    // 4. materials
-    for (const TableReader& t : root.tables("materials")) {
-        Material m = read_material(t);
-        if (names.materials.count(m.name)) t.fail("name", "a unique material name", "\"" + m.name + "\" again");
-        names.materials[m.name] = static_cast<int>(names.material_list.size());
-        names.material_list.push_back(m);
-        sc->material_names.push_back(m.name);
+
+    /// `[[materials]]`: unique names, elastic constants, density.
+    void read_materials() {
+        for (const TableReader& t : root.tables("materials")) {
+            Material m = read_material(t);
+            if (names.materials.count(m.name)) t.fail("name", "a unique material name", "\"" + m.name + "\" again");
+            names.materials[m.name] = static_cast<int>(names.material_list.size());
+            names.material_list.push_back(m);
+            sc->material_names.push_back(m.name);
+        }
+        if (names.material_list.empty()) root.fail("materials", "at least one [[materials]] entry", "none");
     }
-    if (names.material_list.empty()) root.fail("materials", "at least one [[materials]] entry", "none");
-    auto material_of = [&](const TableReader& t) -> const Material& {
+
+    /// `[[species]]`: material, size distribution, shape.
+    void read_species() {
+        for (const TableReader& t : root.tables("species")) {
+            Species s;
+            s.name = t.string("name");
+            s.material = material_of(t);
+            if (s.material.density_kg_m3 <= 0.0)
+                t.fail("material", "a material with density_kg_m3 > 0 (particles need a density)", "\"" + s.material.name + "\"");
+            s.size = read_size_distribution(t.table("size_distribution"));
+            if (auto shape = t.optional_table("shape")) s.shape = read_shape(*shape);
+            t.finish();
+            if (names.species.count(s.name)) t.fail("name", "a unique species name", "\"" + s.name + "\" again");
+            names.species[s.name] = static_cast<int>(sim.species.size());
+            sim.species.push_back(std::move(s));
+        }
+        if (sim.species.empty()) root.fail("species", "at least one [[species]] entry", "none");
+    }
+
+    /// `[[geometries]]`: walls and meshes, each with its material.
+    void read_geometries() {
+        for (const TableReader& t : root.tables("geometries")) {
+            const std::string gname = t.string("name");
+            if (names.geometries.count(gname) || names.species.count(gname))
+                t.fail("name", "a name not used by another geometry or species", "\"" + gname + "\"");
+            const Material& m = material_of(t);
+            const int gi = static_cast<int>(sim.geometries.size());
+            sim.geometries.push_back(read_geometry(t, names.materials.at(m.name), names));
+            names.geometries[gname] = gi;
+            geometry_materials.push_back(m);
+        }
+    }
+
+    /// `[[interactions]]`: the laws of every species pair and species–geometry pair (all must be given).
+    void read_interactions() {
+        std::vector<Material> species_materials;
+        for (const Species& s : sim.species) species_materials.push_back(s.material);
+        sim.table = InteractionTable(species_materials, geometry_materials);
+        const std::size_t ns = sim.species.size(), ng = sim.geometries.size();
+        std::vector<char> given_pp(ns * ns, 0), given_pw(ns * ng, 0);
+        for (const TableReader& t : root.tables("interactions")) {
+            InteractionChange fields;
+            read_interaction_fields(t, fields);
+            for (const char* k : {"normal_model", "restitution", "sliding_friction"})
+                if (!t.has(k)) t.fail(k, "a value (required in [[interactions]])", "nothing");
+            check_law_keys(t, *fields.normal);
+            for (InteractionChange c : resolve_between(t, names)) {
+                InteractionChange f = fields;
+                f.wall = c.wall;
+                f.a = c.a;
+                f.b = c.b;
+                const Interaction in = f.apply(Interaction{});
+                if (c.wall) {
+                    sim.table.set_wall(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), in);
+                    given_pw[static_cast<std::size_t>(c.a) * ng + static_cast<std::size_t>(c.b)] = 1;
+                } else {
+                    sim.table.set_pair(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), in);
+                    given_pp[static_cast<std::size_t>(c.a) * ns + static_cast<std::size_t>(c.b)] = 1;
+                    given_pp[static_cast<std::size_t>(c.b) * ns + static_cast<std::size_t>(c.a)] = 1;
+                }
+            }
+            t.finish();
+        }
+        for (std::size_t a = 0; a < ns; ++a) {
+            for (std::size_t b = 0; b < ns; ++b)
+                if (!given_pp[a * ns + b])
+                    root.fail("interactions", fmt::format("an [[interactions]] entry with between = [\"{}\", \"{}\"]", sim.species[a].name,
+                                                          sim.species[b].name),
+                              "none");
+            for (std::size_t g = 0; g < ng; ++g)
+                if (!given_pw[a * ng + g])
+                    root.fail("interactions",
+                              fmt::format("an [[interactions]] entry with between = [\"{}\", \"{}\"] (or \"*\" for all geometries)",
+                                          sim.species[a].name, sim.geometries[g]->name()),
+                              "none");
+        }
+    }
+
+    /// `[[factories]]`: static and dynamic particle sources, their regions and targets.
+    void read_factories() {
+        for (const TableReader& t : root.tables("factories")) {
+            Factory f;
+            f.name = t.string("name");
+            f.dynamic = t.choice("kind", {"static", "dynamic"}) == "dynamic";
+            const std::string sp = t.string("species");
+            auto it = names.species.find(sp);
+            if (it == names.species.end()) t.fail("species", "the name of a species", "\"" + sp + "\"");
+            f.species = it->second;
+            f.region = read_region(t.table("region"));
+            for (int k = 0; k < 3; ++k)
+                f.region.wraps[k] = f.region.kind == Region::Kind::box && sim.domain.periodic[k] &&
+                                    f.region.lo[k] <= sim.domain.lo[k] && f.region.hi[k] >= sim.domain.hi[k];
+            const std::string target = t.one_of({"count", "mass_kg", "solid_fraction"});
+            if (target == "count") {
+                const auto c = t.integer("count");
+                if (c <= 0) t.fail("count", "an integer > 0", std::to_string(c));
+                f.target_count = static_cast<std::uint64_t>(c);
+            } else if (target == "mass_kg") {
+                f.target_mass_kg = t.positive("mass_kg");
+            } else {
+                f.target_solid_fraction = t.in_range("solid_fraction", 0.0, true, 0.74, false);
+            }
+            if (f.dynamic) {
+                const std::string rate = t.one_of({"rate_per_s", "mass_rate_kg_s"});
+                (rate == "rate_per_s" ? f.rate_per_s : f.mass_rate_kg_s) = t.positive(rate);
+            }
+            f.initial_velocity_m_s = t.vec3("initial_velocity_m_s", {});
+            const std::int64_t attempts = t.integer("max_attempts", 2000);
+            if (attempts <= 0 || attempts > std::numeric_limits<int>::max())
+                t.fail("max_attempts", fmt::format("an integer in [1, {}]", std::numeric_limits<int>::max()), std::to_string(attempts));
+            f.max_attempts = static_cast<int>(attempts);
+            const Species& fs = sim.species[static_cast<std::size_t>(f.species)];
+            const double dmax = fs.size.max_diameter();
+            // a clump is placed by the sphere about its centre of mass that holds all its members
+            const double reach = fs.shape.is_clump() ? dmax * fs.shape.extent_ratio() : 0.5 * dmax;
+            Vec3 probe;
+            std::mt19937_64 rng(1);
+            if (!f.region.sample_centre(rng, reach, probe))
+                t.fail("region", fmt::format("a region that can hold the largest particle of '{}' (diameter {:g} m{})", sp, dmax,
+                                             fs.shape.is_clump() ? fmt::format(", clump reach {:g} m from its centre", reach) : ""),
+                       "a region too small for it");
+            Vec3 rlo, rhi;
+            f.region.bounds(rlo, rhi);
+            if (!sim.domain.contains(rlo) || !sim.domain.contains(rhi))
+                t.fail("region", "a region inside the domain", "a region reaching outside [domain]");
+            t.finish();
+            if (names.factories.count(f.name)) t.fail("name", "a unique factory name", "\"" + f.name + "\" again");
+            names.factories[f.name] = static_cast<int>(sc->factories.size());
+            sc->factories.push_back(std::move(f));
+        }
+    }
+
+    /// `[[stages]]`: the staged protocol (motions, switches, factories, stop conditions).
+    void read_stages() {
+        for (const TableReader& t : root.tables("stages")) {
+            Stage s;
+            s.name = t.string("name");
+            s.max_duration_s = t.positive("max_duration_s");
+            if (t.has("gravity_m_s2")) s.gravity_m_s2 = t.vec3("gravity_m_s2");
+            for (const std::string& fn : t.strings("factories", {})) {
+                auto it = names.factories.find(fn);
+                if (it == names.factories.end()) t.fail("factories", "names of [[factories]] entries", "\"" + fn + "\"");
+                s.factories.push_back(it->second);
+            }
+            for (const TableReader& m : t.tables("motions")) {
+                Motion mo;
+                const std::string g = m.string("geometry");
+                auto it = names.geometries.find(g);
+                if (it == names.geometries.end()) m.fail("geometry", "the name of a geometry", "\"" + g + "\"");
+                mo.geometry = it->second;
+                mo.velocity_m_s = m.vec3("velocity_m_s", {});
+                mo.angular_velocity_rad_s = m.vec3("angular_velocity_rad_s", {});
+                if (m.has("rotation_centre_m")) mo.rotation_centre_m = m.vec3("rotation_centre_m");
+                m.finish();
+                s.motions.push_back(mo);
+            }
+            for (const TableReader& c : t.tables("interactions")) {
+                InteractionChange fields;
+                read_interaction_fields(c, fields);
+                if (fields.normal && *fields.normal == NormalModel::tabulated && !(fields.tabulated && fields.equilibrium_distance_m))
+                    c.fail(fields.tabulated ? "equilibrium_distance_m" : "tabulated_law_file",
+                           "tabulated_law_file and equilibrium_distance_m with a stage's switch to normal_model = \"tabulated\"", "not both");
+                for (InteractionChange e : resolve_between(c, names)) {
+                    InteractionChange f = fields;
+                    f.wall = e.wall;
+                    f.a = e.a;
+                    f.b = e.b;
+                    s.interactions.push_back(f);
+                }
+                c.finish();
+            }
+            for (const TableReader& c : t.tables("stop")) s.stop.push_back(read_stop(c, names, plugins));
+            t.finish();
+            sc->stages.push_back(std::move(s));
+        }
+        if (sc->stages.empty()) root.fail("stages", "at least one [[stages]] entry", "none");
+    }
+
+    /// `[scenario]`: the driver (heap, uniaxial, spreading, ... from the plugins) reads its own options.
+    void read_driver() {
+        toml::table empty;
+        const std::optional<TableReader> d = root.optional_table("scenario");
+        const TableReader table = d ? *d : TableReader(empty, path, "scenario", 0);
+        if (plugins.make_driver) {
+            sc->driver = plugins.make_driver(table, *sc);
+        } else {
+            table.choice("kind", {"generic"}, std::string("generic"));
+            table.finish();
+            sc->driver = make_generic_driver();
+        }
+        root.finish();
+    }
+
+    /// Physical consistency that needs everything above: the time step, periodic lengths.
+    void check_consistency() {
+        if (sim.dt <= 0.0) sim.dt = sim.timestep_fraction * sim.rayleigh_time_step();
+        const double rmax = sim.max_radius();
+        for (int k = 0; k < 3; ++k)
+            if (sim.domain.periodic[k] && sim.domain.length(k) < 6.0 * rmax)
+                throw ConfigError(path, periodic_line, "domain.periodic",
+                                  fmt::format("a periodic length of at least 3 largest diameters ({:g} m) along axis {}", 6.0 * rmax, k),
+                                  fmt::format("{:g} m", sim.domain.length(k)));
+    }
+
+    /// The material named by `t`'s `material` key.
+    const Material& material_of(const TableReader& t) const {
         const std::string m = t.string("material");
         auto it = names.materials.find(m);
         if (it == names.materials.end()) t.fail("material", "the name of a [[materials]] entry", "\"" + m + "\"");
         return names.material_list[static_cast<std::size_t>(it->second)];
-    };
-    // 5. species
-    for (const TableReader& t : root.tables("species")) {
-        Species s;
-        s.name = t.string("name");
-        s.material = material_of(t);
-        if (s.material.density_kg_m3 <= 0.0)
-            t.fail("material", "a material with density_kg_m3 > 0 (particles need a density)", "\"" + s.material.name + "\"");
-        s.size = read_size_distribution(t.table("size_distribution"));
-        if (auto shape = t.optional_table("shape")) s.shape = read_shape(*shape);
-        t.finish();
-        if (names.species.count(s.name)) t.fail("name", "a unique species name", "\"" + s.name + "\" again");
-        names.species[s.name] = static_cast<int>(sim.species.size());
-        sim.species.push_back(std::move(s));
     }
-    if (sim.species.empty()) root.fail("species", "at least one [[species]] entry", "none");
-    // 6. geometries
-    std::vector<Material> geometry_materials;
-    for (const TableReader& t : root.tables("geometries")) {
-        const std::string gname = t.string("name");
-        if (names.geometries.count(gname) || names.species.count(gname))
-            t.fail("name", "a name not used by another geometry or species", "\"" + gname + "\"");
-        const Material& m = material_of(t);
-        const int gi = static_cast<int>(sim.geometries.size());
-        sim.geometries.push_back(read_geometry(t, names.materials.at(m.name), names));
-        names.geometries[gname] = gi;
-        geometry_materials.push_back(m);
-    }
-    // 7. interactions: every pair must be given
-    std::vector<Material> species_materials;
-    for (const Species& s : sim.species) species_materials.push_back(s.material);
-    sim.table = InteractionTable(species_materials, geometry_materials);
-    const std::size_t ns = sim.species.size(), ng = sim.geometries.size();
-    std::vector<char> given_pp(ns * ns, 0), given_pw(ns * ng, 0);
-    for (const TableReader& t : root.tables("interactions")) {
-        InteractionChange fields;
-        read_interaction_fields(t, fields);
-        for (const char* k : {"normal_model", "restitution", "sliding_friction"})
-            if (!t.has(k)) t.fail(k, "a value (required in [[interactions]])", "nothing");
-        check_law_keys(t, *fields.normal);
-        for (InteractionChange c : resolve_between(t, names)) {
-            InteractionChange f = fields;
-            f.wall = c.wall;
-            f.a = c.a;
-            f.b = c.b;
-            const Interaction in = f.apply(Interaction{});
-            if (c.wall) {
-                sim.table.set_wall(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), in);
-                given_pw[static_cast<std::size_t>(c.a) * ng + static_cast<std::size_t>(c.b)] = 1;
-            } else {
-                sim.table.set_pair(static_cast<std::size_t>(c.a), static_cast<std::size_t>(c.b), in);
-                given_pp[static_cast<std::size_t>(c.a) * ns + static_cast<std::size_t>(c.b)] = 1;
-                given_pp[static_cast<std::size_t>(c.b) * ns + static_cast<std::size_t>(c.a)] = 1;
-            }
-        }
-        t.finish();
-    }
-    for (std::size_t a = 0; a < ns; ++a) {
-        for (std::size_t b = 0; b < ns; ++b)
-            if (!given_pp[a * ns + b])
-                root.fail("interactions", fmt::format("an [[interactions]] entry with between = [\"{}\", \"{}\"]", sim.species[a].name,
-                                                      sim.species[b].name),
-                          "none");
-        for (std::size_t g = 0; g < ng; ++g)
-            if (!given_pw[a * ng + g])
-                root.fail("interactions",
-                          fmt::format("an [[interactions]] entry with between = [\"{}\", \"{}\"] (or \"*\" for all geometries)",
-                                      sim.species[a].name, sim.geometries[g]->name()),
-                          "none");
-    }
-    // 8. factories
-    for (const TableReader& t : root.tables("factories")) {
-        Factory f;
-        f.name = t.string("name");
-        f.dynamic = t.choice("kind", {"static", "dynamic"}) == "dynamic";
-        const std::string sp = t.string("species");
-        auto it = names.species.find(sp);
-        if (it == names.species.end()) t.fail("species", "the name of a species", "\"" + sp + "\"");
-        f.species = it->second;
-        f.region = read_region(t.table("region"));
-        for (int k = 0; k < 3; ++k)
-            f.region.wraps[k] = f.region.kind == Region::Kind::box && sim.domain.periodic[k] &&
-                                f.region.lo[k] <= sim.domain.lo[k] && f.region.hi[k] >= sim.domain.hi[k];
-        const std::string target = t.one_of({"count", "mass_kg", "solid_fraction"});
-        if (target == "count") {
-            const auto c = t.integer("count");
-            if (c <= 0) t.fail("count", "an integer > 0", std::to_string(c));
-            f.target_count = static_cast<std::uint64_t>(c);
-        } else if (target == "mass_kg") {
-            f.target_mass_kg = t.positive("mass_kg");
-        } else {
-            f.target_solid_fraction = t.in_range("solid_fraction", 0.0, true, 0.74, false);
-        }
-        if (f.dynamic) {
-            const std::string rate = t.one_of({"rate_per_s", "mass_rate_kg_s"});
-            (rate == "rate_per_s" ? f.rate_per_s : f.mass_rate_kg_s) = t.positive(rate);
-        }
-        f.initial_velocity_m_s = t.vec3("initial_velocity_m_s", {});
-        const std::int64_t attempts = t.integer("max_attempts", 2000);
-        if (attempts <= 0 || attempts > std::numeric_limits<int>::max())
-            t.fail("max_attempts", fmt::format("an integer in [1, {}]", std::numeric_limits<int>::max()), std::to_string(attempts));
-        f.max_attempts = static_cast<int>(attempts);
-        const Species& fs = sim.species[static_cast<std::size_t>(f.species)];
-        const double dmax = fs.size.max_diameter();
-        // a clump is placed by the sphere about its centre of mass that holds all its members
-        const double reach = fs.shape.is_clump() ? dmax * fs.shape.extent_ratio() : 0.5 * dmax;
-        Vec3 probe;
-        std::mt19937_64 rng(1);
-        if (!f.region.sample_centre(rng, reach, probe))
-            t.fail("region", fmt::format("a region that can hold the largest particle of '{}' (diameter {:g} m{})", sp, dmax,
-                                         fs.shape.is_clump() ? fmt::format(", clump reach {:g} m from its centre", reach) : ""),
-                   "a region too small for it");
-        Vec3 rlo, rhi;
-        f.region.bounds(rlo, rhi);
-        if (!sim.domain.contains(rlo) || !sim.domain.contains(rhi))
-            t.fail("region", "a region inside the domain", "a region reaching outside [domain]");
-        t.finish();
-        if (names.factories.count(f.name)) t.fail("name", "a unique factory name", "\"" + f.name + "\" again");
-        names.factories[f.name] = static_cast<int>(sc->factories.size());
-        sc->factories.push_back(std::move(f));
-    }
-    // 9. stages
-    for (const TableReader& t : root.tables("stages")) {
-        Stage s;
-        s.name = t.string("name");
-        s.max_duration_s = t.positive("max_duration_s");
-        if (t.has("gravity_m_s2")) s.gravity_m_s2 = t.vec3("gravity_m_s2");
-        for (const std::string& fn : t.strings("factories", {})) {
-            auto it = names.factories.find(fn);
-            if (it == names.factories.end()) t.fail("factories", "names of [[factories]] entries", "\"" + fn + "\"");
-            s.factories.push_back(it->second);
-        }
-        for (const TableReader& m : t.tables("motions")) {
-            Motion mo;
-            const std::string g = m.string("geometry");
-            auto it = names.geometries.find(g);
-            if (it == names.geometries.end()) m.fail("geometry", "the name of a geometry", "\"" + g + "\"");
-            mo.geometry = it->second;
-            mo.velocity_m_s = m.vec3("velocity_m_s", {});
-            mo.angular_velocity_rad_s = m.vec3("angular_velocity_rad_s", {});
-            if (m.has("rotation_centre_m")) mo.rotation_centre_m = m.vec3("rotation_centre_m");
-            m.finish();
-            s.motions.push_back(mo);
-        }
-        for (const TableReader& c : t.tables("interactions")) {
-            InteractionChange fields;
-            read_interaction_fields(c, fields);
-            if (fields.normal && *fields.normal == NormalModel::tabulated && !(fields.tabulated && fields.equilibrium_distance_m))
-                c.fail(fields.tabulated ? "equilibrium_distance_m" : "tabulated_law_file",
-                       "tabulated_law_file and equilibrium_distance_m with a stage's switch to normal_model = \"tabulated\"", "not both");
-            for (InteractionChange e : resolve_between(c, names)) {
-                InteractionChange f = fields;
-                f.wall = e.wall;
-                f.a = e.a;
-                f.b = e.b;
-                s.interactions.push_back(f);
-            }
-            c.finish();
-        }
-        for (const TableReader& c : t.tables("stop")) s.stop.push_back(read_stop(c, names));
-        t.finish();
-        sc->stages.push_back(std::move(s));
-    }
-    if (sc->stages.empty()) root.fail("stages", "at least one [[stages]] entry", "none");
-    // 10. the scenario driver (heap, uniaxial, spreading, ...) reads its own options
-    if (auto d = root.optional_table("scenario")) sc->driver = make_scenario_driver(*d, *sc);
-    else {
-        toml::table empty;
-        sc->driver = make_scenario_driver(TableReader(empty, path, "scenario", 0), *sc);
-    }
-    root.finish();
 
-    // 11. physical consistency that needs everything above
-    if (sim.dt <= 0.0) sim.dt = sim.timestep_fraction * sim.rayleigh_time_step();
-    const double rmax = sim.max_radius();
-    for (int k = 0; k < 3; ++k)
-        if (sim.domain.periodic[k] && sim.domain.length(k) < 6.0 * rmax)
-            throw ConfigError(path, periodic_line, "domain.periodic",
-                              fmt::format("a periodic length of at least 3 largest diameters ({:g} m) along axis {}", 6.0 * rmax, k),
-                              fmt::format("{:g} m", sim.domain.length(k)));
-    return sc;
+    const std::string& path;
+    const ScenarioPlugins& plugins;
+    const toml::table root_table;
+    const TableReader root;
+    std::unique_ptr<Scenario> sc;
+    Simulation& sim;
+    Names names;
+    int periodic_line = 0;
+    std::vector<Material> geometry_materials;
+};
+
+}  // namespace
+
+std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                                        const ScenarioPlugins& plugins) {
+    return ScenarioReader(path, overrides, plugins).read();
 }
 
 Interaction InteractionChange::apply(Interaction in) const {
@@ -695,25 +755,18 @@ double StopCondition::measure(const Simulation& sim) const {
             for (const Clump& c : sim.clumps) members += c.count;
             return static_cast<double>(sim.particles.size() - members + sim.clumps.size());
         }
-        case Kind::force_rise_after_plateau: return 0.0;  // judged on the history (rise_after_plateau)
+        case Kind::history: return 0.0;  // judged on the stage's rows (StopCondition::judge)
     }
     return 0.0;
 }
 
-bool StopCondition::rise_after_plateau(const std::vector<double>& travel_m, const std::vector<double>& force_n) const {
-    const std::size_t n = travel_m.size();
-    if (n < 10 || force_n.size() != n) return false;
-    const double range = travel_m.back() - travel_m.front();
-    if (!(range > 0.0) || range < min_plateau_m) return false;
-    scenarios::UniaxialOptions o;
-    o.median_window = median_window;
-    o.band_rel = band_rel;
-    o.max_relative_slope = max_relative_slope;
-    o.min_length_fraction = std::min(1.0, min_plateau_m / range);
-    const scenarios::UniaxialReadout r = scenarios::measure_uniaxial(travel_m, force_n, 1.0, o);
-    if (!r.plateau_found || r.plateau_end_cause != "rise") return false;
-    const std::vector<double> fs = scenarios::moving_median(force_n, r.median_window);
-    return fs.back() >= (1.0 + rise_rel) * r.plateau_force_mean_n;
+std::unique_ptr<ScenarioDriver> make_generic_driver() {
+    class GenericDriver final : public ScenarioDriver {
+    public:
+        std::string kind() const override { return "generic"; }
+        nlohmann::json readout(const RunData&) const override { return nlohmann::json::object(); }
+    };
+    return std::make_unique<GenericDriver>();
 }
 
 }  // namespace tabor::dem

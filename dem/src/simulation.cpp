@@ -15,8 +15,8 @@
 #include <omp.h>
 #endif
 
-#include "tabor/dem/binary_io.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/core/binary_io.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 namespace tabor::dem {
 
@@ -531,8 +531,8 @@ std::string tabulated_law_error(const ContactResult& r, const PairCoefficients& 
 
 void Simulation::compute_pair_forces() {
     // Forces are accumulated in place, each particle's pairs in ascending list order: the same
-    // floating-point sums whatever the thread count (plan_force_chunks), and the same as the
-    // per-pair scratch and CSR gather used until session 6.
+    // floating-point sums whatever the thread count (plan_force_chunks), and the same as a
+    // per-pair scratch array with a CSR gather would give.
     const std::size_t np = neighbors.pair_count();
     const std::size_t ninner = inner_pairs_.size();
     Particles& p = particles;
@@ -1047,19 +1047,19 @@ void write_interaction(BinaryWriter& w, const Interaction& in) {
     w.write(in.tabulated_tabor_tolerance);
     w.write(static_cast<std::uint64_t>(in.tabulated ? 1 : 0));
     if (in.tabulated) {
-        const coupling::TabulatedLaw& t = *in.tabulated;
+        const contact::TabulatedLaw& t = *in.tabulated;
         w.write(t.tabor_parameter());
-        auto radius = [&](coupling::Branch b, const std::vector<double>& x) {
+        auto radius = [&](contact::Branch b, const std::vector<double>& x) {
             std::vector<double> a;
             for (double xi : x) a.push_back(t.on_branch(b, xi).contact_radius_bar);
             return a;
         };
         w.write_vector(t.approach_force().x());
         w.write_vector(t.approach_force().y());
-        w.write_vector(radius(coupling::Branch::approach, t.approach_force().x()));
+        w.write_vector(radius(contact::Branch::approach, t.approach_force().x()));
         w.write_vector(t.contact_force().x());
         w.write_vector(t.contact_force().y());
-        w.write_vector(radius(coupling::Branch::contact, t.contact_force().x()));
+        w.write_vector(radius(contact::Branch::contact, t.contact_force().x()));
     }
     w.write(static_cast<std::uint64_t>(in.slip_rule));  // checkpoint version 9
 }
@@ -1086,7 +1086,7 @@ Interaction read_interaction(BinaryReader& r) {
         const double mu = r.read<double>();
         auto ax = r.read_vector<double>(), af = r.read_vector<double>(), aa = r.read_vector<double>();
         auto cx = r.read_vector<double>(), cf = r.read_vector<double>(), ca = r.read_vector<double>();
-        auto law = std::make_shared<coupling::TabulatedLaw>(mu, ax, af, aa, cx, cf, ca);
+        auto law = std::make_shared<contact::TabulatedLaw>(mu, ax, af, aa, cx, cf, ca);
         law->source_file = in.tabulated_law_file;
         in.tabulated = std::move(law);
     }

@@ -24,7 +24,7 @@ const VerifiedLaw kTable[] = {
     {NormalModel::eepa, {0.0004, 0.0003, 0.0042, 0.0078, 0.0788}, 0.4, "plastic_eepa_impact", "peak_tension_n"},
     // The tabulated FEM law: the damped PA6 impact at e = 0.9 and 25 πwR*δ_s against CVODE with
     // the same table, worst over the three shipped tables data/fem_tables/pa6_mu{0.75,1,1.2}
-    // (measured 2026-12-13, session 5; the worst quantity is the dissipated energy at every
+    // (measured 2026-12-13; the worst quantity is the dissipated energy at every
     // fraction). The μ = 1.2 table sets it from 0.05 to 0.4 (why was not examined). Per table at
     // 0.1: μ = 0.75 0.29 %, μ = 1 0.26 %, μ = 1.2 1.16 %.
     {NormalModel::tabulated, {0.0044, 0.0116, 0.0242, 0.0200, 0.0961}, 0.05, "tabulated_impact"},

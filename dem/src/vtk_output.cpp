@@ -1,5 +1,6 @@
 // Tabor DEM — ParaView output (.vtu, .pvd). Format choices: see vtk_output.hpp.
 #include "tabor/dem/vtk_output.hpp"
+#include "tabor/core/files.hpp"
 
 #include <bit>
 #include <cerrno>
@@ -155,37 +156,6 @@ std::string base64_encode(std::span<const std::byte> bytes) {
         out += '=';
     }
     return out;
-}
-
-void write_text_file_atomic(const std::filesystem::path& path, const std::string& text) {
-    const std::string final_name = path.string();
-    const std::string tmp = final_name + ".tmp." + std::to_string(::getpid());
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
-    const char* p = text.data();
-    std::size_t n = text.size();
-    while (n > 0) {
-        const ssize_t w = ::write(fd, p, n);
-        if (w < 0) {
-            if (errno == EINTR) continue;
-            const std::string e = std::strerror(errno);
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            throw std::runtime_error("writing " + tmp + " failed: " + e);
-        }
-        p += w;
-        n -= static_cast<std::size_t>(w);
-    }
-    if (::close(fd) != 0) {
-        const std::string e = std::strerror(errno);
-        ::unlink(tmp.c_str());
-        throw std::runtime_error("closing " + tmp + " failed: " + e);
-    }
-    if (::rename(tmp.c_str(), final_name.c_str()) != 0) {
-        const std::string e = std::strerror(errno);
-        ::unlink(tmp.c_str());
-        throw std::runtime_error("renaming " + tmp + " to " + final_name + " failed: " + e);
-    }
 }
 
 void write_particles_vtu(const std::filesystem::path& path, const std::vector<Vec3>& positions,

@@ -8,15 +8,15 @@
 
 #include <fmt/format.h>
 
-#include "tabor/coupling/parameter_map.hpp"
-#include "tabor/dem/config.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/parameter_map.hpp"
+#include "tabor/core/config.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 namespace tabor::fem {
 
 namespace {
 
-using dem::TableReader;
+using tabor::TableReader;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// δ scale of Maugis units: (π²w²R*/K²)^{1/3}, K = 4E*/3.
@@ -28,7 +28,7 @@ double maugis_delta_scale(double w, double E, double R) {
 }  // namespace
 
 FemRun load_fem_input(const std::string& file, const std::vector<std::string>& overrides) {
-    const toml::table root_table = dem::parse_config_file(file, overrides);
+    const toml::table root_table = tabor::parse_config_file(file, overrides);
     TableReader root(root_table, file);
     FemRun run;
     run.file = file;
@@ -256,13 +256,13 @@ nlohmann::json fem_summary_json(const FemRun& run, const FemResult& r) {
     return j;
 }
 
-coupling::TabulatedLaw tabulated_law_from_fem(const FemProblem& p, const FemResult& r, const std::string& source) {
+contact::TabulatedLaw tabulated_law_from_fem(const FemProblem& p, const FemResult& r, const std::string& source) {
     if (p.law != SurfaceLaw::lennard_jones) throw std::invalid_argument("tabulated law: needs the Lennard-Jones surface law");
     if (!r.completed) throw std::invalid_argument("tabulated law: the FEM path did not complete (" + r.message + ")");
-    const coupling::MaugisScales sc = coupling::maugis_scales(
+    const contact::MaugisScales sc = contact::maugis_scales(
         {p.contact.effective_radius_m, p.contact.effective_modulus_pa, p.work_of_adhesion_j_m2, p.equilibrium_distance_m});
     const double as = std::sqrt(sc.approach_m * p.contact.effective_radius_m);
-    std::vector<coupling::PathPoint> path;
+    std::vector<contact::PathPoint> path;
     for (const auto& pt : r.points)
         path.push_back({pt.delta_m / sc.approach_m, pt.force_n / sc.force_n, pt.contact_radius_m / as, pt.branch, pt.after_jump});
     std::map<std::string, std::string> meta;
@@ -277,7 +277,7 @@ coupling::TabulatedLaw tabulated_law_from_fem(const FemProblem& p, const FemResu
     meta["fem_dofs"] = std::to_string(r.n_dofs);
     meta["fem_band_cell_m"] = num(r.band_cell_m);
     if (!source.empty()) meta["source"] = source;
-    coupling::TabulatedLaw law = coupling::tabulated_law_from_path(sc.tabor_parameter, path, meta);
+    contact::TabulatedLaw law = contact::tabulated_law_from_path(sc.tabor_parameter, path, meta);
     return law;
 }
 
@@ -302,12 +302,12 @@ void write_fem_outputs(const FemRun& run, const FemResult& r, const std::filesys
     std::filesystem::rename(js_tmp, js);
     const FemProblem& p = run.problem;
     if (p.law == SurfaceLaw::lennard_jones && r.completed && p.path.delta_end_m < p.path.delta_max_m) {
-        const coupling::TabulatedLaw law = tabulated_law_from_fem(p, r, "tabor fem " + run.file + " (run " + run.name + ")");
-        coupling::write_tabulated_law(out_dir / "tabulated_law.csv", law);
-        const coupling::MaugisScales sc = coupling::maugis_scales(
+        const contact::TabulatedLaw law = tabulated_law_from_fem(p, r, "tabor fem " + run.file + " (run " + run.name + ")");
+        contact::write_tabulated_law(out_dir / "tabulated_law.csv", law);
+        const contact::MaugisScales sc = contact::maugis_scales(
             {p.contact.effective_radius_m, p.contact.effective_modulus_pa, p.work_of_adhesion_j_m2, p.equilibrium_distance_m});
         nlohmann::json j;
-        j["format"] = "tabor tabulated normal law v1 (coupling/include/tabor/coupling/tabulated_law.hpp)";
+        j["format"] = "tabor tabulated normal law v1 (laws/include/tabor/laws/tabulated_law.hpp)";
         j["table"] = "tabulated_law.csv";
         j["source_input"] = run.file;
         j["run_name"] = run.name;

@@ -3,7 +3,7 @@
 
 #include <numbers>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 namespace tabor::fem {
 

@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Tests of the checkpoint primitives: bitwise round trips, and refusal (with the right message)
 // of truncated, corrupted, wrong-version, wrong-magic, wrong-format and wrong-section files.
-#include "tabor/dem/binary_io.hpp"
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/binary_io.hpp"
+#include "tabor/core/vec3.hpp"
 
 #include <gtest/gtest.h>
 

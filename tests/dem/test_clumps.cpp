@@ -14,16 +14,16 @@
 #include <random>
 
 #include "support/run_file.hpp"
-#include "tabor/dem/binary_io.hpp"
+#include "tabor/core/binary_io.hpp"
 #include "tabor/dem/clump.hpp"
-#include "tabor/dem/config.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/core/config.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/factory.hpp"
 #include "tabor/dem/scenario.hpp"
 #include "tabor/dem/simulation.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 TEST(ClumpMassProperties, RefusesBadInput) {
     EXPECT_THROW(dem::union_mass_properties({}), std::invalid_argument);
@@ -65,10 +65,10 @@ TEST(Quaternion, RotationAgreesWithMatrixAndEigenvectors) {
     EXPECT_NEAR(q.x, sign * q2.x, 1e-14);
     EXPECT_NEAR(q.z, sign * q2.z, 1e-14);
     const Vec3 v{0.3, -1.2, 0.5};
-    EXPECT_LT(dem::norm(dem::rotate_inverse(q, dem::rotate(q, v)) - v), 1e-14 * dem::norm(v));  // round-off
+    EXPECT_LT(tabor::norm(dem::rotate_inverse(q, dem::rotate(q, v)) - v), 1e-14 * tabor::norm(v));  // round-off
     const dem::Rotation rot = dem::rotation_of(q);
-    EXPECT_LT(dem::norm(rot.apply(v) - dem::rotate(q, v)), 1e-14 * dem::norm(v));
-    EXPECT_LT(dem::norm(rot.apply_transposed(v) - dem::rotate_inverse(q, v)), 1e-14 * dem::norm(v));
+    EXPECT_LT(tabor::norm(rot.apply(v) - dem::rotate(q, v)), 1e-14 * tabor::norm(v));
+    EXPECT_LT(tabor::norm(rot.apply_transposed(v) - dem::rotate_inverse(q, v)), 1e-14 * tabor::norm(v));
     // A = R diag(1, 2, 3) Rᵀ: the eigen-decomposition returns 1, 2, 3 and R's columns (up to sign)
     std::array<std::array<double, 3>, 3> a{};
     for (int i = 0; i < 3; ++i)
@@ -114,7 +114,7 @@ TEST(NoSquish, ConservesAngularMomentumAndBoundsEnergyError) {
             dem::no_squish_free_rotation(q, L, inertia, h);
             const double e = 0.5 * (L.x * L.x / inertia[0] + L.y * L.y / inertia[1] + L.z * L.z / inertia[2]);
             de = std::max(de, std::abs(e / e0 - 1.0));
-            dl = std::max(dl, dem::norm(dem::rotate(q, L) - l0) / dem::norm(l0));
+            dl = std::max(dl, tabor::norm(dem::rotate(q, L) - l0) / tabor::norm(l0));
         }
     };
     double de1, dl1, de2, dl2;
@@ -150,7 +150,7 @@ std::unique_ptr<dem::Simulation> clump_sim(const dem::ClumpShape& shape, double 
 /// Σ M x × V + R L_body about the origin (lab frame).
 Vec3 total_angular_momentum(const dem::Simulation& s) {
     Vec3 l{};
-    for (const dem::Clump& c : s.clumps) l += c.mass_kg * dem::cross(c.x, c.v) + dem::rotate(c.q, c.angular_momentum_body);
+    for (const dem::Clump& c : s.clumps) l += c.mass_kg * tabor::cross(c.x, c.v) + dem::rotate(c.q, c.angular_momentum_body);
     return l;
 }
 
@@ -173,13 +173,13 @@ TEST(ClumpEngine, MembersNeverTouchAndFreeFallIsExact) {
     EXPECT_NEAR(sim->clumps[0].x.z, -0.5 * 9.81 * t * t, 1e-12 * 9.81 * t * t);
     EXPECT_NEAR(sim->clumps[0].v.z, -9.81 * t, 1e-12 * 9.81 * t);
     EXPECT_NEAR(sim->rotational_kinetic_energy() / e_rot0, 1.0, 1e-6);
-    EXPECT_LT(dem::norm(dem::rotate(sim->clumps[0].q, sim->clumps[0].angular_momentum_body) - l0), 1e-12 * dem::norm(l0));
+    EXPECT_LT(tabor::norm(dem::rotate(sim->clumps[0].q, sim->clumps[0].angular_momentum_body) - l0), 1e-12 * tabor::norm(l0));
     // members follow the body: x_i = X + q r_i, v_i = V + ω × (q r_i)
     const dem::Clump& c = sim->clumps[0];
     for (std::uint32_t i = c.first; i < c.first + c.count; ++i) {
         const Vec3 r = dem::rotate(c.q, sim->particles.body_offset[i]);
-        EXPECT_LT(dem::norm(sim->particles.x[i] - (c.x + r)), 1e-18);
-        EXPECT_LT(dem::norm(sim->particles.v[i] - (c.v + dem::cross(c.angular_velocity(), r))), 1e-12);
+        EXPECT_LT(tabor::norm(sim->particles.x[i] - (c.x + r)), 1e-18);
+        EXPECT_LT(tabor::norm(sim->particles.v[i] - (c.v + tabor::cross(c.angular_velocity(), r))), 1e-12);
     }
 }
 
@@ -207,13 +207,13 @@ TEST(ClumpEngine, CollisionConservesMomentumAndTransfersSpin) {
     Vec3 p1{};
     for (const dem::Clump& c : sim->clumps) p1 += c.mass_kg * c.v;
     const double pscale = sim->clumps[0].mass_kg * 0.2;
-    EXPECT_LT(dem::norm(p1 - p0), 1e-12 * pscale);
+    EXPECT_LT(tabor::norm(p1 - p0), 1e-12 * pscale);
     const Vec3 l1 = total_angular_momentum(*sim);
     // Exact up to round-off, not only to O(h²): each half kick adds h/2 Σ (x × F + τ) = 0 (pair
     // forces evaluated at one configuration, torques about the contact point), the drift keeps
     // x × MV, and the NO_SQUISH sub-steps keep q L_body.
-    EXPECT_LT(dem::norm(l1 - l0), 1e-11 * dem::norm(l0));
-    EXPECT_GT(dem::norm(sim->clumps[1].angular_velocity() - w0), 0.05 * dem::norm(w0));
+    EXPECT_LT(tabor::norm(l1 - l0), 1e-11 * tabor::norm(l0));
+    EXPECT_GT(tabor::norm(sim->clumps[1].angular_velocity() - w0), 0.05 * tabor::norm(w0));
 }
 
 // The Rayleigh step is that of the smallest member sphere (at the smallest volume-equivalent diameter).
@@ -247,11 +247,11 @@ TEST(ClumpEngine, CheckpointRoundTripAndRemoval) {
     for (int k = 0; k < 200000 && a->pair_contacts() == 0; ++k) ASSERT_FALSE(a->advance().has_value());
     for (int k = 0; k < 50; ++k) ASSERT_FALSE(a->advance().has_value());
     ASSERT_GT(a->pair_contacts(), 0u);
-    dem::BinaryWriter w;
+    tabor::BinaryWriter w;
     a->save_state(w);
     auto b = make();
     b->add_clump(0, d, {0, 0, 0}, {}, {}, {});  // different content: load_state must replace it all
-    dem::BinaryReader r = dem::BinaryReader::from_image(w.file_image("t", 1), "memory", "t", 1);
+    tabor::BinaryReader r = tabor::BinaryReader::from_image(w.file_image("t", 1), "memory", "t", 1);
     b->load_state(r);
     for (int k = 0; k < 500; ++k) {
         ASSERT_FALSE(a->advance().has_value());
@@ -320,7 +320,7 @@ TEST(ClumpFactory, StaticFillWithRandomOrientations) {
     for (std::size_t i = 0; i < sim->particles.size(); ++i)
         for (std::size_t j = i + 1; j < sim->particles.size(); ++j) {
             if (sim->particles.clump[i] == sim->particles.clump[j]) continue;
-            ASSERT_GE(dem::norm(sim->particles.x[i] - sim->particles.x[j]), sim->particles.radius_m[i] + sim->particles.radius_m[j]);
+            ASSERT_GE(tabor::norm(sim->particles.x[i] - sim->particles.x[j]), sim->particles.radius_m[i] + sim->particles.radius_m[j]);
         }
     EXPECT_EQ(sim->pair_contacts(), 0u);
 }
@@ -428,7 +428,7 @@ TEST(ClumpScenario, ReadsShapesAndRefusesBadOnes) {
     auto error_of = [](const std::string& name, const std::string& shape) {
         try {
             dem::load_scenario(write_scenario(name, shape).string());
-        } catch (const dem::ConfigError& e) {
+        } catch (const tabor::ConfigError& e) {
             return std::string(e.what());
         }
         return std::string("no error");

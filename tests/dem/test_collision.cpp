@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "support/two_body.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 using namespace tabor;
 using tabor::test::Body;
-using tabor::dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 
@@ -71,7 +71,7 @@ TEST(HertzImpact, ChungOoiTest1Limestone) {
 }
 
 // EDEM's damping: the restitution produced by β = ln e/√(ln²e + π²) with F_d = −2√(5/6)β√(S_n m*) v_n
-// for Hertz, within 1 % of the input e at 10 % of the Rayleigh step (issue 2). PA6 particles
+// for Hertz, within 1 % of the input e at 10 % of the Rayleigh step (the acceptance criterion). PA6 particles
 // (data/pa6_sls_powder.toml: E = 3.4 GPa, ν = 0.35, ρ = 1140), d = 55 µm, 1 m/s.
 class EdemRestitution : public ::testing::TestWithParam<double> {};
 TEST_P(EdemRestitution, HertzWithinOnePercentAtTenPercentRayleigh) {

@@ -1,13 +1,14 @@
 // Tests of scenario-file validation: every class of bad input is refused before any work by a
-// tabor::dem::ConfigError naming the file, the line, the exact key path, what was expected and what
+// tabor::ConfigError naming the file, the line, the exact key path, what was expected and what
 // was got; `--set` overrides; and, through the `tabor` CLI, exit code 2 with nothing written for bad
 // input and the expected outputs for a tiny valid run.
 //
 // Every case starts from one small valid scenario (kBase, 20 particles) and changes one thing, so a
 // refusal can only be due to that change. Line numbers are looked up in the text actually written.
-#include "tabor/dem/config.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/core/config.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/scenario.hpp"
+#include "tabor/scenarios/drivers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -155,7 +156,7 @@ protected:
     ConfigError refused(const std::string& text, const std::vector<std::string>& overrides = {}) {
         const std::string path = write(text);
         try {
-            load_scenario(path, overrides);
+            tabor::scenarios::load(path, overrides);
         } catch (const ConfigError& e) {
             EXPECT_EQ(e.file, path) << e.what();
             return e;
@@ -183,7 +184,7 @@ protected:
     std::unique_ptr<Scenario> accepted(const std::string& text, const std::vector<std::string>& overrides = {}) {
         const std::string path = write(text);
         try {
-            return load_scenario(path, overrides);
+            return tabor::scenarios::load(path, overrides);
         } catch (const ConfigError& e) {
             ADD_FAILURE() << "refused: " << e.what();
         }
@@ -330,7 +331,7 @@ TEST_F(ConfigErrors, SlipRule) {
     EXPECT_EQ(sc2->sim.table.pair_interaction(0, 0).slip_rule, SlipRule::spring_carries_cap);
 }
 
-// speed_quantile (session 10): the fraction is required and in (0, 1]; a threshold as for max_speed
+// speed_quantile: the fraction is required and in (0, 1]; a threshold as for max_speed
 TEST_F(ConfigErrors, SpeedQuantileStop) {
     const std::string stop = "stop = [{ kind = \"kinetic_energy\", below_j = 1e-14, after_s = 2e-3 }]";
     for (const std::string v : {"0.0", "1.5", "-0.2"}) {
@@ -676,7 +677,7 @@ TEST_F(ConfigErrors, LognormalWithFinesDownToAStatedMinimum) {
 }
 
 TEST_F(ConfigErrors, TabulatedLawKeysAndFile) {
-    // the tabulated law (coupling/tabulated_law.hpp): file relative to the input, z0 and w required,
+    // the tabulated law (laws/tabulated_law.hpp): file relative to the input, z0 and w required,
     // a missing or malformed file refused naming the file, its line and what was expected
     const std::string pp = "normal_model = \"jkr_edem_v1\"\nrestitution = 0.5\nsliding_friction = 0.57";
     write("# tabor tabulated normal law v1\n# tabor_parameter = 1.0\nbranch,delta_bar,force_bar,contact_radius_bar\n"

@@ -1,12 +1,12 @@
-// Tests of the pure contact-law functions (tabor/dem/contact_laws.hpp).
+// Tests of the pure contact-law functions (tabor/laws/contact_laws.hpp).
 //
 // Reference numbers: every constant below says where it comes from. "PHYSICS_NOTES" is
-// /shared/PHYSICS_NOTES.md (standard JKR/DMT results, Johnson 1985 / Maugis 1992);
-// "pa6 toml" is data/pa6_sls_powder.toml (copy of /shared/data/pa6_sls_powder.toml);
-// "benchmarks" is /shared/data/impact_benchmarks.md.
+// docs/contact_physics.md (standard JKR/DMT results, Johnson 1985 / Maugis 1992);
+// "pa6 toml" is data/pa6_sls_powder.toml;
+// "benchmarks" is data/impact_benchmarks.md.
 // The high-precision reference for a(delta) is an independent __float128 bisection of the
 // original (unscaled) equation, so this test needs -lquadmath.
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 #include <gtest/gtest.h>
 #include <quadmath.h>
@@ -261,7 +261,7 @@ TEST(JKR, ZeroLoadFirstTouchAndTurningPoint) {
         EXPECT_NEAR(rel(tc::jkr_force(a1, p.w, p.E, p.R), -8.0 / 9.0 * Fc), 0.0, 1e-14);
         EXPECT_NEAR(rel(tc::jkr_contact_radius(0.0, p.w, p.E, p.R), a1), 0.0, 1e-14);
         // Turning point of delta(a) (PHYSICS_NOTES): the minimum of delta(a) is delta_c, at
-        // a_c = a0/6^{2/3}, with F = -(5/9) F_c; also delta_c = -a0^2/(2 6^{1/3} R*) (DESIGN sec. 3).
+        // a_c = a0/6^{2/3}, with F = -(5/9) F_c; also delta_c = -a0^2/(2 6^{1/3} R*) (Maugis 1992, the JKR limit).
         auto d = [&](double a) { return tc::jkr_overlap(a, p.w, p.E, p.R); };
         EXPECT_NEAR(rel(d(golden_min(d, 0.0, a0)), dc), 0.0, 1e-13);
         auto dd = [&](double a) { return 2 * a / p.R - 0.5 * std::sqrt(2 * pi * p.w / (p.E * a)); };

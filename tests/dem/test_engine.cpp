@@ -8,12 +8,12 @@
 
 #include "support/run_file.hpp"
 #include "support/two_body.hpp"
-#include "tabor/dem/contact_laws.hpp"
-#include "tabor/dem/binary_io.hpp"
+#include "tabor/laws/contact_laws.hpp"
+#include "tabor/core/binary_io.hpp"
 #include "tabor/dem/scenario.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 
@@ -73,8 +73,8 @@ TEST(ContactHistory, SpringSurvivesNeighbourRebuilds) {
         ASSERT_EQ(moving->neighbors.pair_count(), 1u);
         const Vec3 xs = still->neighbor_list().history[0].tangential_displacement_m;
         const Vec3 xm = moving->neighbor_list().history[0].tangential_displacement_m;
-        max_spring = std::max(max_spring, dem::norm(xs));
-        max_diff = std::max(max_diff, dem::norm(xs - xm));
+        max_spring = std::max(max_spring, tabor::norm(xs));
+        max_diff = std::max(max_diff, tabor::norm(xs - xm));
     }
     EXPECT_GT(moving->neighbors.build_count() - builds0, 20u) << "the drift must force rebuilds";
     EXPECT_EQ(still->neighbors.build_count(), 1u);
@@ -85,7 +85,7 @@ TEST(ContactHistory, SpringSurvivesNeighbourRebuilds) {
     // relative motion identical too (Galilean invariance of the contact law)
     const Vec3 rs = still->particles.v[0] - still->particles.v[1];
     const Vec3 rm = moving->particles.v[0] - moving->particles.v[1];
-    EXPECT_LT(dem::norm(rs - rm), 1e-6 * dem::norm(rs) + 1e-12);
+    EXPECT_LT(tabor::norm(rs - rm), 1e-6 * tabor::norm(rs) + 1e-12);
 }
 
 // The neighbour list itself: a pair's history is found again by particle identity after
@@ -303,7 +303,7 @@ TEST(Restart, RefusesCorruptOrForeignCheckpoint) {
     try {
         run(file, dir / "x", 2, 0, (dir / "corrupt.ckp").string());
         FAIL() << "corrupt checkpoint accepted";
-    } catch (const dem::CheckpointError& e) {
+    } catch (const tabor::CheckpointError& e) {
         EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
     }
     auto sc = dem::load_scenario(file.string(), {"stages.1.max_duration_s=5e-4"});
@@ -314,7 +314,7 @@ TEST(Restart, RefusesCorruptOrForeignCheckpoint) {
     try {
         dem::run_scenario(*sc, o);
         FAIL() << "checkpoint of a different input accepted";
-    } catch (const dem::CheckpointError& e) {
+    } catch (const tabor::CheckpointError& e) {
         EXPECT_NE(std::string(e.what()).find("different input"), std::string::npos) << e.what();
     }
     std::filesystem::remove_all(dir);

@@ -21,7 +21,7 @@
 #include "support/lattice_laws.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Tests of the elasto-plastic adhesive laws (tabor/dem/contact_laws.hpp): Thornton–Ning 1998 and
+// Tests of the elasto-plastic adhesive laws (tabor/laws/contact_laws.hpp): Thornton–Ning 1998 and
 // EEPA (Thakur et al. 2014), as pure functions, in the force kernel, and with their history
 // across neighbour-list rebuilds.
 //
@@ -12,10 +12,11 @@
 #include <limits>
 #include <numbers>
 
-#include "tabor/dem/binary_io.hpp"
+#include "tabor/core/binary_io.hpp"
 #include "tabor/dem/contact_force.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/scenario.hpp"
+#include "tabor/scenarios/drivers.hpp"
 #include "tabor/dem/simulation.hpp"
 
 namespace tc = tabor::contact;
@@ -321,8 +322,8 @@ void expect_history_survives(const dem::Interaction& in, double start_overlap) {
         // moving pair would restart from its current, smaller overlap at each rebuild
         ASSERT_NEAR(still->neighbor_list().history[0].max_overlap_m, start_overlap, 1e-9 * start_overlap);
         EXPECT_NEAR(moving->neighbor_list().history[0].max_overlap_m, start_overlap, 1e-9 * start_overlap) << "step " << s;
-        const double ds = 2 * 27.5e-6 - dem::norm(still->particles.x[1] - still->particles.x[0]);
-        const double dm = 2 * 27.5e-6 - dem::norm(moving->domain.min_image(moving->particles.x[1] - moving->particles.x[0]));
+        const double ds = 2 * 27.5e-6 - tabor::norm(still->particles.x[1] - still->particles.x[0]);
+        const double dm = 2 * 27.5e-6 - tabor::norm(moving->domain.min_image(moving->particles.x[1] - moving->particles.x[0]));
         min_overlap = std::min(min_overlap, ds);
         max_diff = std::max(max_diff, std::fabs(ds - dm));
     }
@@ -371,12 +372,12 @@ TEST(PlasticHistory, CheckpointCarriesTheLawsAndTheirHistory) {
     for (int s = 0; s < 50; ++s) ASSERT_FALSE(a->advance());
     ASSERT_EQ(a->pair_contacts(), 1u);
     ASSERT_GT(a->neighbor_list().history[0].max_overlap_m, 0.0);
-    dem::BinaryWriter w;
+    tabor::BinaryWriter w;
     a->save_state(w);
     dem::Interaction hertz;
     hertz.restitution = 0.5;
     auto b = pressed_pair(hertz, 2.0 * dy, 0.0);
-    dem::BinaryReader r = dem::BinaryReader::from_image(w.file_image("tabor-test", 1), "memory", "tabor-test", 1);
+    tabor::BinaryReader r = tabor::BinaryReader::from_image(w.file_image("tabor-test", 1), "memory", "tabor-test", 1);
     b->load_state(r);
     const dem::Interaction& got = b->table.pair_interaction(0, 0);
     EXPECT_EQ(got.normal, dem::NormalModel::thornton_ning);
@@ -395,10 +396,10 @@ TEST(PlasticHistory, CheckpointCarriesTheLawsAndTheirHistory) {
     e.eepa.exponent = 1.25;
     e.eepa.adhesion_exponent = 0.75;
     auto c = pressed_pair(e, 1e-7, 0.0);
-    dem::BinaryWriter w2;
+    tabor::BinaryWriter w2;
     c->save_state(w2);
     auto d = pressed_pair(hertz, 1e-7, 0.0);
-    dem::BinaryReader r2 = dem::BinaryReader::from_image(w2.file_image("tabor-test", 1), "memory", "tabor-test", 1);
+    tabor::BinaryReader r2 = tabor::BinaryReader::from_image(w2.file_image("tabor-test", 1), "memory", "tabor-test", 1);
     d->load_state(r2);
     const tc::EepaParameters& q = d->table.pair_interaction(0, 0).eepa;
     EXPECT_EQ(d->table.pair_interaction(0, 0).normal, dem::NormalModel::eepa);
@@ -410,17 +411,17 @@ TEST(PlasticHistory, CheckpointCarriesTheLawsAndTheirHistory) {
     EXPECT_EQ(q.adhesion_exponent, 0.75);
 }
 
-// The example inputs load and carry their law (their runs are reported in the README).
+// The example inputs load and carry their law (their runs are reported in docs/studies/).
 TEST(PlasticExamples, UniaxialQuickPresetsLoad) {
     const std::string dir = std::string(TABOR_SOURCE_DIR) + "/examples/uniaxial/";
-    auto tn = dem::load_scenario(dir + "quick_thornton_ning.toml", {});
+    auto tn = scenarios::load(dir + "quick_thornton_ning.toml", {});
     EXPECT_EQ(tn->sim.table.pair_interaction(0, 0).normal, dem::NormalModel::thornton_ning);
     // the preset's p_y stands for 100 MPa at the real E = 3.4 GPa, scaled to its softened E as
     // p_y s^(-2/3) (its header; test SoftenedModulusMapsWithYieldPressureScaledByTwoThirdsPower);
     // the file writes 4 digits
     const double s_soft = 3.4e9 / 3.4e8;
     EXPECT_NEAR(tn->sim.table.pair_interaction(0, 0).yield_pressure_pa, py * std::pow(s_soft, -2.0 / 3.0), 1e-3 * py * std::pow(s_soft, -2.0 / 3.0));
-    auto ee = dem::load_scenario(dir + "quick_eepa.toml", {});
+    auto ee = scenarios::load(dir + "quick_eepa.toml", {});
     EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).normal, dem::NormalModel::eepa);
     EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).eepa.exponent, 1.5);
     EXPECT_EQ(ee->sim.table.pair_interaction(0, 0).work_of_adhesion_j_m2, 0.0);
@@ -457,7 +458,7 @@ TEST(PlasticKernel, ThorntonNingBreakWhileOverlappingIsRemembered) {
     EXPECT_EQ(h.remembered, 1u);
     EXPECT_EQ(h.touching, 0u);
     EXPECT_DOUBLE_EQ(h.max_overlap_m, dmax);
-    EXPECT_EQ(h.tangential_displacement_m, (dem::Vec3{}));
+    EXPECT_EQ(h.tangential_displacement_m, (tabor::Vec3{}));
     q.overlap_m = 0.999 * u.plastic_overlap_m;  // back towards δ_p, below it: still no force
     EXPECT_FALSE(dem::evaluate_contact(c, q, h, 1e-9).active);
     EXPECT_EQ(h.remembered, 1u);
@@ -484,7 +485,7 @@ TEST(PlasticHistory, NonAdhesiveReboundHasNoSecondKick) {
     sim->species.push_back({"a", pa6, dem::SizeDistribution::mono(2 * R)});
     sim->domain.lo = {-1e-3, -1e-3, -1e-3};
     sim->domain.hi = {1e-3, 1e-3, 1e-3};
-    sim->geometries.push_back(std::make_unique<dem::Plane>(dem::Vec3{0, 0, 0}, dem::Vec3{0, 0, 1}, "wall", 0));
+    sim->geometries.push_back(std::make_unique<dem::Plane>(tabor::Vec3{0, 0, 0}, tabor::Vec3{0, 0, 1}, "wall", 0));
     dem::Interaction in;
     in.normal = dem::NormalModel::thornton_ning;
     in.yield_pressure_pa = py;

@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/simulation.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 /// A 1 mm PA6 sphere resting on a rigid plane under gravity at its static Hertz overlap

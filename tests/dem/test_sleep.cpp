@@ -24,7 +24,7 @@
 #include <omp.h>
 #endif
 
-#include "tabor/dem/binary_io.hpp"
+#include "tabor/core/binary_io.hpp"
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
 #include "support/bitwise.hpp"
@@ -33,7 +33,7 @@
 #include "support/run_file.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 using test::expect_same_state;
 using test::same_bytes;
 
@@ -136,7 +136,7 @@ TEST(Sleep, FreeFallNeverSleeps) {
 // less than m ω v_s; for the floor contacts here (ω ≈ 4e5 rad/s for one sphere on the floor under
 // its weight, higher under the second layer) that bounds the load error by ω v_s / g ≈ 0.4–1 % of
 // the weight at v_s = 1e-7 m/s, which this test uses. The default v_s = 1e-4 m/s does not bound it
-// usefully (measured on this bed: 2 % low; README, Speed).
+// usefully (measured on this bed: 2 % low; docs/performance.md).
 TEST(Sleep, SettledBedSleepsAndTheFloorCarriesItsWeight) {
     for (bool sleep : {false, true}) {
         auto sim = pyramid_bed(sleep);
@@ -178,7 +178,7 @@ TEST(Sleep, RestartAndThreadsAreBitwiseWithSleepers) {
     for (int s = 0; s < kFirst; ++s) ASSERT_FALSE(ref->advance());
     std::printf("asleep at the checkpoint: %zu of %zu\n", ref->asleep_count(), ref->particles.size());
     ASSERT_GT(ref->asleep_count(), 0u) << "the test needs sleepers at the checkpoint";
-    dem::BinaryWriter w;
+    tabor::BinaryWriter w;
     ref->save_state(w);
     const std::vector<std::byte> image = w.file_image("tabor-test", 1);
     // a mover dropped on the bed wakes part of it in the second leg
@@ -186,7 +186,7 @@ TEST(Sleep, RestartAndThreadsAreBitwiseWithSleepers) {
         s.add_particle(0, 35e-6, Vec3{560e-6, 560e-6, 0.17e-3}, Vec3{0, 0, -0.3});
     };
     auto restarted = pyramid_bed(true, 16);
-    dem::BinaryReader r = dem::BinaryReader::from_image(image, "test", "tabor-test", 1);
+    tabor::BinaryReader r = tabor::BinaryReader::from_image(image, "test", "tabor-test", 1);
     restarted->load_state(r);
     drop(*ref);
     drop(*restarted);

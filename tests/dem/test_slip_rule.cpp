@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "tabor/dem/binary_io.hpp"
+#include "tabor/core/binary_io.hpp"
 #include "tabor/dem/contact_force.hpp"
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
@@ -19,7 +19,7 @@
 #include "support/pyramid_bed.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 
@@ -81,11 +81,11 @@ TEST(SlipRule, DampingForceIsNotStoredInTheSpringWhenCapped) {
         EXPECT_NEAR(std::hypot(r.force_on_i.x, r.force_on_i.y), one.cap, 1e-12 * one.cap);
         if (k == 0) {
             // ξ = −F_t/S_t: the spring alone at the cap, i.e. lengthened from half the cap
-            EXPECT_NEAR(one.s_t * dem::norm(xi_after[k]), one.cap, 1e-12 * one.cap);
+            EXPECT_NEAR(one.s_t * tabor::norm(xi_after[k]), one.cap, 1e-12 * one.cap);
         } else {
             // unchanged: half the cap
             EXPECT_EQ(xi_after[k].x, h.tangential_displacement_m.x);
-            EXPECT_NEAR(one.s_t * dem::norm(xi_after[k]), 0.5 * one.cap, 1e-12 * one.cap);
+            EXPECT_NEAR(one.s_t * tabor::norm(xi_after[k]), 0.5 * one.cap, 1e-12 * one.cap);
         }
     }
     EXPECT_EQ(force[0].x, force[1].x);
@@ -100,7 +100,7 @@ TEST(SlipRule, RulesAgreeWithoutDamping) {
     for (int k = 0; k < 2; ++k) {
         OneContact one(k == 0 ? dem::SlipRule::spring_carries_cap : dem::SlipRule::spring_capped);
         dem::ContactState h;
-        const Vec3 dir = dem::normalized(Vec3{-0.8, 0.3, 0.0});
+        const Vec3 dir = tabor::normalized(Vec3{-0.8, 0.3, 0.0});
         h.tangential_displacement_m = (2.0 * one.cap / one.s_t) * dir;
         one.q.v_rel_contact = {};
         one.q.v_rel_increment = {};
@@ -108,8 +108,8 @@ TEST(SlipRule, RulesAgreeWithoutDamping) {
         ASSERT_TRUE(r.active);
         ASSERT_EQ(h.sliding, 1u);
         xi_after[k] = h.tangential_displacement_m;
-        EXPECT_NEAR(one.s_t * dem::norm(xi_after[k]), one.cap, 1e-12 * one.cap);
-        EXPECT_NEAR(dem::dot(dem::normalized(xi_after[k]), dir), 1.0, 1e-14);
+        EXPECT_NEAR(one.s_t * tabor::norm(xi_after[k]), one.cap, 1e-12 * one.cap);
+        EXPECT_NEAR(tabor::dot(tabor::normalized(xi_after[k]), dir), 1.0, 1e-14);
     }
     EXPECT_NEAR(xi_after[0].x, xi_after[1].x, 1e-12 * std::abs(xi_after[0].x));
     EXPECT_NEAR(xi_after[0].y, xi_after[1].y, 1e-12 * std::abs(xi_after[0].y));
@@ -155,7 +155,7 @@ BedEnd run_bed(dem::SlipRule rule, int steps) {
     }
     e.contacts_end = sim->pair_contacts();
     for (std::size_t i = 0; i < sim->particles.size(); ++i) {
-        e.max_speed_m_s = std::max(e.max_speed_m_s, dem::norm(sim->particles.v[i]));
+        e.max_speed_m_s = std::max(e.max_speed_m_s, tabor::norm(sim->particles.v[i]));
         e.top_z_m = std::max(e.top_z_m, sim->particles.x[i].z);
     }
     e.floor_load_n = -sim->geometries[0]->force().z;
@@ -171,7 +171,7 @@ BedEnd run_bed(dem::SlipRule rule, int steps) {
 // With spring_capped it stays a bed: every contact kept, its floor carrying its weight (1 %), and
 // speeds far below √(2 g Δz) ≈ 0.02 m/s of a fall by one layer (Δz = R√2). With the default
 // spring_carries_cap the same bed heats up within 40 000 steps (2.8 ms) — speeds of cm/s, contacts
-// lost, spheres lifted off — which is energy the slip rule makes (session 9 found it: without
+// lost, spheres lifted off — which is energy the slip rule makes (without
 // tangential damping, or with either rule's ξ never lengthened, the bed stays at rest).
 TEST(SlipRule, StaticDampedAdhesiveBedStaysAtRestOnlyWhenTheSpringIsCapped) {
     constexpr int kSteps = 40000;
@@ -190,11 +190,11 @@ TEST(SlipRule, StaticDampedAdhesiveBedStaysAtRestOnlyWhenTheSpringIsCapped) {
 // The rule travels in the checkpoint's interaction table (format 9): a restart keeps it.
 TEST(SlipRule, CheckpointKeepsTheRule) {
     auto a = damped_bed(dem::SlipRule::spring_capped);
-    dem::BinaryWriter w;
+    tabor::BinaryWriter w;
     a->save_state(w);
     const std::vector<std::byte> image = w.file_image("tabor-test", 1);
     auto b = damped_bed(dem::SlipRule::spring_carries_cap);
-    dem::BinaryReader r = dem::BinaryReader::from_image(image, "test", "tabor-test", 1);
+    tabor::BinaryReader r = tabor::BinaryReader::from_image(image, "test", "tabor-test", 1);
     b->load_state(r);
     EXPECT_EQ(b->table.pair_interaction(0, 0).slip_rule, dem::SlipRule::spring_capped);
     EXPECT_EQ(b->table.wall_interaction(0, 0).slip_rule, dem::SlipRule::spring_capped);

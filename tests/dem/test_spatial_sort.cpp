@@ -16,13 +16,13 @@
 #include <map>
 #include <random>
 
-#include "tabor/dem/binary_io.hpp"
+#include "tabor/core/binary_io.hpp"
 #include "tabor/dem/clump.hpp"
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 
@@ -96,7 +96,7 @@ void expect_clumps_intact(const dem::Simulation& s) {
             EXPECT_EQ(s.particles.clump[i], static_cast<std::int32_t>(c));
             Vec3 x = k.x + dem::rotate(k.q, s.particles.body_offset[i]);
             s.domain.wrap(x);
-            EXPECT_LT(dem::norm(s.domain.min_image(x - s.particles.x[i])), 1e-15);
+            EXPECT_LT(tabor::norm(s.domain.min_image(x - s.particles.x[i])), 1e-15);
         }
     }
 }
@@ -123,11 +123,11 @@ TEST(SpatialSort, ReordersAndKeepsBodiesIntact) {
     expect_clumps_intact(*sim);
     // consecutive indices are neighbours in space far more often than in creation order
     double sorted = 0.0;
-    for (std::size_t i = 1; i < n; ++i) sorted += dem::norm(sim->domain.min_image(sim->particles.x[i] - sim->particles.x[i - 1]));
+    for (std::size_t i = 1; i < n; ++i) sorted += tabor::norm(sim->domain.min_image(sim->particles.x[i] - sim->particles.x[i - 1]));
     auto plain = mixed_bed(false);
     for (int k = 0; k < 3000; ++k) ASSERT_FALSE(plain->advance());
     double unsorted = 0.0;
-    for (std::size_t i = 1; i < n; ++i) unsorted += dem::norm(plain->domain.min_image(plain->particles.x[i] - plain->particles.x[i - 1]));
+    for (std::size_t i = 1; i < n; ++i) unsorted += tabor::norm(plain->domain.min_image(plain->particles.x[i] - plain->particles.x[i - 1]));
     EXPECT_LT(sorted, 0.5 * unsorted);
 }
 
@@ -139,11 +139,11 @@ TEST(SpatialSort, SameHistoriesAndForcesAsUnsorted) {
     std::printf("bed: %zu particles, %zu pair contacts, %zu wall contacts\n", ref->particles.size(), ref->pair_contacts(), ref->wall_contact_count());
     ASSERT_GT(ref->pair_contacts(), ref->particles.size() / 2) << "the bed must be in contact";
     ASSERT_GT(ref->wall_contact_count(), 10u);
-    dem::BinaryWriter w;
+    tabor::BinaryWriter w;
     ref->save_state(w);
     const std::vector<std::byte> image = w.file_image("tabor-test", 1);
     auto sorted = mixed_bed(false);
-    dem::BinaryReader r = dem::BinaryReader::from_image(image, "test", "tabor-test", 1);
+    tabor::BinaryReader r = tabor::BinaryReader::from_image(image, "test", "tabor-test", 1);
     sorted->load_state(r);
     sorted->spatial_sort = true;
     sorted->invalidate_neighbors();
@@ -180,11 +180,11 @@ TEST(SpatialSort, SameHistoriesAndForcesAsUnsorted) {
     }
     // forces (free spheres and clumps) within the summation bound
     double fmax = 0.0;
-    for (const Vec3& f : ref->particles.force) fmax = std::max(fmax, dem::norm(f));
+    for (const Vec3& f : ref->particles.force) fmax = std::max(fmax, tabor::norm(f));
     double worst = 0.0;
     for (const auto& [id, i] : a.index) {
         const std::size_t j = b.index.at(id);
-        worst = std::max(worst, dem::norm(ref->particles.force[i] - sorted->particles.force[j]));
+        worst = std::max(worst, tabor::norm(ref->particles.force[i] - sorted->particles.force[j]));
         // the drift used the restored forces: positions are the same bits
         EXPECT_TRUE(ref->particles.x[i].x == sorted->particles.x[j].x && ref->particles.x[i].y == sorted->particles.x[j].y &&
                     ref->particles.x[i].z == sorted->particles.x[j].z)
@@ -193,6 +193,6 @@ TEST(SpatialSort, SameHistoriesAndForcesAsUnsorted) {
     }
     EXPECT_LE(worst, 1e-13 * fmax) << "largest force difference " << worst << " N of F = " << fmax << " N";
     for (std::size_t c = 0; c < ref->clumps.size(); ++c)
-        EXPECT_LE(dem::norm(ref->clumps[c].force - sorted->clumps[c].force), 1e-13 * fmax) << "clump " << c;
+        EXPECT_LE(tabor::norm(ref->clumps[c].force - sorted->clumps[c].force), 1e-13 * fmax) << "clump " << c;
     expect_clumps_intact(*sorted);
 }

@@ -1,6 +1,6 @@
-// The speed-quantile stop condition (session 10): Simulation::speed_quantile is the order
+// The speed-quantile stop condition: Simulation::speed_quantile is the order
 // statistic it says it is, and a stage that judges rest by it ends while a few particles still
-// move, where a max_speed stage does not (the heap's runaway rollers, README "Speed", session 8).
+// move, where a max_speed stage does not (the heap's runaway rollers, docs/performance.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,7 +17,7 @@
 #include "tabor/dem/simulation.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 

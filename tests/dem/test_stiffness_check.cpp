@@ -9,10 +9,10 @@
 
 #include "support/two_body.hpp"
 #include "tabor/dem/contact_force.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 using namespace tabor;
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 
@@ -54,7 +54,7 @@ std::unique_ptr<dem::Simulation> pressed_pair(const dem::Interaction& in, double
 }
 
 double overlap_of(const dem::Simulation& s) {
-    return s.particles.radius_m[0] + s.particles.radius_m[1] - dem::norm(s.particles.x[1] - s.particles.x[0]);
+    return s.particles.radius_m[0] + s.particles.radius_m[1] - tabor::norm(s.particles.x[1] - s.particles.x[0]);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Tests of the FEM reference's pure physics functions (tabor/fem/physics.hpp).
 // Every reference value says where it comes from: the definition of the law (integrals and
 // extrema computed here numerically, independently of the closed forms), PHYSICS_NOTES
-// (/shared/PHYSICS_NOTES.md), or Johnson (1985) for the effective properties.
+// (docs/contact_physics.md), or Johnson (1985) for the effective properties.
 #include "tabor/fem/physics.hpp"
 
 #include <gtest/gtest.h>

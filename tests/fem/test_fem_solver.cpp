@@ -13,7 +13,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "tabor/dem/config.hpp"
+#include "tabor/core/config.hpp"
 
 namespace tf = tabor::fem;
 
@@ -137,7 +137,7 @@ TEST(FemInput, ForceJumpTestFollowsTheTaborParameterUnlessSet) {
     EXPECT_FALSE(tf::load_fem_input(path, {"surface.equilibrium_distance_m=4e-9"}).problem.path.force_jump_test);
     EXPECT_TRUE(tf::load_fem_input(path, {"surface.equilibrium_distance_m=4e-9", "path.force_jump_test=true"}).problem.path.force_jump_test);
     EXPECT_FALSE(tf::load_fem_input(path, {"path.force_jump_test=false"}).problem.path.force_jump_test);
-    EXPECT_THROW(tf::load_fem_input(path, {"path.force_jump_test=2"}), tabor::dem::ConfigError);
+    EXPECT_THROW(tf::load_fem_input(path, {"path.force_jump_test=2"}), tabor::ConfigError);
 }
 
 TEST(FemInput, AdaptiveKeysAreOptInAndRefusedForTheRepulsiveLaw) {
@@ -147,24 +147,24 @@ TEST(FemInput, AdaptiveKeysAreOptInAndRefusedForTheRepulsiveLaw) {
     EXPECT_TRUE(a.problem.mesh.adaptive);
     EXPECT_EQ(a.problem.mesh.adaptive_start_factor, 8.0);
     EXPECT_FALSE(a.problem.mesh.adaptive_coarsen);
-    EXPECT_THROW(tf::load_fem_input(path, {"mesh.adaptive=1"}), tabor::dem::ConfigError);
-    EXPECT_THROW(tf::load_fem_input(path, {"mesh.adaptive_start_factor=0.5"}), tabor::dem::ConfigError);
+    EXPECT_THROW(tf::load_fem_input(path, {"mesh.adaptive=1"}), tabor::ConfigError);
+    EXPECT_THROW(tf::load_fem_input(path, {"mesh.adaptive_start_factor=0.5"}), tabor::ConfigError);
     const auto hertz = std::string(TABOR_SOURCE_DIR) + "/examples/fem/hertz.toml";
     EXPECT_NO_THROW(tf::load_fem_input(hertz, {"mesh.adaptive=false"}));
     try {
         tf::load_fem_input(hertz, {"mesh.adaptive=true"});
         FAIL() << "accepted adaptive refinement for the repulsive law";
-    } catch (const tabor::dem::ConfigError& e) {
+    } catch (const tabor::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("mesh.adaptive"), std::string::npos) << e.what();
     }
 }
 
 // Adaptive refinement at the contact edge (MeshSpec::adaptive) on the μ = 1 preset
 // (examples/fem/maugis.toml: the verification's μ = 1 PA6 pair, Δ̄ to 1 and back past the jump-out)
-// at refinement_offset −2, the coarsest of the adaptive mesh study (README, FEM reference).
+// at refinement_offset −2, the coarsest of the adaptive mesh study (docs/fem_reference.md).
 // Reference: the a-priori mesh at refinement_offset 0 on the same path, pull-off 1.67020 πwR*
-// (`tabor fem examples/fem/maugis.toml`, session 5; 1.670 in the README's fem_maugis, and its own
-// mesh study changed it by 0.005 % on the last refinement). Measured (session 5): adaptive at −2
+// (`tabor fem examples/fem/maugis.toml`; 1.670 in the verification case fem_maugis, and its own
+// mesh study changed it by 0.005 % on the last refinement). Measured: adaptive at −2
 // gives 1.670136 (−0.004 %); the adaptive study at −2, −1, 0, 1, 2 gives 1.670136, 1.670202,
 // 1.670223, 1.670226, 1.670226 (changes ≤ 0.004 %), so −2 is 0.0054 % below its converged value.
 // The tolerance 0.1 % is about 20× that (room for a path that halves its steps differently on
@@ -189,7 +189,7 @@ TEST(FemAdaptive, EdgeEndsFinerThanItStartedAndMatchesTheFineAPrioriPullOff) {
     EXPECT_EQ(r.jumps.size(), 2u);  // one jump-in, one jump-out, as on the a-priori mesh
 }
 
-// Regression (session 5): a deep, coarse path whose unloading branch starts steep (Δ̄ ≈ 11, F ≈ 40
+// Regression: a deep, coarse path whose unloading branch starts steep (Δ̄ ≈ 11, F ≈ 40
 // πwR* at the turn). Before the turn-secant rule in solve_fem every smallest step after the turn
 // changed F by more than the 0.05 πwR* jump threshold and was recorded as a jump-out (151 of them),
 // after which the DEM table could not be built. The physics has one jump-in and one jump-out.
@@ -211,7 +211,7 @@ TEST(FemInput, BadInputNamesFileLineKeyAndExpectation) {
     try {
         tf::load_fem_input(path);
         FAIL() << "accepted an unknown law";
-    } catch (const tabor::dem::ConfigError& e) {
+    } catch (const tabor::ConfigError& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find(path + ":6"), std::string::npos) << m;
         EXPECT_NE(m.find("surface.law"), std::string::npos) << m;
@@ -220,11 +220,11 @@ TEST(FemInput, BadInputNamesFileLineKeyAndExpectation) {
     std::string both = kGood;
     both += "";
     both.insert(both.find("equilibrium_distance_m"), "tabor_parameter = 2\n");
-    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_both.toml", both)), tabor::dem::ConfigError);
+    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_both.toml", both)), tabor::ConfigError);
     std::string typo = kGood;
     typo += "[mesh]\nrefinement_ofset = 1\n";
-    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_typo.toml", typo)), tabor::dem::ConfigError);
+    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_typo.toml", typo)), tabor::ConfigError);
     std::string order = kGood;
     order.replace(order.find("delta_max_maugis = 1.0"), 22, "delta_max_maugis = -9.");
-    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_order.toml", order)), tabor::dem::ConfigError);
+    EXPECT_THROW(tf::load_fem_input(write_temp("tabor_fem_order.toml", order)), tabor::ConfigError);
 }

@@ -1,6 +1,6 @@
 // Scenario drivers end to end: each quick preset (examples/*/quick.toml), reduced further with
 // --set-style overrides so that the three runs together stay within about two minutes on 2 cores,
-// runs through load_scenario + run_scenario; the readout keys must be in summary.json and be
+// runs through the run API (tabor::scenarios::run); the readout keys must be in summary.json and be
 // physically sane. Also: option refusal, and the force_rise_after_plateau stop rule.
 #include <gtest/gtest.h>
 
@@ -12,11 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tabor/dem/config.hpp"
+#include "tabor/core/config.hpp"
 #include "tabor/dem/protocol.hpp"
 #include "tabor/dem/scenario.hpp"
+#include "tabor/scenarios/drivers.hpp"
+#include "tabor/scenarios/run.hpp"
 
 namespace dem = tabor::dem;
+namespace scenarios = tabor::scenarios;
 namespace fs = std::filesystem;
 
 namespace {
@@ -30,17 +33,27 @@ fs::path temp_dir(const std::string& name) {
     return d;
 }
 
-nlohmann::json run_preset(const std::string& rel, const std::vector<std::string>& overrides, const fs::path& out) {
-    auto sc = dem::load_scenario(example(rel).string(), overrides);
+/// A preset through the run API (tabor::scenarios::run): the summary it returns in memory is the
+/// summary.json it wrote; the library draws no figure, it only says which one its driver wants.
+nlohmann::json run_preset(const std::string& rel, const std::vector<std::string>& overrides, const fs::path& out,
+                          const std::string& figure_key = "") {
     dem::RunOptions o;
     o.out_dir = out;
     o.threads = 1;
     o.quiet = true;
-    const dem::RunResult r = dem::run_scenario(*sc, o);
-    EXPECT_EQ(r.status, dem::RunStatus::finished) << r.message;
+    const scenarios::RunOutcome r = scenarios::run(example(rel).string(), overrides, o);
+    EXPECT_EQ(r.result.status, dem::RunStatus::finished) << r.result.message;
     std::ifstream in(out / "summary.json");
     EXPECT_TRUE(in.good()) << "no summary.json in " << out;
-    return nlohmann::json::parse(in);
+    const nlohmann::json s = nlohmann::json::parse(in);
+    EXPECT_EQ(s, r.result.summary);
+    for (const auto& [k, v] : r.result.readout.items()) EXPECT_EQ(s.at(k), v) << k;
+    if (!figure_key.empty()) {
+        EXPECT_FALSE(s.contains(figure_key));
+        ASSERT_EQ(r.figures.size(), 1u);
+        EXPECT_EQ(r.figures[0].summary_key, figure_key);
+    }
+    return s;
 }
 
 /// Every stage ran; mass is conserved where no factory runs (particles are never removed).
@@ -67,7 +80,7 @@ TEST(ScenarioDrivers, HeapQuickReadout) {
                               {"factories.0.count=150", "factories.1.count=200", "stages.1.stop.0.at_least=350", "scenario.sectors=4",
                                "scenario.min_fit_points=3",
                                "stages.2.max_duration_s=0.012", "stages.3.max_duration_s=0.004"},
-                              out);
+                              out, "heap_figure");
     check_common(s, 4);
     for (const char* k : {"angle_of_repose_deg", "angle_of_repose_std_deg", "heap_height_m", "heap_base_radius_m", "particles",
                           "heap_fit_rms_residual_m", "heap_sector_angles_deg"})
@@ -100,9 +113,6 @@ TEST(ScenarioDrivers, HeapQuickReadout) {
     EXPECT_LE(qs.at("0.9").get<double>(), qs.at("0.99").get<double>());
     EXPECT_LE(qs.at("0.99").get<double>(), s.at("final_max_speed_m_s").get<double>());
     EXPECT_TRUE(fs::exists(out / "heap_profile.json"));
-    if (fs::exists("/usr/bin/python3")) {
-        EXPECT_TRUE(s.at("heap_figure").contains("file")) << s.at("heap_figure").dump();
-    }
     fs::remove_all(out);
 }
 
@@ -116,7 +126,7 @@ TEST(ScenarioDrivers, UniaxialQuickReadout) {
     const fs::path out = temp_dir("uniaxial");
     const auto s = run_preset("uniaxial/quick.toml", {"factories.0.mass_kg=0.7e-7", "factories.0.region.height_m=1.4e-3",
                                                       "geometries.3.centre_m=[0.0, 0.0, 1.5e-3]"},
-                              out);
+                              out, "uniaxial_figure");
     check_common(s, 4);
     for (const char* k : {"unconfined_yield_strength_pa", "peak_strength_pa", "consolidation_stress_pa", "porosity_at_consolidation",
                           "particles"})
@@ -155,7 +165,7 @@ TEST(ScenarioDrivers, SpreadingQuickPlumbingAndBounds) {
     const auto s = run_preset("spreading/quick.toml",
                               {"factories.0.count=300", "scenario.x_max_m=1.6e-3", "stages.1.max_duration_s=0.04",
                                "stages.2.max_duration_s=2e-3"},
-                              out);
+                              out, "spreading_figure");
     check_common(s, 3);
     for (const char* k : {"packing_fraction_mean", "packing_fraction_std", "roughness_ra_m", "roughness_sq_m", "coverage",
                           "deposited_mass_ratio", "empty_patch_count"})
@@ -182,9 +192,9 @@ TEST(ScenarioDrivers, SpreadingQuickPlumbingAndBounds) {
 TEST(ScenarioDrivers, BadOptionsRefused) {
     auto refused = [](const std::string& rel, const std::vector<std::string>& ov, const std::string& key) {
         try {
-            (void)dem::load_scenario(example(rel).string(), ov);
+            (void)scenarios::load(example(rel).string(), ov);
             ADD_FAILURE() << rel << " accepted " << ov.back();
-        } catch (const dem::ConfigError& e) {
+        } catch (const tabor::ConfigError& e) {
             EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
         }
     };
@@ -200,8 +210,7 @@ TEST(ScenarioDrivers, BadOptionsRefused) {
 // force_rise_after_plateau on synthetic lid curves: approach (zero force), linear loading,
 // plateau, then a late rise. Fires only after the rise, not on the plateau alone.
 TEST(ScenarioDrivers, ForceRiseAfterPlateauRule) {
-    dem::StopCondition c;
-    c.kind = dem::StopCondition::Kind::force_rise_after_plateau;
+    scenarios::PlateauRiseRule c;
     c.min_plateau_m = 20e-6;
     c.rise_rel = 0.2;
     std::vector<double> x, f;
@@ -217,7 +226,7 @@ TEST(ScenarioDrivers, ForceRiseAfterPlateauRule) {
         const double u = k * 1e-6;
         x.push_back(u);
         f.push_back(force(u));
-        if (c.rise_after_plateau(x, f)) {
+        if (scenarios::force_rose_after_plateau(c, x, f)) {
             if (u <= 120e-6) fired_on_plateau = true;
             if (fired_at < 0) fired_at = u;
         }

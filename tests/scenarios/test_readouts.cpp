@@ -9,10 +9,10 @@
 #include <random>
 #include <vector>
 
-#include "tabor/dem/scenarios/readouts.hpp"
+#include "tabor/scenarios/readouts.hpp"
 
-namespace sc = tabor::dem::scenarios;
-using tabor::dem::Vec3;
+namespace sc = tabor::scenarios;
+using tabor::Vec3;
 
 namespace {
 
@@ -214,7 +214,7 @@ TEST(HeapReadout, ExplicitBaseLevelHopperCutAndFailures) {
     EXPECT_FALSE(f.ok);
 }
 
-// Detached particles (session 10): spheres rolling on the floor beyond the base layer set rho_max,
+// Detached particles: spheres rolling on the floor beyond the base layer set rho_max,
 // and so the ring the base level is estimated from; HeapOptions::exclude_detached ignores them.
 // References: the lattice base layer's tops lie at z = d, the rollers' (diameter 0.6 d, on the
 // floor) at 0.6 d; a readout that ignores the rollers must equal the clean heap's bit for bit.

@@ -20,12 +20,12 @@ inline void add_pyramid_bed(dem::Simulation& sim, int cells) {
     sim.domain.lo = {0.0, 0.0, -0.1e-3};
     sim.domain.hi = {cells * a, cells * a, 1.5e-3};
     sim.domain.periodic[0] = sim.domain.periodic[1] = true;
-    sim.geometries.push_back(std::make_unique<dem::Plane>(dem::Vec3{0, 0, 0}, dem::Vec3{0, 0, 1}, "floor", 0));
+    sim.geometries.push_back(std::make_unique<dem::Plane>(tabor::Vec3{0, 0, 0}, tabor::Vec3{0, 0, 1}, "floor", 0));
     sim.table = dem::InteractionTable({kPa6Soft}, {kSteel});
     for (int k = 0; k < 2; ++k) {
         const double shift = (k % 2) ? 0.0 : 0.5;
         for (int j = 0; j < cells; ++j)
-            for (int i = 0; i < cells; ++i) sim.add_particle(0, r, dem::Vec3{(i + shift) * a, (j + shift) * a, r + 0.1e-6 + k * dz});
+            for (int i = 0; i < cells; ++i) sim.add_particle(0, r, tabor::Vec3{(i + shift) * a, (j + shift) * a, r + 0.1e-6 + k * dz});
     }
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "tabor/dem/scenario.hpp"
+#include "tabor/scenarios/drivers.hpp"
 
 namespace tabor::test {
 
@@ -20,7 +21,7 @@ inline std::string read_file(const std::filesystem::path& p) {
 /// `tabor run FILE --out OUT --threads N [--max-steps M] [--restart CKP] --quiet`, in process.
 inline dem::RunResult run_file(const std::filesystem::path& file, const std::filesystem::path& out, int threads,
                                std::uint64_t max_steps = 0, const std::string& restart = "") {
-    auto sc = dem::load_scenario(file.string());
+    auto sc = scenarios::load(file.string());
     dem::RunOptions o;
     o.out_dir = out;
     o.threads = threads;

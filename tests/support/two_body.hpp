@@ -11,7 +11,7 @@
 
 namespace tabor::test {
 
-using dem::Vec3;
+using tabor::Vec3;
 
 struct Body {
     double radius_m = 0.01;
@@ -52,7 +52,7 @@ inline CollisionRecord run_collision(dem::Simulation& sim, long max_steps = 1000
     CollisionRecord r;
     auto overlap = [&] {
         const auto& p = sim.particles;
-        return p.radius_m[0] + p.radius_m[1] - dem::norm(p.x[1] - p.x[0]);
+        return p.radius_m[0] + p.radius_m[1] - tabor::norm(p.x[1] - p.x[0]);
     };
     double prev_t = sim.time, prev_d = overlap();
     bool touched = prev_d > 0;

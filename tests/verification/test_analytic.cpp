@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 
 using namespace tabor::verification;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <optional>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/benchmarks.hpp"
 #include "tabor/verification/dem_probe.hpp"
 #include "tabor/verification/single_contact_ode.hpp"

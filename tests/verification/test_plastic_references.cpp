@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 #include "tabor/verification/plastic.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 #include "tabor/verification/benchmarks.hpp"
 #include "tabor/verification/single_contact_ode.hpp"

@@ -1,4 +1,4 @@
-// Tabor verification — benchmark case data. Inputs from /shared/data/impact_benchmarks.md (public
+// Tabor verification — benchmark case data. Inputs from data/impact_benchmarks.md (public
 // re-implementations of Chung & Ooi 2011: Yade, Kratos DEMApplication, LAMMPS unittest/granular).
 #include "tabor/verification/benchmarks.hpp"
 
@@ -20,7 +20,7 @@ const BenchMaterial mg_alloy{"magnesium alloy", 40e9, 0.35, 1800};
 const BenchMaterial alumina{"alumina", 380e9, 0.23, 4000};
 const BenchMaterial cast_iron{"cast iron", 100e9, 0.25, 7000};
 const BenchMaterial rigid{"rigid wall", inf, 0.0, 0.0};
-const char* kSource = "Chung & Ooi, Granular Matter 13 (2011) 643; inputs as in /shared/data/impact_benchmarks.md "
+const char* kSource = "Chung & Ooi, Granular Matter 13 (2011) 643; inputs as in data/impact_benchmarks.md "
                       "(Yade/Kratos/LAMMPS re-implementations; paper not checked)";
 
 ObliqueSpec hertz_spec(double e, double mu) {

@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "tabor/dem/clump.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/simulation.hpp"
 #include "tabor/verification/harness.hpp"
 #include "tabor/verification/rigid_body.hpp"
@@ -25,8 +25,8 @@ namespace {
 /// Tolerances, stated once.
 struct ClumpTolerances {
     double mass_properties = 1e-5;  ///< clump.hpp's accuracy statement at n = 800
-    double energy = 1e-6;           ///< issue 6: relative, over many periods at a small step
-    double angular_momentum = 1e-6; ///< issue 6
+    double energy = 1e-6;           ///< relative, over many periods at a small step
+    double angular_momentum = 1e-6; ///< relative, likewise
     /// ω(t) over the whole run (20 periods) on the scale |ω(0)|: NO_SQUISH is second order, its
     /// phase error grows linearly in time; at ω h = 1e-3 rad per step it is ~1e-5 per period
     double omega = 1e-3;
@@ -58,7 +58,7 @@ CaseResult mass_properties_case(bool quick) {
     // single sphere, off the origin
     {
         const double rr = 0.7;
-        const dem::Vec3 c{0.3, -0.2, 1.1};
+        const tabor::Vec3 c{0.3, -0.2, 1.1};
         const dem::MassProperties mp = dem::union_mass_properties({{c, rr}});
         const double v = 4.0 / 3.0 * M_PI * rr * rr * rr, i = 0.4 * v * rr * rr;
         r.checks.push_back(make_check(name, "sphere_volume", mp.volume_m3, v, kClumpTol.mass_properties, kSphere));
@@ -70,8 +70,8 @@ CaseResult mass_properties_case(bool quick) {
     // two-sphere unions: equal (a pair of aspect ratio 1.5) and unequal, along an oblique axis
     struct Pair { const char* label; double r1, r2, d; };
     for (const Pair& p : {Pair{"equal_pair", 1.0, 1.0, 1.0}, Pair{"unequal_pair", 1.0, 0.6, 1.1}}) {
-        const dem::Vec3 axis = dem::normalized(dem::Vec3{1.0, 2.0, -0.5});
-        const dem::Vec3 c1{0.2, 0.1, -0.3};
+        const tabor::Vec3 axis = tabor::normalized(tabor::Vec3{1.0, 2.0, -0.5});
+        const tabor::Vec3 c1{0.2, 0.1, -0.3};
         const dem::MassProperties mp = dem::union_mass_properties({{c1, p.r1}, {c1 + p.d * axis, p.r2}});
         const AxialUnion u = two_sphere_union(p.r1, p.r2, p.d);
         const double v_lens = 4.0 / 3.0 * M_PI * (std::pow(p.r1, 3) + std::pow(p.r2, 3)) - sphere_lens_volume(p.r1, p.r2, p.d);
@@ -79,7 +79,7 @@ CaseResult mass_properties_case(bool quick) {
         r.checks.push_back(make_check(name, l + "_volume", mp.volume_m3, u.volume, kClumpTol.mass_properties, kClosedUnion));
         r.checks.push_back(make_check(name, l + "_volume_by_lens_formula", u.volume, v_lens, 1e-12,
                                       "formula: V1 + V2 − π(r1+r2−d)²(d²+2d(r1+r2)−3(r1−r2)²)/(12d) (the two closed forms agree)"));
-        const double zc = dem::dot(mp.centroid_m - c1, axis);
+        const double zc = tabor::dot(mp.centroid_m - c1, axis);
         r.checks.push_back(make_check_on_scale(name, l + "_centroid_along_axis", zc, u.centroid_z, p.d + p.r1 + p.r2,
                                                kClumpTol.mass_properties, kClosedUnion, 0.0, "error on the scale of the clump's length"));
         // moments about the axis and across it, from the tensor: a·I·a and (tr I − a·I·a)/2
@@ -137,12 +137,12 @@ FreeRotationRun free_rotation(double fraction, double periods, bool record) {
     const double ratio = std::sqrt(0.7 * inertia[2] * (inertia[2] - inertia[1]) / (inertia[0] * (inertia[1] - inertia[0])));
     const double w3 = wmag / std::sqrt(1.0 + ratio * ratio), w1 = ratio * w3;
     const EulerTop top(inertia, w1, w3);
-    const dem::Vec3 w0{w1, 0.0, w3};  // q = identity: body = lab
+    const tabor::Vec3 w0{w1, 0.0, w3};  // q = identity: body = lab
     sim->add_clump(0, d, {0, 0, 0}, {}, {}, w0);
     sim->initialize();
     const dem::Clump& c0 = sim->clumps[0];
     const double e0 = sim->rotational_kinetic_energy();
-    const dem::Vec3 l0 = dem::rotate(c0.q, c0.angular_momentum_body);
+    const tabor::Vec3 l0 = dem::rotate(c0.q, c0.angular_momentum_body);
     FreeRotationRun out;
     out.fraction = fraction;
     out.parameter_m = top.parameter();
@@ -152,16 +152,16 @@ FreeRotationRun free_rotation(double fraction, double periods, bool record) {
     const std::size_t steps = static_cast<std::size_t>(std::ceil(t_end / sim->dt));
     const std::size_t every = std::max<std::size_t>(1, steps / 400);
     std::vector<double> times;
-    std::vector<dem::Vec3> w_dem;
+    std::vector<tabor::Vec3> w_dem;
     for (std::size_t k = 1; k <= steps; ++k) {
         if (sim->advance()) throw std::runtime_error("clump_free_rotation: the DEM run failed");
         const dem::Clump& c = sim->clumps[0];
         const double e = sim->rotational_kinetic_energy();
         out.energy_drift = std::max(out.energy_drift, std::abs(e / e0 - 1.0));
-        out.momentum_drift = std::max(out.momentum_drift, dem::norm(dem::rotate(c.q, c.angular_momentum_body) - l0) / dem::norm(l0));
+        out.momentum_drift = std::max(out.momentum_drift, tabor::norm(dem::rotate(c.q, c.angular_momentum_body) - l0) / tabor::norm(l0));
         if (k % every == 0 || k == steps) {
             times.push_back(sim->time);
-            const dem::Vec3& L = c.angular_momentum_body;
+            const tabor::Vec3& L = c.angular_momentum_body;
             w_dem.push_back({L.x / inertia[0], L.y / inertia[1], L.z / inertia[2]});
         }
     }
@@ -247,7 +247,7 @@ RestResult rest_on_plane(const dem::ClumpShape& shape, const dem::Quat& q0, bool
     const double d = 2e-3;
     auto sim = clump_simulation(shape, d, 10e-3);
     dem::Material steel{"steel", 210e9, 0.3, 0.0};
-    sim->geometries.push_back(std::make_unique<dem::Plane>(dem::Vec3{0, 0, 0}, dem::Vec3{0, 0, 1}, "floor", 0));
+    sim->geometries.push_back(std::make_unique<dem::Plane>(tabor::Vec3{0, 0, 0}, tabor::Vec3{0, 0, 1}, "floor", 0));
     sim->table = dem::InteractionTable({pa6()}, {steel});
     dem::Interaction in;
     in.normal = dem::NormalModel::hertz;
@@ -285,8 +285,8 @@ RestResult rest_on_plane(const dem::ClumpShape& shape, const dem::Quat& q0, bool
     const double es = contact::effective_modulus(3.4e9, 0.35, 210e9, 0.3);
     // Hertz static overlap of one member under load N: δ = (3N/(4E*√r))^(2/3)
     double max_member_len = 0.0;
-    for (const dem::ClumpSphere& m : shape.members) max_member_len = std::max(max_member_len, 2.0 * d * dem::norm(m.offset_m));
-    const dem::Vec3 axis = dem::rotate(c.q, pair ? dem::Vec3{1, 0, 0} : dem::Vec3{0, 0, 1});
+    for (const dem::ClumpSphere& m : shape.members) max_member_len = std::max(max_member_len, 2.0 * d * tabor::norm(m.offset_m));
+    const tabor::Vec3 axis = dem::rotate(c.q, pair ? tabor::Vec3{1, 0, 0} : tabor::Vec3{0, 0, 1});
     const double tilt = pair ? std::asin(std::min(1.0, std::abs(axis.z))) : std::acos(std::min(1.0, std::abs(axis.z)));
     // loads per member: pair (nm = 2) equal halves; the flat triplet's are found from the member
     // positions in the plane by the rigid-plate statics ΣN = mg, Σ N x = Σ N y = 0 (3 unknowns)
@@ -294,7 +294,7 @@ RestResult rest_on_plane(const dem::ClumpShape& shape, const dem::Quat& q0, bool
     if (nm == 3) {
         double a[3][4];
         for (std::size_t i = 0; i < 3; ++i) {
-            const dem::Vec3 p = dem::rotate(c.q, d * shape.members[i].offset_m);
+            const tabor::Vec3 p = dem::rotate(c.q, d * shape.members[i].offset_m);
             a[0][i] = 1.0;
             a[1][i] = p.x;
             a[2][i] = p.y;
@@ -338,7 +338,7 @@ CaseResult rest_on_plane_case(bool quick) {
     struct Run { const char* label; const dem::ClumpShape* shape; dem::Quat q; bool is_pair; };
     // pair: long axis 60° from horizontal (30° from the unstable upright); triplet: normal 50° from vertical
     for (const Run& run : {Run{"pair", &pair, dem::axis_angle({0, 1, 0}, -M_PI / 3.0), true},
-                           Run{"flat_triplet", &tri, dem::axis_angle(dem::normalized(dem::Vec3{1, 1, 0}), 50.0 * M_PI / 180.0), false}}) {
+                           Run{"flat_triplet", &tri, dem::axis_angle(tabor::normalized(tabor::Vec3{1, 1, 0}), 50.0 * M_PI / 180.0), false}}) {
         const RestResult res = rest_on_plane(*run.shape, run.q, run.is_pair, quick);
         const std::string note = fmt::format("at rest after {:.3g} s (kinetic energy {:.2g} m g d)", res.time_s, res.ke_ratio);
         // every member on the plane at its static overlap: the stable orientation

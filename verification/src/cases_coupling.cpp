@@ -1,10 +1,10 @@
-// The coupling cases of `tabor verify`: the `tabulated` DEM normal law (coupling/), built from the
+// The coupling cases of `tabor verify`: the `tabulated` DEM normal law (laws/), built from the
 // deal.II FEM curve shipped in data/fem_tables/pa6_mu1/ (its provenance in the README there), run
 // through the real DEM engine:
 //   tabulated_pull_off — a quasi-static, displacement-controlled pull-off (heavy sphere, moving
 //     rigid wall) against the FEM's own F(δ) points, both branches and the pull-off force, 1 %;
 //     the DEM contact (sphere on a rigid flat, another w) has other R*, E*, w than the FEM run and
-//     the same μ (z0 from coupling::equilibrium_distance_for_tabor): the Maugis scaling is tested.
+//     the same μ (z0 from contact::equilibrium_distance_for_tabor): the Maugis scaling is tested.
 //   tabulated_impact — a damped impact of two PA6 spheres against the CVODE single-contact ODE with
 //     the same table (verification::tabulated_normal_impact), over time-step fractions.
 // The table file is found under $TABOR_DATA_DIR or the source tree's data/ (TABOR_SOURCE_DIR).
@@ -19,9 +19,9 @@
 
 #include <fmt/format.h>
 
-#include "tabor/coupling/parameter_map.hpp"
-#include "tabor/coupling/tabulated_law.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/parameter_map.hpp"
+#include "tabor/laws/tabulated_law.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 #include "tabor/verification/dem_probe.hpp"
 #include "tabor/verification/harness.hpp"
@@ -34,7 +34,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct CouplingTolerances {
-    /// 1 %: the acceptance of issue 4 for the DEM with the tabulated law against the FEM curve
+    /// 1 %: the acceptance criterion for the DEM with the tabulated law against the FEM curve
     /// (pull-off force and F(δ) on both branches, on the scale of the pull-off force).
     double fem_curve = 0.01;
     /// Impact vs the ODE: the same 1 % statements as for the other adhesive laws (cases.cpp kTol:
@@ -59,11 +59,11 @@ struct FemCurve {
     std::vector<double> delta_m, force_n;
     std::vector<int> branch;
     std::vector<bool> after_jump;
-    coupling::MaugisScales scales;
+    contact::MaugisScales scales;
     double effective_radius_m = 0.0;
 };
 
-FemCurve read_fem_curve(const std::filesystem::path& dir, const coupling::TabulatedLaw& law) {
+FemCurve read_fem_curve(const std::filesystem::path& dir, const contact::TabulatedLaw& law) {
     FemCurve c;
     auto meta = [&](const std::string& k) {
         auto it = law.metadata().find(k);
@@ -71,7 +71,7 @@ FemCurve read_fem_curve(const std::filesystem::path& dir, const coupling::Tabula
         return std::stod(it->second);
     };
     c.effective_radius_m = meta("fem_effective_radius_m");
-    c.scales = coupling::maugis_scales({meta("fem_effective_radius_m"), meta("fem_effective_modulus_pa"), meta("fem_work_of_adhesion_j_m2"),
+    c.scales = contact::maugis_scales({meta("fem_effective_radius_m"), meta("fem_effective_modulus_pa"), meta("fem_work_of_adhesion_j_m2"),
                                         meta("fem_equilibrium_distance_m")});
     const auto file = dir / "fem_curve.csv";
     std::ifstream in(file);
@@ -90,8 +90,8 @@ FemCurve read_fem_curve(const std::filesystem::path& dir, const coupling::Tabula
     return c;
 }
 
-std::shared_ptr<const coupling::TabulatedLaw> load_table(const std::string& name = "pa6_mu1") {
-    return std::make_shared<const coupling::TabulatedLaw>(coupling::read_tabulated_law(table_dir(name) / "tabulated_law.csv"));
+std::shared_ptr<const contact::TabulatedLaw> load_table(const std::string& name = "pa6_mu1") {
+    return std::make_shared<const contact::TabulatedLaw>(contact::read_tabulated_law(table_dir(name) / "tabulated_law.csv"));
 }
 
 /// Linear interpolation of (x, y) samples at xi; NaN outside.
@@ -112,7 +112,7 @@ CaseResult tabulated_pull_off(bool quick) {
     const double mu = law->tabor_parameter();
     // DEM contact: a PA6 sphere (data/pa6_sls_powder.toml, R = 27.5 µm) on a rigid flat, w = 2 × 1e-2 J/m²
     // (EDEM Γ = 1e-2): R* = R, E* = E/(1 − ν²) — other scales than the FEM's equal-sphere pair at Γ = 2e-3
-    const double R = 27.5e-6, rho = 1140.0, E = 3.4e9, nu = 0.35, w = coupling::work_of_adhesion_from_edem_gamma(1e-2);
+    const double R = 27.5e-6, rho = 1140.0, E = 3.4e9, nu = 0.35, w = contact::work_of_adhesion_from_edem_gamma(1e-2);
     const double es = contact::effective_modulus(E, nu, kInf, 0.0);
     dem::Interaction in;
     in.normal = dem::NormalModel::tabulated;
@@ -122,8 +122,8 @@ CaseResult tabulated_pull_off(bool quick) {
     in.work_of_adhesion_j_m2 = w;
     in.tabulated = law;
     in.tabulated_law_file = law->source_file;
-    in.equilibrium_distance_m = coupling::equilibrium_distance_for_tabor(R, es, w, mu);
-    const coupling::MaugisScales sc = coupling::maugis_scales({R, es, w, in.equilibrium_distance_m});
+    in.equilibrium_distance_m = contact::equilibrium_distance_for_tabor(R, es, w, mu);
+    const contact::MaugisScales sc = contact::maugis_scales({R, es, w, in.equilibrium_distance_m});
     ProbeBodies b{{"pa6", E, nu, rho}, {"rigid", kInf, 0.0, 0.0}, R, kInf};
     const double fraction = 0.2;
     const double dt = fraction * contact::rayleigh_time_step(R, rho, E, nu);
@@ -217,8 +217,8 @@ void tabulated_impact_sweep(const std::string& table, const std::vector<double>&
     // (Δ̄_max = 6); a faster impact leaves the table and the law refuses, by design.
     const double r0 = 27.5e-6, rho = 1140.0, E = 3.4e9, nu = 0.35, w = 4e-3;
     const ContactPair pair = make_pair(sphere(r0, rho), E, nu, sphere(r0, rho), E, nu);
-    const double z0 = coupling::equilibrium_distance_for_tabor(pair.r_star, pair.e_star, w, mu);
-    const coupling::MaugisScales sc0 = coupling::maugis_scales({pair.r_star, pair.e_star, w, z0});
+    const double z0 = contact::equilibrium_distance_for_tabor(pair.r_star, pair.e_star, w, mu);
+    const contact::MaugisScales sc0 = contact::maugis_scales({pair.r_star, pair.e_star, w, z0});
     const double v = std::sqrt(2.0 * 25.0 * sc0.energy_j / pair.m_star);
     TabulatedImpactSpec spec{law, w, z0, true, kRestitution};
     OdeSettings o;
@@ -240,7 +240,7 @@ void tabulated_impact_sweep(const std::string& table, const std::vector<double>&
     in.tabulated = law;
     in.tabulated_law_file = law->source_file;
     in.equilibrium_distance_m = z0;
-    const coupling::MaugisScales sc = coupling::maugis_scales({pair.r_star, pair.e_star, w, z0});
+    const contact::MaugisScales sc = contact::maugis_scales({pair.r_star, pair.e_star, w, z0});
     ProbeBodies b{{"pa6", E, nu, rho}, {"pa6", E, nu, rho}, r0, r0};
     for (double f : fr) {
         ImpactCase c;

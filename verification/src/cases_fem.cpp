@@ -1,6 +1,6 @@
 // The FEM verification cases of `tabor verify` (built with deal.II, TABOR_HAVE_FEM): the deal.II
 // two-sphere contact (fem_reference/) against the half-space theories it must reproduce in its
-// limits, and its mesh convergence. Tolerances are the acceptance of issue 4, stated once in kFem.
+// limits, and its mesh convergence. Tolerances are the acceptance criteria, stated once in kFem.
 //
 // Conventions: the LJ surfaces rest at gap z0, so the approach of the half-space theories (where
 // the surfaces touch at h = 0) is δ + z0 (rigid bodies at separation z0, δ = −z0, are "just
@@ -61,7 +61,7 @@ tf::FemProblem adhesive_problem(double mu, int offset, int steps, bool adaptive 
     p.path.delta_end_m = -(1.5 * ds + 3.0 * z0);
     p.path.steps_per_branch = steps;
     // The force jump test (solver.hpp) is for the μ ≈ 1 jump-in. On the DMT side the path has no
-    // jump the displacement test misses (session 2: μ = 0.1 passed with it alone, pull-off 1.966
+    // jump the displacement test misses (measured: μ = 0.1 passed with it alone, pull-off 1.966
     // πwR*), and the test halved every quick step of the curved μ = 0.1 branch (> 17 min instead of ~1).
     p.path.force_jump_test = mu >= 0.3;
     p.mesh.refinement_offset = offset;

@@ -15,7 +15,7 @@
 
 #include <fmt/format.h>
 
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 #include "tabor/verification/dem_probe.hpp"
 #include "tabor/verification/harness.hpp"

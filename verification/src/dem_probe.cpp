@@ -5,12 +5,12 @@
 #include <memory>
 
 #include "tabor/dem/contact_force.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/simulation.hpp"
 
 namespace tabor::verification {
 
-using dem::Vec3;
+using tabor::Vec3;
 
 namespace {
 
@@ -88,7 +88,7 @@ ImpactOutcome dem_impact(const ImpactCase& c) {
     const double tmax = c.max_time_s > 0 ? c.max_time_s : 200.0 * 2.94 * alpha / c.normal_speed_m_s;
     auto overlap = [&] {
         const auto& p = sim->particles;
-        return wall ? ra - p.x[0].z : ra + rb - dem::norm(p.x[1] - p.x[0]);
+        return wall ? ra - p.x[0].z : ra + rb - tabor::norm(p.x[1] - p.x[0]);
     };
     auto normal_force = [&] {  // on a, along the outward normal of the contact (repulsive > 0)
         const auto& p = sim->particles;

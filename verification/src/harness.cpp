@@ -9,8 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "tabor/dem/report_scripts.hpp"
-#include "tabor/dem/vtk_output.hpp"
+#include "tabor/core/files.hpp"
 
 namespace tabor::verification {
 
@@ -58,7 +57,7 @@ void write_curve(const std::filesystem::path& out, const Curve& c) {
         text += "\n";
     }
     std::filesystem::create_directories(out / "curves");
-    dem::write_text_file_atomic(out / curve_file(c), text);
+    tabor::write_text_file_atomic(out / curve_file(c), text);
 }
 
 }  // namespace
@@ -117,11 +116,7 @@ int run_verification(const VerifyOptions& opt) {
     j["curves"] = curves;
     j["cases"] = cases_json;
     j["summary"] = {{"checks", total}, {"failed", failed}, {"passed", total - failed}};
-    dem::write_text_file_atomic(opt.out_dir / "verification.json", j.dump(2) + "\n");
-    if (opt.render_html) {
-        if (dem::run_report_script("render_verification.py", {opt.out_dir.string()}) != 0)
-            fmt::print(stderr, "tabor verify: rendering verification.html failed (the JSON is written)\n");
-    }
+    tabor::write_text_file_atomic(opt.out_dir / "verification.json", j.dump(2) + "\n");
     fmt::print(stderr, "tabor verify: {} checks, {} passed, {} failed; {}\n", total, total - failed, failed,
                (opt.out_dir / "verification.json").string());
     return failed;

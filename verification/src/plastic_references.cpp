@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include "cvode_runner.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 
 namespace tabor::verification {

@@ -10,8 +10,8 @@
 #include <stdexcept>
 
 #include "cvode_runner.hpp"
-#include "tabor/coupling/parameter_map.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/parameter_map.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 
 namespace tabor::verification {
@@ -253,14 +253,14 @@ NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s,
 NormalImpactResult tabulated_normal_impact(const ContactPair& p, const TabulatedImpactSpec& s, double v_in, const OdeSettings& o) {
     if (!(v_in > 0.0)) throw std::invalid_argument("tabulated_normal_impact: impact speed must be > 0");
     if (!s.table) throw std::invalid_argument("tabulated_normal_impact: no table");
-    const coupling::TabulatedLaw& T = *s.table;
-    const coupling::MaugisScales sc = coupling::maugis_scales({p.r_star, p.e_star, s.work_of_adhesion, s.equilibrium_distance});
+    const contact::TabulatedLaw& T = *s.table;
+    const contact::MaugisScales sc = contact::maugis_scales({p.r_star, p.e_star, s.work_of_adhesion, s.equilibrium_distance});
     const double dsc = sc.approach_m, Fs = sc.force_n, as = std::sqrt(sc.approach_m * p.r_star), m = p.m_star;
     const double C = s.damping ? -2.0 * std::sqrt(5.0 / 6.0) * ct::edem_damping_beta(s.restitution) * std::sqrt(2.0 * p.e_star * m) : 0.0;
     const double d_min = T.delta_min() * dsc, d_in = T.jump_in_delta() * dsc, d_out = T.jump_out_delta() * dsc, d_max = T.delta_max() * dsc;
-    coupling::Branch branch = coupling::Branch::approach;
+    contact::Branch branch = contact::Branch::approach;
     auto force = [&](double d, double v, double& a) {
-        const coupling::TablePoint tp = T.on_branch(branch, std::clamp(d / dsc, T.delta_min(), T.delta_max()));
+        const contact::TablePoint tp = T.on_branch(branch, std::clamp(d / dsc, T.delta_min(), T.delta_max()));
         a = tp.contact_radius_bar * as;
         return tp.force_bar * Fs + C * std::sqrt(a) * v;
     };
@@ -279,7 +279,7 @@ NormalImpactResult tabulated_normal_impact(const ContactPair& p, const Tabulated
         yd[2] = C * std::sqrt(a) * y[1] * y[1];
     };
     cv.roots = [&](double, const double* y, double* g) {
-        const bool app = branch == coupling::Branch::approach;
+        const bool app = branch == contact::Branch::approach;
         g[0] = app ? (y[0] - d_in) / ds : -1.0;   // jump-in (increasing)
         g[1] = app ? 1.0 : (y[0] - d_out) / ds;   // jump-out (decreasing)
         g[2] = app ? (y[0] - d_min) / ds : 1.0;   // separation (decreasing)
@@ -312,9 +312,9 @@ NormalImpactResult tabulated_normal_impact(const ContactPair& p, const Tabulated
             double a;
             res.peak_elastic_force = force(y[0], 0.0, a);
         }
-        if (found[0] && branch == coupling::Branch::approach) { branch = coupling::Branch::contact; cv.start(t, y.data()); continue; }
-        if (found[1] && branch == coupling::Branch::contact) { branch = coupling::Branch::approach; cv.start(t, y.data()); continue; }
-        if (found[2] && branch == coupling::Branch::approach && y[1] < 0.0) { res.separated = true; break; }
+        if (found[0] && branch == contact::Branch::approach) { branch = contact::Branch::contact; cv.start(t, y.data()); continue; }
+        if (found[1] && branch == contact::Branch::contact) { branch = contact::Branch::approach; cv.start(t, y.data()); continue; }
+        if (found[2] && branch == contact::Branch::approach && y[1] < 0.0) { res.separated = true; break; }
     }
     res.steps = cv.steps;
     res.damping_work = y[2];

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 namespace tabor::dem {
 

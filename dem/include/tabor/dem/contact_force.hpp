@@ -14,10 +14,10 @@
 #include <cstring>
 #include <limits>
 
-#include "tabor/coupling/parameter_map.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/parameter_map.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/interaction.hpp"
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 namespace tabor::dem {
 
@@ -103,12 +103,269 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
         return -contact::jkr_critical_overlap(w, c.e_star_pa, r_star_m);
     if (c.in.normal == NormalModel::tabulated && c.in.tabulated && c.in.equilibrium_distance_m > 0.0)
         return -c.in.tabulated->delta_min() *
-               coupling::maugis_scales({r_star_m, c.e_star_pa, w, c.in.equilibrium_distance_m}).approach_m;
+               contact::maugis_scales({r_star_m, c.e_star_pa, w, c.in.equilibrium_distance_m}).approach_m;
     if (c.in.normal == NormalModel::thornton_ning && c.in.yield_pressure_pa > 0.0)
         return -contact::jkr_critical_overlap(
             w, c.e_star_pa, contact::thornton_ning_plastic_radius_bound(w, c.e_star_pa, r_star_m, c.in.yield_pressure_pa));
     return 0.0;
 }
+
+/// EDEM's damping coefficient c = −2√(5/6) β √(S m*) ≥ 0 from a pre-computed β
+/// (same as `contact::edem_damping_coefficient`, without the logarithm in the hot loop).
+inline double damping_coefficient(double beta, double stiffness, double mstar) {
+    return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness * mstar);
+}
+
+// ---- normal slot: one function per law (elastic force, contact radius, Coulomb offset) ------
+
+/// What the normal slot hands to the others: the contact radius a, the elastic force F_el and the
+/// offset added to it for the Coulomb and rolling load N = max(F_el + F_offset − c_n v_n, 0).
+struct NormalSlot {
+    double a = 0.0, f_el = 0.0, f_offset = 0.0;
+};
+
+/// Each normal law below returns false where it does not act (the history is dropped by the
+/// caller, except what the law itself keeps); `r` carries a law error (tabulated only).
+inline bool hertz_normal(double d, double rs, double es, NormalSlot& s) {
+    if (d <= 0.0) return false;
+    s.a = std::sqrt(rs * d);
+    s.f_el = (4.0 / 3.0) * es * s.a * d;
+    return true;
+}
+
+inline bool dmt_normal(double d, double rs, double es, double w, NormalSlot& s) {
+    if (d <= 0.0) return false;
+    s.a = std::sqrt(rs * d);
+    s.f_el = (4.0 / 3.0) * es * s.a * d - 2.0 * M_PI * w * rs;
+    s.f_offset = 2.0 * M_PI * w * rs;
+    return true;
+}
+
+/// jkr_edem_v1 and jkr_hysteretic (they differ only in when the contact forms).
+inline bool jkr_normal(const PairCoefficients& c, double d, double rs, ContactState& h, NormalSlot& s) {
+    const Interaction& in = c.in;
+    const double w = in.work_of_adhesion_j_m2, es = c.e_star_pa;
+    if (w <= 0.0) return hertz_normal(d, rs, es, s);  // JKR with w = 0 is Hertz
+    if (in.normal == NormalModel::jkr_hysteretic && !h.touching && d < 0.0) return false;  // approaching: no force until first touch
+    // δ_c is a constant of the pair: computed once (the scales cost a cbrt) and kept
+    const double dc = h.jkr_critical_overlap_m != 0.0 ? h.jkr_critical_overlap_m : contact::jkr_critical_overlap(w, es, rs);
+    if (d < dc) return false;  // separated (history dropped by the caller)
+    if (in.normal == NormalModel::jkr_hysteretic) h.touching = 1;
+    // a(δ): Newton from the previous step's √a; the closed form at first contact and near δ_c
+    double sq = h.jkr_sqrt_radius > 0.0 ? contact::jkr_sqrt_radius_newton(d, c.jkr_c, rs, h.jkr_sqrt_radius)
+                                        : std::numeric_limits<double>::quiet_NaN();
+    if (sq > 0.0) {
+        s.a = sq * sq;
+    } else {
+        s.a = contact::jkr_contact_radius(d, w, es, rs);
+        sq = std::sqrt(s.a);
+    }
+    h.jkr_critical_overlap_m = dc;
+    h.jkr_sqrt_radius = sq;
+    s.f_el = contact::jkr_force_from_sqrt_radius(sq, c.jkr_c, es, rs);
+    s.f_offset = 2.0 * contact::jkr_pull_off_force(w, rs);
+    return true;
+}
+
+inline bool thornton_ning_normal(const PairCoefficients& c, double d, double rs, ContactState& h, NormalSlot& s) {
+    const double w = c.in.work_of_adhesion_j_m2, es = c.e_star_pa, py = c.in.yield_pressure_pa;
+    if (!h.touching) {
+        if (h.remembered) {  // broken earlier: touches again at δ_p, the first touch of the R_p curve
+            if (d < contact::thornton_ning_unloading(h.max_overlap_m, w, es, rs, py).plastic_overlap_m) {
+                if (d <= 0.0) h.remembered = 0;  // parted: the caller drops the record
+                return false;
+            }
+        } else if (d < 0.0) {
+            return false;  // virgin: forms at δ = 0 (first touch), as jkr_hysteretic
+        }
+    }
+    const contact::ThorntonNingPoint tp = contact::thornton_ning_force(d, std::max(h.max_overlap_m, d), w, es, rs, py);
+    if (!tp.in_contact) {  // breaks (δ < δ_sep); still overlapping: remember the flat δ_p
+        h.touching = 0;
+        h.remembered = d > 0.0 ? 1 : 0;
+        h.tangential_displacement_m = {};
+        h.rolling_spring_torque_nm = {};
+        return false;
+    }
+    h.touching = 1;
+    h.remembered = 0;
+    s.a = tp.contact_radius_m;
+    s.f_el = tp.force_n;
+    s.f_offset = 2.0 * contact::jkr_pull_off_force(w, tp.plastic_radius_m);
+    return true;
+}
+
+inline bool tabulated_normal(const PairCoefficients& c, double d, double rs, ContactState& h, NormalSlot& s, ContactResult& r) {
+    const Interaction& in = c.in;
+    const double w = in.work_of_adhesion_j_m2, es = c.e_star_pa;
+    const contact::TabulatedLaw& law = *in.tabulated;
+    double ds = h.jkr_critical_overlap_m;
+    if (ds == 0.0) {
+        const contact::MaugisScales sc = contact::maugis_scales({rs, es, w, in.equilibrium_distance_m});
+        ds = sc.approach_m;
+        if (std::abs(sc.tabor_parameter / law.tabor_parameter() - 1.0) > in.tabulated_tabor_tolerance) {
+            r.law_error = ContactResult::LawError::tabor_parameter;
+            r.law_error_value = sc.tabor_parameter;
+            return false;
+        }
+    }
+    const double x = d / ds;
+    const contact::TabulatedEvaluation ev = law.evaluate(x, h.touching ? contact::Branch::contact : contact::Branch::approach);
+    if (ev.status == contact::TabulatedEvaluation::Status::above_table) {
+        r.law_error = ContactResult::LawError::above_table;
+        r.law_error_value = x;
+        return false;
+    }
+    if (ev.status == contact::TabulatedEvaluation::Status::no_interaction) return false;
+    h.jkr_critical_overlap_m = ds;
+    h.touching = ev.branch == contact::Branch::contact ? 1u : 0u;
+    const double fs = M_PI * w * rs;
+    // radius scale a_s = (πwR*²/K)^{1/3}; in Maugis units a_s² = δ_s R* exactly
+    s.a = ev.point.contact_radius_bar * std::sqrt(ds * rs);
+    s.f_el = ev.point.force_bar * fs;
+    s.f_offset = -2.0 * std::min(law.pull_off_force_bar(), 0.0) * fs;
+    return true;
+}
+
+inline bool eepa_normal(const PairCoefficients& c, double d, double rs, const ContactState& h, NormalSlot& s) {
+    if (d <= 0.0) return false;
+    const contact::EepaParameters& ep = c.in.eepa;
+    s.a = std::sqrt(rs * d);
+    s.f_el = contact::eepa_force(d, std::max(h.max_overlap_m, d), ep);
+    s.f_offset = contact::eepa_coulomb_load(d, s.f_el, ep) - s.f_el;  // −f0 + k_adh δ^χ
+    return true;
+}
+
+/// The normal law of the interaction. A new law is one function above and one case here (plus
+/// its name in interaction.cpp and its range in interaction_range_m).
+inline bool normal_slot(const PairCoefficients& c, const ContactInput& q, ContactState& h, NormalSlot& s, ContactResult& r) {
+    const double d = q.overlap_m, rs = q.r_star_m;
+    switch (c.in.normal) {
+        case NormalModel::hertz: return hertz_normal(d, rs, c.e_star_pa, s);
+        case NormalModel::dmt: return dmt_normal(d, rs, c.e_star_pa, c.in.work_of_adhesion_j_m2, s);
+        case NormalModel::jkr_edem_v1:
+        case NormalModel::jkr_hysteretic: return jkr_normal(c, d, rs, h, s);
+        case NormalModel::thornton_ning: return thornton_ning_normal(c, d, rs, h, s);
+        case NormalModel::tabulated: return tabulated_normal(c, d, rs, h, s, r);
+        case NormalModel::eepa: return eepa_normal(c, d, rs, h, s);
+    }
+    return false;
+}
+
+// ---- tangential slot: the Mindlin spring with its Coulomb cap ----------------------------------
+
+/// The tangential force on i; updates the spring ξ and the sliding flag. `cn` is the normal
+/// damping coefficient, `load` the Coulomb load N.
+inline Vec3 tangential_slot(const PairCoefficients& c, const ContactInput& q, ContactState& h, double a, double vn, double cn, double load,
+                            double dt) {
+    const Interaction& in = c.in;
+    if (!(in.sliding_friction > 0.0 && a > 0.0)) {
+        h.tangential_displacement_m = {};
+        return {};
+    }
+    const Vec3& n = q.normal;
+    const bool eepa = in.normal == NormalModel::eepa;
+    const Vec3 vt = q.v_rel_contact - vn * n;
+    // rotate the stored spring into the current tangent plane, keeping its length
+    Vec3 xi = h.tangential_displacement_m;
+    const double len0_sq = norm2(xi);
+    xi -= dot(xi, n) * n;
+    const double len1_sq = norm2(xi);
+    if (len1_sq > 0.0) xi *= std::sqrt(len0_sq / len1_sq);
+    const Vec3 vi = q.v_rel_increment;
+    xi += (vi - dot(vi, n) * n) * dt;
+    const double s_t = 8.0 * c.g_star_pa * a;
+    // c_t ∝ √(S_t m*) = c_n √(S_t/S_n) = c_n √(4G*/E*) wherever S_n = 2E*a (all but EEPA)
+    const double ct = eepa ? damping_coefficient(c.damping_beta, s_t, q.m_star_kg) : cn * c.tangential_damping_ratio;
+    Vec3 ft = -s_t * xi - ct * vt;
+    const double cap = in.sliding_friction * load;
+    const double ftn = norm(ft);
+    h.sliding = 0;
+    if (ftn > cap) {
+        // Slip: the force is the Coulomb cap along the trial force (no damping while sliding).
+        // spring_carries_cap: the spring alone carries it (ξ = −F_t/S_t). Resetting the spring
+        // so that spring + damping equal the cap (the LAMMPS rule) makes ξ ∝ a^{-1/2} at first
+        // touch, where c_t|v_t| ≫ μN, and the trial force then flips from step to step:
+        // verified against CVODE, that rule lost 10–13 % of the sliding impulse of Chung & Ooi
+        // tests 6 and 8. spring_capped: the spring is only shortened, along its own direction,
+        // to the cap (SlipRule: spring_carries_cap stores the damping force as spring energy).
+        ft = (ftn > 0.0 ? cap / ftn : 0.0) * ft;
+        if (in.slip_rule == SlipRule::spring_carries_cap) {
+            xi = -ft / s_t;
+        } else {
+            const double spring = s_t * norm(xi);
+            if (spring > cap) xi *= cap / spring;
+        }
+        h.sliding = 1;
+    }
+    h.tangential_displacement_m = xi;
+    return ft;
+}
+
+// ---- rolling slot: type A (constant torque) or type C (elastic–plastic spring–dashpot) ---------
+
+/// Type A: τ = −μ_r N R ω̂ on each body with its own spin, capped so that it cannot reverse the
+/// spin within one step.
+inline void rolling_type_a(const ContactInput& q, double mur, double load, double dt, ContactResult& r) {
+    const double wi = norm(q.omega_i);
+    if (wi > 0.0) {
+        double tau = mur * load * q.radius_i_m;
+        tau = std::min(tau, q.inertia_i * wi / dt);
+        r.torque_i -= (tau / wi) * q.omega_i;
+    }
+    const double wj = norm(q.omega_j);
+    if (wj > 0.0 && std::isfinite(q.inertia_j)) {
+        double tau = mur * load * q.radius_j_m;
+        tau = std::min(tau, q.inertia_j * wj / dt);
+        r.torque_j -= (tau / wj) * q.omega_j;
+    }
+}
+
+/// Type C (Ai et al. 2011): spring M_k with k_r = 2.25 S_n μ_r² R*², cap μ_r R* N, damping
+/// switched off while the spring is at its cap.
+inline void rolling_type_c(const PairCoefficients& c, const ContactInput& q, ContactState& h, double s_n, double load, double dt,
+                           ContactResult& r) {
+    const double mur = c.in.rolling_friction, rs = q.r_star_m;
+    const Vec3& n = q.normal;
+    Vec3 wr = q.omega_i - q.omega_j;
+    wr -= dot(wr, n) * n;  // rolling part only (twisting is not resisted here)
+    Vec3 wr_inc = q.omega_rel_increment;
+    wr_inc -= dot(wr_inc, n) * n;
+    Vec3 mk = h.rolling_spring_torque_nm;
+    const double len0 = norm(mk);
+    mk -= dot(mk, n) * n;
+    const double len1 = norm(mk);
+    if (len1 > 0.0) mk *= len0 / len1;
+    const double kr = contact::rolling_stiffness_type_c(s_n, mur, rs);
+    mk -= kr * dt * wr_inc;
+    const double mmax = mur * rs * load;
+    const double mkn = norm(mk);
+    bool at_cap = false;
+    if (mkn > mmax) {
+        mk = (mkn > 0.0 ? mmax / mkn : 0.0) * mk;
+        at_cap = true;
+    }
+    h.rolling_spring_torque_nm = mk;
+    Vec3 md{};
+    if (!at_cap) {
+        // reduced rolling inertia about the contact point (Ai et al. 2011, eq. 18)
+        const double ii = q.inertia_i + q.mass_i * q.radius_i_m * q.radius_i_m;
+        const double ij = std::isfinite(q.inertia_j) ? q.inertia_j + q.mass_j * q.radius_j_m * q.radius_j_m : INFINITY;
+        const double ir = std::isfinite(ij) ? 1.0 / (1.0 / ii + 1.0 / ij) : ii;
+        md = -(c.in.rolling_damping_ratio * 2.0 * std::sqrt(ir * kr)) * wr;
+    }
+    r.torque_i += mk + md;
+    r.torque_j -= mk + md;
+}
+
+inline void rolling_slot(const PairCoefficients& c, const ContactInput& q, ContactState& h, double s_n, double load, double dt,
+                         ContactResult& r) {
+    if (!(c.in.rolling_friction > 0.0)) return;
+    if (c.in.rolling == RollingModel::type_a) rolling_type_a(q, c.in.rolling_friction, load, dt, r);
+    else if (c.in.rolling == RollingModel::type_c) rolling_type_c(c, q, h, s_n, load, dt, r);
+}
+
+// ---- the contact: normal slot, its damping and load, then the tangential and rolling slots ----
 
 /// Evaluate one contact and update its history. `dt` is the time step (history increments).
 ///
@@ -131,7 +388,7 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
 /// keeps its record (`remembered`): no force until δ ≥ δ_p again, where it re-forms on the R_p
 /// curve (jump to −(8/9)(3/2)πwR_p, as the JKR first touch); at δ ≤ 0 it is dropped. Without this
 /// a virgin contact would form at once at δ > 0 and kick the bodies apart with the plastic force.
-/// Tabulated (coupling/tabulated_law.hpp): F = P̄(Δ̄, branch)·πwR*, Δ̄ = δ/δ_s, δ_s =
+/// Tabulated (laws/tabulated_law.hpp): F = P̄(Δ̄, branch)·πwR*, Δ̄ = δ/δ_s, δ_s =
 /// (π²w²R*/K²)^{1/3}, K = 4E*/3; the branch lives in `touching` (0 approach, 1 contact: jump-in at
 /// Δ̄_in, jump-out at Δ̄_out); δ_s of the contact is computed once and kept in
 /// `jkr_critical_overlap_m` (its role for the JKR laws: a per-contact constant), and at that first
@@ -148,235 +405,32 @@ inline double interaction_range_m(const PairCoefficients& c, double r_star_m) {
 /// chatter of the sign function); type C (Ai et al. 2011): M_k += −k_r Δθ_r, k_r = 2.25 S_n μ_r² R*²,
 /// |M_k| ≤ μ_r R* N, damping −η_r 2√(I_r k_r) ω_r (switched off while the spring is at its cap).
 /// The same N (adhesion-augmented normal load) is used for rolling as for sliding: a documented choice.
-/// EDEM's damping coefficient c = −2√(5/6) β √(S m*) ≥ 0 from a pre-computed β
-/// (same as `contact::edem_damping_coefficient`, without the logarithm in the hot loop).
-inline double damping_coefficient(double beta, double stiffness, double mstar) {
-    return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness * mstar);
-}
-
 inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactInput& q, ContactState& h, double dt) {
     ContactResult r;
+    NormalSlot ns;
+    if (!normal_slot(c, q, h, ns, r)) return r;
     const Interaction& in = c.in;
-    const double w = in.work_of_adhesion_j_m2;
     const double d = q.overlap_m;
-    const double es = c.e_star_pa;
-    const double rs = q.r_star_m;
-
-    // ---- normal slot: elastic force and contact radius -------------------------------------
-    double a = 0.0, f_el = 0.0, f_offset = 0.0;
-    switch (in.normal) {
-        case NormalModel::hertz:
-            if (d <= 0.0) return r;
-            a = std::sqrt(rs * d);
-            f_el = (4.0 / 3.0) * es * a * d;
-            break;
-        case NormalModel::dmt:
-            if (d <= 0.0) return r;
-            a = std::sqrt(rs * d);
-            f_el = (4.0 / 3.0) * es * a * d - 2.0 * M_PI * w * rs;
-            f_offset = 2.0 * M_PI * w * rs;
-            break;
-        case NormalModel::jkr_edem_v1:
-        case NormalModel::jkr_hysteretic: {
-            if (w <= 0.0) {  // JKR with w = 0 is Hertz
-                if (d <= 0.0) return r;
-                a = std::sqrt(rs * d);
-                f_el = (4.0 / 3.0) * es * a * d;
-                break;
-            }
-            if (in.normal == NormalModel::jkr_hysteretic && !h.touching && d < 0.0) return r;  // approaching: no force until first touch
-            // δ_c is a constant of the pair: computed once (the scales cost a cbrt) and kept
-            const double dc = h.jkr_critical_overlap_m != 0.0 ? h.jkr_critical_overlap_m : contact::jkr_critical_overlap(w, es, rs);
-            if (d < dc) return r;  // separated (history dropped by the caller)
-            if (in.normal == NormalModel::jkr_hysteretic) h.touching = 1;
-            // a(δ): Newton from the previous step's √a; the closed form at first contact and near δ_c
-            double sq = h.jkr_sqrt_radius > 0.0 ? contact::jkr_sqrt_radius_newton(d, c.jkr_c, rs, h.jkr_sqrt_radius)
-                                                : std::numeric_limits<double>::quiet_NaN();
-            if (sq > 0.0) {
-                a = sq * sq;
-            } else {
-                a = contact::jkr_contact_radius(d, w, es, rs);
-                sq = std::sqrt(a);
-            }
-            h.jkr_critical_overlap_m = dc;
-            h.jkr_sqrt_radius = sq;
-            f_el = contact::jkr_force_from_sqrt_radius(sq, c.jkr_c, es, rs);
-            f_offset = 2.0 * contact::jkr_pull_off_force(w, rs);
-            break;
-        }
-        case NormalModel::thornton_ning: {
-            const double py = in.yield_pressure_pa;
-            if (!h.touching) {
-                if (h.remembered) {  // broken earlier: touches again at δ_p, the first touch of the R_p curve
-                    if (d < contact::thornton_ning_unloading(h.max_overlap_m, w, es, rs, py).plastic_overlap_m) {
-                        if (d <= 0.0) h.remembered = 0;  // parted: the caller drops the record
-                        return r;
-                    }
-                } else if (d < 0.0) {
-                    return r;  // virgin: forms at δ = 0 (first touch), as jkr_hysteretic
-                }
-            }
-            const contact::ThorntonNingPoint tp = contact::thornton_ning_force(d, std::max(h.max_overlap_m, d), w, es, rs, py);
-            if (!tp.in_contact) {  // breaks (δ < δ_sep); still overlapping: remember the flat δ_p
-                h.touching = 0;
-                h.remembered = d > 0.0 ? 1 : 0;
-                h.tangential_displacement_m = {};
-                h.rolling_spring_torque_nm = {};
-                return r;
-            }
-            h.touching = 1;
-            h.remembered = 0;
-            a = tp.contact_radius_m;
-            f_el = tp.force_n;
-            f_offset = 2.0 * contact::jkr_pull_off_force(w, tp.plastic_radius_m);
-            break;
-        }
-        case NormalModel::tabulated: {
-            const coupling::TabulatedLaw& law = *in.tabulated;
-            double ds = h.jkr_critical_overlap_m;
-            if (ds == 0.0) {
-                const coupling::MaugisScales sc = coupling::maugis_scales({rs, es, w, in.equilibrium_distance_m});
-                ds = sc.approach_m;
-                if (std::abs(sc.tabor_parameter / law.tabor_parameter() - 1.0) > in.tabulated_tabor_tolerance) {
-                    r.law_error = ContactResult::LawError::tabor_parameter;
-                    r.law_error_value = sc.tabor_parameter;
-                    return r;
-                }
-            }
-            const double x = d / ds;
-            const coupling::TabulatedEvaluation ev =
-                law.evaluate(x, h.touching ? coupling::Branch::contact : coupling::Branch::approach);
-            if (ev.status == coupling::TabulatedEvaluation::Status::above_table) {
-                r.law_error = ContactResult::LawError::above_table;
-                r.law_error_value = x;
-                return r;
-            }
-            if (ev.status == coupling::TabulatedEvaluation::Status::no_interaction) return r;
-            h.jkr_critical_overlap_m = ds;
-            h.touching = ev.branch == coupling::Branch::contact ? 1u : 0u;
-            const double fs = M_PI * w * rs;
-            // radius scale a_s = (πwR*²/K)^{1/3}; in Maugis units a_s² = δ_s R* exactly
-            a = ev.point.contact_radius_bar * std::sqrt(ds * rs);
-            f_el = ev.point.force_bar * fs;
-            f_offset = -2.0 * std::min(law.pull_off_force_bar(), 0.0) * fs;
-            break;
-        }
-        case NormalModel::eepa: {
-            if (d <= 0.0) return r;
-            const contact::EepaParameters& ep = in.eepa;
-            a = std::sqrt(rs * d);
-            f_el = contact::eepa_force(d, std::max(h.max_overlap_m, d), ep);
-            f_offset = contact::eepa_coulomb_load(d, f_el, ep) - f_el;  // −f0 + k_adh δ^χ
-            break;
-        }
-    }
     r.active = true;
-    r.contact_radius_m = a;
+    r.contact_radius_m = ns.a;
     if (d > h.max_overlap_m) h.max_overlap_m = d;
 
     const Vec3& n = q.normal;
     const double vn = dot(q.v_rel_contact, n);
     const bool eepa = in.normal == NormalModel::eepa;
-    const double s_n = eepa ? in.eepa.exponent * in.eepa.k1 * std::pow(std::max(d, 0.0), in.eepa.exponent - 1.0) : 2.0 * es * a;
+    const double s_n = eepa ? in.eepa.exponent * in.eepa.k1 * std::pow(std::max(d, 0.0), in.eepa.exponent - 1.0) : 2.0 * c.e_star_pa * ns.a;
     r.normal_stiffness_n_m = eepa && d < h.max_overlap_m ? s_n / (1.0 - in.eepa.plasticity_ratio) : s_n;
     const double cn = damping_coefficient(c.damping_beta, s_n, q.m_star_kg);
-    const double fn = f_el - cn * vn;
-    const double load = std::max(f_el + f_offset - cn * vn, 0.0);  // normal load for the Coulomb cap
+    const double fn = ns.f_el - cn * vn;
+    const double load = std::max(ns.f_el + ns.f_offset - cn * vn, 0.0);  // normal load for the Coulomb cap
     r.normal_force_n = fn;
 
-    // ---- tangential slot ---------------------------------------------------------------------
-    Vec3 ft{};
-    if (in.sliding_friction > 0.0 && a > 0.0) {
-        const Vec3 vt = q.v_rel_contact - vn * n;
-        // rotate the stored spring into the current tangent plane, keeping its length
-        Vec3 xi = h.tangential_displacement_m;
-        const double len0_sq = norm2(xi);
-        xi -= dot(xi, n) * n;
-        const double len1_sq = norm2(xi);
-        if (len1_sq > 0.0) xi *= std::sqrt(len0_sq / len1_sq);
-        const Vec3 vi = q.v_rel_increment;
-        xi += (vi - dot(vi, n) * n) * dt;
-        const double s_t = 8.0 * c.g_star_pa * a;
-        // c_t ∝ √(S_t m*) = c_n √(S_t/S_n) = c_n √(4G*/E*) wherever S_n = 2E*a (all but EEPA)
-        const double ct = eepa ? damping_coefficient(c.damping_beta, s_t, q.m_star_kg) : cn * c.tangential_damping_ratio;
-        ft = -s_t * xi - ct * vt;
-        const double cap = in.sliding_friction * load;
-        const double ftn = norm(ft);
-        h.sliding = 0;
-        if (ftn > cap) {
-            // Slip: the force is the Coulomb cap along the trial force (no damping while sliding).
-            // spring_carries_cap: the spring alone carries it (ξ = −F_t/S_t). Resetting the spring
-            // so that spring + damping equal the cap (the LAMMPS rule) makes ξ ∝ a^{-1/2} at first
-            // touch, where c_t|v_t| ≫ μN, and the trial force then flips from step to step:
-            // verified against CVODE, that rule lost 10–13 % of the sliding impulse of Chung & Ooi
-            // tests 6 and 8. spring_capped: the spring is only shortened, along its own direction,
-            // to the cap (SlipRule: spring_carries_cap stores the damping force as spring energy).
-            ft = (ftn > 0.0 ? cap / ftn : 0.0) * ft;
-            if (in.slip_rule == SlipRule::spring_carries_cap) {
-                xi = -ft / s_t;
-            } else {
-                const double spring = s_t * norm(xi);
-                if (spring > cap) xi *= cap / spring;
-            }
-            h.sliding = 1;
-        }
-        h.tangential_displacement_m = xi;
-    } else {
-        h.tangential_displacement_m = {};
-    }
-
+    const Vec3 ft = tangential_slot(c, q, h, ns.a, vn, cn, load, dt);
     r.force_on_i = fn * n + ft;
     r.torque_i = -q.lever_i_m * cross(n, ft);
     r.torque_j = -q.lever_j_m * cross(n, ft);
 
-    // ---- rolling slot ------------------------------------------------------------------------
-    const double mur = in.rolling_friction;
-    if (mur > 0.0) {
-        if (in.rolling == RollingModel::type_a) {
-            const double wi = norm(q.omega_i);
-            if (wi > 0.0) {
-                double tau = mur * load * q.radius_i_m;
-                tau = std::min(tau, q.inertia_i * wi / dt);
-                r.torque_i -= (tau / wi) * q.omega_i;
-            }
-            const double wj = norm(q.omega_j);
-            if (wj > 0.0 && std::isfinite(q.inertia_j)) {
-                double tau = mur * load * q.radius_j_m;
-                tau = std::min(tau, q.inertia_j * wj / dt);
-                r.torque_j -= (tau / wj) * q.omega_j;
-            }
-        } else if (in.rolling == RollingModel::type_c) {
-            Vec3 wr = q.omega_i - q.omega_j;
-            wr -= dot(wr, n) * n;  // rolling part only (twisting is not resisted here)
-            Vec3 wr_inc = q.omega_rel_increment;
-            wr_inc -= dot(wr_inc, n) * n;
-            Vec3 mk = h.rolling_spring_torque_nm;
-            const double len0 = norm(mk);
-            mk -= dot(mk, n) * n;
-            const double len1 = norm(mk);
-            if (len1 > 0.0) mk *= len0 / len1;
-            const double kr = contact::rolling_stiffness_type_c(s_n, mur, rs);
-            mk -= kr * dt * wr_inc;
-            const double mmax = mur * rs * load;
-            const double mkn = norm(mk);
-            bool at_cap = false;
-            if (mkn > mmax) {
-                mk = (mkn > 0.0 ? mmax / mkn : 0.0) * mk;
-                at_cap = true;
-            }
-            h.rolling_spring_torque_nm = mk;
-            Vec3 md{};
-            if (!at_cap) {
-                // reduced rolling inertia about the contact point (Ai et al. 2011, eq. 18)
-                const double ii = q.inertia_i + q.mass_i * q.radius_i_m * q.radius_i_m;
-                const double ij = std::isfinite(q.inertia_j) ? q.inertia_j + q.mass_j * q.radius_j_m * q.radius_j_m : INFINITY;
-                const double ir = std::isfinite(ij) ? 1.0 / (1.0 / ii + 1.0 / ij) : ii;
-                md = -(in.rolling_damping_ratio * 2.0 * std::sqrt(ir * kr)) * wr;
-            }
-            r.torque_i += mk + md;
-            r.torque_j -= mk + md;
-        }
-    }
+    rolling_slot(c, q, h, s_n, load, dt, r);
     return r;
 }
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 namespace tabor::dem {
 

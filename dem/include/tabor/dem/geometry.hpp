@@ -19,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 namespace tabor::dem {
 

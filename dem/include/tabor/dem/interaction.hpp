@@ -6,8 +6,8 @@
 #include <string_view>
 #include <vector>
 
-#include "tabor/coupling/tabulated_law.hpp"
-#include "tabor/dem/contact_laws.hpp"
+#include "tabor/laws/tabulated_law.hpp"
+#include "tabor/laws/contact_laws.hpp"
 
 namespace tabor::dem {
 
@@ -27,7 +27,7 @@ enum class NormalModel {
     dmt,             ///< Derjaguin–Muller–Toporov: Hertz minus the constant 2πwR*, breaks at δ = 0
     thornton_ning,   ///< Thornton & Ning 1998: JKR to the limiting pressure p_y, plastic loading, unloading with R_p
     eepa,            ///< Edinburgh elasto-plastic adhesion (Thakur et al. 2014; EDEM's EEPA)
-    tabulated,       ///< FEM-resolved Lennard-Jones contact, tabulated in Maugis units (coupling/tabulated_law.hpp)
+    tabulated,       ///< FEM-resolved Lennard-Jones contact, tabulated in Maugis units (laws/tabulated_law.hpp)
 };
 
 /// Rolling resistance model.
@@ -79,10 +79,10 @@ struct Interaction {
     /// tabulated: the table (Maugis units, one Tabor parameter μ), the file it came from, the LJ
     /// range z0 of this pair (with w, R*, E* it gives each contact's μ), and the relative tolerance
     /// on μ within which a contact may use the table (beyond: an error naming the contact).
-    std::shared_ptr<const coupling::TabulatedLaw> tabulated;
+    std::shared_ptr<const contact::TabulatedLaw> tabulated;
     std::string tabulated_law_file;
     double equilibrium_distance_m = 0.0;
-    double tabulated_tabor_tolerance = coupling::kDefaultTaborTolerance;
+    double tabulated_tabor_tolerance = contact::kDefaultTaborTolerance;
 };
 
 /// Pre-computed coefficients used by the force loop for one entry of the table.

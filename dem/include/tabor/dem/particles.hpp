@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 namespace tabor::dem {
 

@@ -2,16 +2,21 @@
 // coefficients, runs factories, and ends on the first stop condition that holds.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "tabor/dem/interaction.hpp"
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 namespace tabor::dem {
 
 class Simulation;
+
+/// A stop rule judged on a stage's history of one geometry: (travel_m, force_n) → stop?
+using HistoryJudge = std::function<bool(const std::vector<double>& travel_m, const std::vector<double>& force_n)>;
 
 struct StopCondition {
     enum class Kind {
@@ -22,12 +27,13 @@ struct StopCondition {
         kinetic_energy,      ///< total kinetic energy compared with value (J)
         max_speed,           ///< largest particle speed compared with value (m/s)
         /// the speed that a fraction `quantile` of the particles do not exceed (m/s): a stage can
-        /// judge a heap at rest while a few particles still roll away on the floor (session 10)
+        /// judge a heap at rest while a few particles still roll away on the floor
         speed_quantile,
         particle_count,      ///< number of bodies (free spheres, and each clump once, as factories count) compared with value
-        /// The compressive force on `geometry` rose again after a plateau, judged on the stage's
-        /// history (timeseries rows): see rise_after_plateau().
-        force_rise_after_plateau,
+        /// judged on the stage's history of one geometry (its travel along `direction` and the
+        /// compressive force −F·direction at each timeseries row) by `judge`, a rule supplied by a
+        /// layer above the engine (ScenarioPlugins::history_stops; e.g. the uniaxial plateau)
+        history,
     };
     Kind kind = Kind::elapsed;
     bool above = true;        ///< fire when the quantity is ≥ value (true) or ≤ value (false)
@@ -41,22 +47,13 @@ struct StopCondition {
     enum class EnergyPart { total, translational, rotational } energy_part = EnergyPart::total;
     double quantile = 1.0;    ///< speed_quantile: the fraction q in (0, 1] (Simulation::speed_quantile)
     std::string label;        ///< e.g. "lid stress >= 988 Pa", for logs and summary.json
-    /// force_rise_after_plateau parameters (see rise_after_plateau()).
-    double rise_rel = 0.2;        ///< the smoothed force must exceed (1 + rise_rel) × plateau mean
-    double min_plateau_m = 0.0;   ///< shortest plateau (lid travel, m) that counts
-    double band_rel = 0.10;       ///< plateau band (UniaxialOptions::band_rel)
-    double max_relative_slope = 0.30;  ///< UniaxialOptions::max_relative_slope
-    int median_window = 0;        ///< UniaxialOptions::median_window (0: automatic)
+    /// history: the rule, given travel_m (travel along `direction` since the stage start) and
+    /// force_n (−F·direction) at the stage's rows so far. It must be a pure function of the rows,
+    /// so that a restarted run (rows are checkpointed) decides identically.
+    HistoryJudge judge;
 
-    /// The measured quantity (compared with `value`). Not used for force_rise_after_plateau.
+    /// The measured quantity (compared with `value`). Not used for `history`.
     double measure(const Simulation& sim) const;
-    /// force_rise_after_plateau on the stage's history so far: travel_m = lid travel along
-    /// `direction` since the stage start, force_n = −F·direction at the same rows. Holds when
-    /// scenarios::measure_uniaxial (options from the fields above, min_length_fraction =
-    /// min_plateau_m / travel range) finds a plateau whose end cause is "rise" and the last
-    /// smoothed force is ≥ (1 + rise_rel) × the plateau mean. Fewer than 10 rows: false.
-    /// Pure function of the rows, so a restarted run (rows are checkpointed) decides identically.
-    bool rise_after_plateau(const std::vector<double>& travel_m, const std::vector<double>& force_n) const;
 };
 
 /// Prescribed motion of one geometry during a stage.
@@ -79,7 +76,7 @@ struct InteractionChange {
     std::optional<RollingModel> rolling;
     std::optional<SlipRule> slip_rule;
     /// tabulated: the table read at set-up (file kept for messages), z0, tolerance on μ
-    std::shared_ptr<const coupling::TabulatedLaw> tabulated;
+    std::shared_ptr<const contact::TabulatedLaw> tabulated;
     std::optional<std::string> tabulated_law_file;
     std::optional<double> equilibrium_distance_m, tabulated_tabor_tolerance;
     Interaction apply(Interaction in) const;

@@ -14,7 +14,7 @@
 
 #include "tabor/dem/factory.hpp"
 #include "tabor/dem/protocol.hpp"
-#include "tabor/dem/scenarios/driver.hpp"
+#include "tabor/dem/scenario_driver.hpp"
 #include "tabor/dem/simulation.hpp"
 
 namespace tabor::dem {
@@ -42,8 +42,11 @@ struct Scenario {
 };
 
 /// Read and validate a scenario. Throws ConfigError (file, line, key, expected, got) for bad input;
-/// nothing is written and no particle is created.
-std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+/// nothing is written and no particle is created. `plugins` supply the scenario kinds and the
+/// history stop conditions of the layers above the engine (tabor::scenarios::load passes all of
+/// them); without, only the generic kind is known.
+std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
+                                        const ScenarioPlugins& plugins = {});
 
 struct RunOptions {
     std::filesystem::path out_dir = "out";
@@ -61,6 +64,8 @@ struct RunResult {
     RunStatus status = RunStatus::finished;
     std::string message;
     std::filesystem::path checkpoint;  ///< last checkpoint written, if any
+    nlohmann::json summary;            ///< what OUT/summary.json holds (finished runs; null otherwise)
+    nlohmann::json readout;            ///< the keys the scenario driver added to the summary (an object, maybe empty)
 };
 
 /// The `verification` block of summary.json (verified_range.hpp) for every interaction the run can
@@ -69,14 +74,9 @@ struct RunResult {
 nlohmann::json scenario_verification(const Scenario& sc, std::vector<std::string>& warnings);
 
 /// Run all stages. Writes OUT/summary.json (at the end), OUT/timeseries.csv, ParaView files
-/// (OUT/vtk/*.vtu + OUT/particles.pvd) and checkpoints (OUT/checkpoint.tabor).
+/// (OUT/vtk/*.vtu + OUT/particles.pvd) and checkpoints (OUT/checkpoint.tabor); a finished run
+/// also returns its summary and readout in memory.
 RunResult run_scenario(Scenario& sc, const RunOptions& opt);
-
-/// Mean ± standard deviation over seeds (`tabor run --seeds K`): every numeric value of the
-/// summaries' top level and of their `final` block, flattened with dots (`final.particles`),
-/// except bookkeeping (seed, steps, wall time, …). Sample standard deviation (K − 1); a key
-/// missing or non-finite in some summaries is aggregated over the others, with its count.
-nlohmann::json aggregate_seed_summaries(const std::vector<nlohmann::json>& summaries);
 
 /// Request a graceful stop (what SIGINT/SIGTERM do): checkpoint at the end of the current step.
 void request_stop();

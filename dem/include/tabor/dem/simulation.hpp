@@ -137,7 +137,7 @@ public:
     /// everybody wakes at compute_forces() (a stage start, positions set from outside) and
     /// remove_particles(). Clump members never sleep. What it costs in physics: motion slower
     /// than speed_m_s of a particle whose neighbours are all that slow stops (creep), and a
-    /// sleeper's contact forces with other sleepers are frozen. Validation: README, Speed.
+    /// sleeper's contact forces with other sleepers are frozen. Validation: docs/performance.md.
     struct Sleep {
         bool enabled = false;
         double speed_m_s = 1e-4;

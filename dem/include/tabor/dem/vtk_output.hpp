@@ -12,7 +12,7 @@
 // that can be regenerated, not checkpoints; a power loss may lose the newest ones).
 #pragma once
 
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 #include <array>
 #include <cstdint>
@@ -63,9 +63,6 @@ void write_particles_vtu(const std::filesystem::path& path, const std::vector<Ve
 /// point count = 3 x triangle count. Throws std::runtime_error on I/O failure.
 void write_surface_vtu(const std::filesystem::path& path, const std::vector<std::array<Vec3, 3>>& triangles,
                        VtkEncoding encoding = VtkEncoding::base64);
-
-/// Writes `text` to path atomically (tmp file in the same directory + rename).
-void write_text_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 /// Base64 (RFC 4648, with '=' padding) of bytes.
 std::string base64_encode(std::span<const std::byte> bytes);

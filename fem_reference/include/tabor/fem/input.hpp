@@ -25,7 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tabor/coupling/tabulated_law.hpp"
+#include "tabor/laws/tabulated_law.hpp"
 #include "tabor/fem/solver.hpp"
 
 namespace tabor::fem {
@@ -37,21 +37,21 @@ struct FemRun {
     double survey_youngs_modulus_pa = 0, survey_poisson_ratio = 0;
 };
 
-/// Read and validate an input file (with `--set key=value` overrides). Throws dem::ConfigError.
+/// Read and validate an input file (with `--set key=value` overrides). Throws tabor::ConfigError.
 FemRun load_fem_input(const std::string& file, const std::vector<std::string>& overrides = {});
 
 /// The summary as JSON (inputs, results, references, mesh, timing, optional Tabor survey).
 nlohmann::json fem_summary_json(const FemRun& run, const FemResult& result);
 
 /// The `tabulated` DEM law of a completed Lennard-Jones load–unload path
-/// (coupling::tabulated_law_from_path in Maugis units of the problem's R*, E*, w; metadata: μ, w,
+/// (contact::tabulated_law_from_path in Maugis units of the problem's R*, E*, w; metadata: μ, w,
 /// z0, R*, E*, the scales, the jumps, the first row's force — the cut-off below Δ̄_min — and
 /// `source`). Throws std::invalid_argument for a repulsive law, an incomplete run or no unloading.
-coupling::TabulatedLaw tabulated_law_from_fem(const FemProblem& problem, const FemResult& result, const std::string& source = "");
+contact::TabulatedLaw tabulated_law_from_fem(const FemProblem& problem, const FemResult& result, const std::string& source = "");
 
 /// Write OUT/fem_curve.csv (delta_m, force_n, contact_radius_m, elastic_energy_j, surface_energy_j,
 /// branch, newton_iterations, after_jump) and OUT/fem_summary.json; for a completed Lennard-Jones
-/// load–unload path also OUT/tabulated_law.csv (the DEM table, coupling/tabulated_law.hpp) and
+/// load–unload path also OUT/tabulated_law.csv (the DEM table, laws/tabulated_law.hpp) and
 /// OUT/tabulated_law.json (its provenance and dimensional scales). Writes to temporaries first, so
 /// nothing is half written.
 void write_fem_outputs(const FemRun& run, const FemResult& result, const std::filesystem::path& out_dir);

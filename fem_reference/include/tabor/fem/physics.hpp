@@ -6,7 +6,7 @@
 //
 // Sign conventions: the gap h > 0 separates the surfaces; the traction p(h) is positive in TENSION
 // (attraction); the total normal force F on the bodies is positive when REPULSIVE (F = -∫p dA), as
-// in the DEM laws (tabor/dem/contact_laws.hpp). The approach δ is the DEM overlap: the gap at the
+// in the DEM laws (tabor/laws/contact_laws.hpp). The approach δ is the DEM overlap: the gap at the
 // axis is h(0) = -δ + u(0) (u the surface displacement into the body).
 //
 // References:

@@ -1,7 +1,7 @@
 // Tabor verification — analytic references for the contact laws (SI units; w = work of adhesion).
 //
 // These are closed forms (or, for Maugis–Dugdale, a bracketed root of a closed-form equation) that
-// share no code with the DEM force loop. Symbols follow /shared/PHYSICS_NOTES.md: R*, E*, m*
+// share no code with the DEM force loop. Symbols follow docs/contact_physics.md: R*, E*, m*
 // effective radius, modulus, mass; K = 4E*/3; w = work of adhesion (EDEM's Γ = w/2).
 //
 // References:
@@ -36,7 +36,7 @@ struct HertzImpact {
 
 /// Elastic (undamped) Hertz impact at relative approach speed v > 0, from energy conservation
 /// ½ m* v² = (8/15) E* √R* α^{5/2} and the quadrature of ½ m* δ̇² = ½ m* v² − (8/15)E*√R* δ^{5/2}
-/// [J85 §11.4; benchmark inputs: /shared/data/impact_benchmarks.md].
+/// [J85 §11.4; benchmark inputs: data/impact_benchmarks.md].
 HertzImpact hertz_impact(double v, double Estar, double Rstar, double mstar);
 
 /// First-order (small-damping) restitution of the EDEM-damped Hertz impact. The scaled equation

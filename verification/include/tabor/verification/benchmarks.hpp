@@ -3,7 +3,7 @@
 // here and through the DEM engine).
 //
 // Source of the inputs: Y.C. Chung, J.Y. Ooi, Granular Matter 13 (2011) 643–656,
-// doi:10.1007/s10035-011-0277-0, AS TRANSCRIBED in /shared/data/impact_benchmarks.md from public
+// doi:10.1007/s10035-011-0277-0, AS TRANSCRIBED in data/impact_benchmarks.md from public
 // re-implementations (Yade's Chung–Ooi scripts, Kratos DEMApplication benchmarks, LAMMPS
 // unittest/granular) — the paper itself was not at hand. Tests 5–8 follow Kratos' versions.
 // Thornton–Ning: C. Thornton, Z. Ning, Powder Technol. 99 (1998) 154.

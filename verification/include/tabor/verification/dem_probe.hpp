@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "tabor/dem/interaction.hpp"
-#include "tabor/dem/vec3.hpp"
+#include "tabor/core/vec3.hpp"
 
 namespace tabor::verification {
 
@@ -30,8 +30,8 @@ struct ImpactCase {
     /// Spins about y, the axis perpendicular to the normal and the tangential motion. Sign
     /// convention of verification/single_contact_ode: the contact-point slip is
     /// v_t = (u_a − u_b) − (l_a ω_a + l_b ω_b), u the tangential centre velocities.
-    dem::Vec3 spin_a_rad_s{};
-    dem::Vec3 spin_b_rad_s{};
+    tabor::Vec3 spin_a_rad_s{};
+    tabor::Vec3 spin_b_rad_s{};
     double timestep_fraction = 0.1;
     double max_time_s = 0.0;   ///< 0: 200 Hertz contact durations
     double start_overlap_m = 0.0;  ///< where the law starts to act on approach (for the duration)

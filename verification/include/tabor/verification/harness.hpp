@@ -65,11 +65,10 @@ struct VerifyOptions {
     std::vector<std::string> cases;  ///< empty: all (or the quick set)
     bool quick = false;
     std::filesystem::path out_dir = "out/verify";
-    bool render_html = true;
 };
 
-/// Run the selected cases, write OUT/verification.json, OUT/curves/*.csv and (with render_html)
-/// OUT/verification.html. Returns the number of failed checks. Throws std::invalid_argument for an
+/// Run the selected cases, write OUT/verification.json and OUT/curves/*.csv (`tabor verify` then
+/// renders OUT/verification.html from them with reports/render_verification.py). Returns the number of failed checks. Throws std::invalid_argument for an
 /// unknown case name (listing the known ones).
 int run_verification(const VerifyOptions& opt);
 

@@ -1,7 +1,7 @@
 // Tabor verification — SUNDIALS CVODE references for one contact (SI units).
 //
 // Written independently of the DEM force loop (dem/contact_force.hpp): the same MODEL (equations
-// documented there and in README "Contact physics"), different CODE. Only the pure, separately
+// documented there and in docs/contact_physics.md), different CODE. Only the pure, separately
 // tested functions of dem/contact_laws.hpp are shared (F(δ), a(δ), β(e), E*, G*, R*).
 // Integration: CVODE Adams–Moulton (Newton, dense DQ Jacobian), rtol = 1e-12 by default, absolute
 // tolerances scaled by the Hertz overlap/velocity of the problem; contact, separation, peak,
@@ -18,7 +18,7 @@
 #include <limits>
 #include <vector>
 
-#include "tabor/coupling/tabulated_law.hpp"
+#include "tabor/laws/tabulated_law.hpp"
 
 #include "tabor/dem/interaction.hpp"
 
@@ -119,7 +119,7 @@ struct NormalImpactResult {
 NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s, double v_in,
                                  const OdeSettings& o = {});
 
-/// Normal impact with the `tabulated` law (coupling/tabulated_law.hpp): the same ODE,
+/// Normal impact with the `tabulated` law (laws/tabulated_law.hpp): the same ODE,
 /// m* δ̈ = −F_el(δ, branch) − c(a) δ̇, with F_el = P̄(δ/δ_s, branch)·πwR* and the contact radius
 /// a = Ā·(πwR*²/K)^{1/3} from the table (δ_s = (π²w²R*/K²)^{1/3}, K = 4E*/3; parameter_map.hpp),
 /// c = −2√(5/6)β√(2E*a m*) (EDEM, as for the other laws; a = 0 on the approach branch). The branch is
@@ -130,7 +130,7 @@ NormalImpactResult normal_impact(const ContactPair& p, const NormalModelSpec& s,
 /// integration, scaling and branch switching, not the table. contact_duration is δ_min → δ_min;
 /// max_energy_error is not computed (0). Throws if the contact goes deeper than the table.
 struct TabulatedImpactSpec {
-    std::shared_ptr<const coupling::TabulatedLaw> table;
+    std::shared_ptr<const contact::TabulatedLaw> table;
     double work_of_adhesion = 0.0;      ///< w (J/m²)
     double equilibrium_distance = 0.0;  ///< z0 (m): only to check μ against the table's
     bool damping = false;
