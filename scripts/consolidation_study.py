@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Consolidation dependence of the unconfined strength (issue 6): the uniaxial quick presets for
+"""Consolidation dependence of the unconfined strength: the uniaxial quick presets for
 elastic JKR, Thornton-Ning and EEPA, compacted to several consolidation stresses.
 
     /usr/bin/python3 scripts/consolidation_study.py [--fidelity quick|medium] [--stresses 988,4000,12000]
@@ -15,8 +15,8 @@ Fidelity `quick` runs examples/uniaxial/quick*.toml as they are. Fidelity `mediu
   * EEPA k1 = (4/3) E* sqrt(R*) and f0 = a quarter of 1.5 pi w R* rescaled to the smaller R*
     (13.75 um instead of 22.5 um): k1 = 9.58e5 N/m^1.5, f0 = -1.22e-7 N.
 Everything else (softened E = 3.4e8 Pa, lid speeds, Gamma = 4e-3 J/m2, p_y = 21.5 MPa) is as in the
-quick presets, whose headers say why. (Session 3's medium runs used E = 3.4e7 Pa, k1 = 9.62e4 and
-p_y = 1 MPa, the presets of then.)
+quick presets, whose headers say why. (Medium runs at E = 3.4e7 Pa, k1 = 9.62e4 and p_y = 1 MPa
+are the E/100 rows of docs/studies/consolidation.md.)
 
 Writes OUT/<law>_<stress>_s<seed>/ (each a tabor run), OUT/consolidation.json and
 OUT/consolidation.md (strength per law and stress: the plateau strength where the readout found a

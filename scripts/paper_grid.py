@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The study's calibration grid on the heap and uniaxial presets (issue 5): jkr_edem_v1 with EDEM
+"""The study's calibration grid on the heap and uniaxial presets: jkr_edem_v1 with EDEM
 interfacial energy Gamma in {1e-3, 1e-2} J/m2 (EDEM convention, Gamma = w/2) x particle-particle
 rolling friction mu_r in {0.01, 0.1, 0.3}, K seeds each, plus the cost of the paper presets.
 

@@ -53,11 +53,11 @@ Where the physics differ (a speed figure compares laws of different cost):
   1), i.e. PA6 on PA6 with μ = 0.57, not aluminium. Debian's build has no optimised template for
   this model combination ("not located in any whitelist" warning: up to 20 % slower, says
   LIGGGHTS), which is the stock binary a user gets.
-Each peer runs in its fastest valid set-up: LAMMPS with `newton on` (session 10: on the N = 2 000
-bed it gave the same kinetic energy to 8 digits and the same contact count as `newton off`, and
-ran 6 % faster, 0.646 s against 0.687 s for 1000 steps; until session 9 this script used `newton
-off`, which flattered Tabor's ratio by that much); LIGGGHTS with `newton off`, which its granular
-pair style requires ("Pair granular with shear history requires newton pair off").
+Each peer runs in its fastest valid set-up: LAMMPS with `newton on` (on the N = 2 000 bed it gives
+the same kinetic energy to 8 digits and the same contact count as `newton off`, and runs 6 %
+faster, 0.646 s against 0.687 s for 1000 steps, so `newton off` would flatter Tabor's ratio by that
+much); LIGGGHTS with `newton off`, which its granular pair style requires ("Pair granular with
+shear history requires newton pair off").
 Every code starts from the same positions and velocities but not the same contact history
 (spring states are reset), so the first steps differ; over 1000 steps at ~1.6e-8 s the bed
 stays settled in all three.
