@@ -52,6 +52,7 @@
 #include "tabor/dem/factory.hpp"
 #include "tabor/dem/simulation.hpp"
 
+using namespace tabor;
 using namespace tabor::dem;
 
 namespace {

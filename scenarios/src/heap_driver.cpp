@@ -17,6 +17,7 @@
 
 namespace tabor::scenarios {
 
+using namespace tabor;
 using namespace tabor::dem;
 
 namespace {

@@ -13,6 +13,7 @@
 
 namespace tabor::scenarios {
 
+using namespace tabor;
 using namespace tabor::dem;
 
 namespace {

@@ -14,7 +14,7 @@
 #include <unistd.h>
 #include <vector>
 
-using namespace tabor::dem;
+using namespace tabor;
 namespace fs = std::filesystem;
 
 namespace {

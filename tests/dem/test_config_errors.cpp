@@ -5,6 +5,7 @@
 //
 // Every case starts from one small valid scenario (kBase, 20 particles) and changes one thing, so a
 // refusal can only be due to that change. Line numbers are looked up in the text actually written.
+#include "support/fixtures.hpp"
 #include "tabor/core/config.hpp"
 #include "tabor/laws/contact_laws.hpp"
 #include "tabor/dem/scenario.hpp"
@@ -26,81 +27,14 @@
 #include <string>
 #include <vector>
 
+using namespace tabor;
 using namespace tabor::dem;
 namespace fs = std::filesystem;
 
 namespace {
 
 // A valid scenario: the demo (settle_pa6.toml), shrunk to 20 particles and a few steps.
-const std::string kBase = R"([run]
-name = "cfg_test"
-seed = 3
-timestep_fraction_of_rayleigh = 0.4
-
-[domain]
-min_m = [0.0, 0.0, -0.1e-3]
-max_m = [0.4e-3, 0.4e-3, 1.0e-3]
-periodic = [true, true, false]
-
-[output]
-timeseries_interval_s = 1e-6
-vtk_interval_s = 0.0
-
-[[materials]]
-name = "pa6"
-youngs_modulus_pa = 3.4e9
-poisson_ratio = 0.35
-density_kg_m3 = 1140.0
-
-[[materials]]
-name = "aluminium"
-youngs_modulus_pa = 69e9
-poisson_ratio = 0.33
-
-[[species]]
-name = "powder"
-material = "pa6"
-size_distribution = { kind = "truncated_gaussian", mean_m = 55e-6, sigma_m = 10e-6, min_m = 25e-6, max_m = 95e-6 }
-
-[[geometries]]
-name = "plate"
-kind = "plane"
-material = "aluminium"
-point_m = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-
-[[interactions]]
-between = ["powder", "powder"]
-normal_model = "jkr_edem_v1"
-restitution = 0.5
-sliding_friction = 0.57
-rolling_friction = 0.1
-rolling_model = "type_a"
-edem_interfacial_energy_j_m2 = 2e-3
-
-[[interactions]]
-between = ["powder", "plate"]
-normal_model = "hertz"
-restitution = 0.5
-sliding_friction = 0.33
-rolling_friction = 0.1
-rolling_model = "type_a"
-
-[[factories]]
-name = "fill"
-kind = "static"
-species = "powder"
-region = { kind = "box", min_m = [0.0, 0.0, 0.0], max_m = [0.4e-3, 0.4e-3, 0.7e-3] }
-count = 20
-initial_velocity_m_s = [0.0, 0.0, -0.05]
-
-[[stages]]
-name = "settle"
-gravity_m_s2 = [0.0, 0.0, -9.81]
-factories = ["fill"]
-max_duration_s = 3e-6
-stop = [{ kind = "kinetic_energy", below_j = 1e-14, after_s = 2e-3 }]
-)";
+const std::string kBase = tabor::test::fixture_text("config_base.toml");
 
 /// `text` with the one occurrence of `from` replaced by `to` (fails the test if not exactly one).
 std::string replace(const std::string& text, const std::string& from, const std::string& to) {

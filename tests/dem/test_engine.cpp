@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/fixtures.hpp"
 #include "support/run_file.hpp"
 #include "support/two_body.hpp"
 #include "tabor/laws/contact_laws.hpp"
@@ -144,100 +145,7 @@ namespace {
 
 /// A small two-stage scenario exercising a dynamic factory (random numbers), a static factory, a
 /// moving lid, an interaction switch, JKR with rolling resistance type C, walls and periodicity.
-const char* kScenario = R"(
-[run]
-name = "restart_check"
-seed = 11
-timestep_s = 2e-7
-
-[domain]
-min_m = [0.0, 0.0, -0.5e-3]
-max_m = [6e-3, 6e-3, 12e-3]
-periodic = [true, true, false]
-
-[output]
-timeseries_interval_s = 2e-5
-vtk_interval_s = 2e-4
-checkpoint_interval_s = 1e-4
-
-[[materials]]
-name = "pa6"
-youngs_modulus_pa = 3.4e9
-poisson_ratio = 0.35
-density_kg_m3 = 1140.0
-
-[[materials]]
-name = "steel"
-youngs_modulus_pa = 200e9
-poisson_ratio = 0.3
-
-[[species]]
-name = "powder"
-material = "pa6"
-size_distribution = { kind = "truncated_gaussian", mean_m = 1e-3, sigma_m = 0.1e-3, min_m = 0.8e-3, max_m = 1.2e-3 }
-
-[[geometries]]
-name = "floor"
-kind = "plane"
-material = "steel"
-point_m = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-
-[[geometries]]
-name = "lid"
-kind = "disk"
-material = "steel"
-centre_m = [3e-3, 3e-3, 11e-3]
-normal = [0.0, 0.0, -1.0]
-radius_m = 2.5e-3
-
-[[interactions]]
-between = ["powder", "powder"]
-normal_model = "jkr_hysteretic"
-restitution = 0.4
-sliding_friction = 0.5
-rolling_friction = 0.2
-rolling_model = "type_c"
-work_of_adhesion_j_m2 = 0.05
-
-[[interactions]]
-between = ["powder", "*"]
-normal_model = "hertz"
-restitution = 0.4
-sliding_friction = 0.3
-rolling_friction = 0.1
-rolling_model = "type_a"
-
-[[factories]]
-name = "bottom"
-kind = "static"
-species = "powder"
-region = { kind = "box", min_m = [0.0, 0.0, 0.0], max_m = [6e-3, 6e-3, 3e-3] }
-count = 25
-initial_velocity_m_s = [0.0, 0.0, -0.2]
-
-[[factories]]
-name = "rain"
-kind = "dynamic"
-species = "powder"
-region = { kind = "box", min_m = [0.0, 0.0, 6e-3], max_m = [6e-3, 6e-3, 9e-3] }
-count = 15
-rate_per_s = 4e4
-initial_velocity_m_s = [0.0, 0.0, -0.5]
-
-[[stages]]
-name = "fill"
-gravity_m_s2 = [0.0, 0.0, -9.81]
-factories = ["bottom", "rain"]
-max_duration_s = 6e-4
-
-[[stages]]
-name = "press"
-max_duration_s = 4e-4
-motions = [{ geometry = "lid", velocity_m_s = [0.0, 0.0, -1.0] }]
-interactions = [{ between = ["powder", "floor"], sliding_friction = 1.0 }]
-stop = [{ kind = "geometry_force", geometry = "lid", above_n = 1.0 }]
-)";
+const std::string kScenario = tabor::test::fixture_text("restart_check.toml");
 
 std::filesystem::path write_scenario(const std::filesystem::path& dir) {
     const auto f = dir / "scenario.toml";

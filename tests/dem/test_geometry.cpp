@@ -16,6 +16,7 @@
 
 namespace {
 
+using namespace tabor;
 using namespace tabor::dem;
 namespace fs = std::filesystem;
 

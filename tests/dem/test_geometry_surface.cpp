@@ -5,6 +5,7 @@
 
 #include "tabor/dem/geometry.hpp"
 
+using namespace tabor;
 using namespace tabor::dem;
 
 namespace {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+using namespace tabor;
 using namespace tabor::dem;
 
 namespace {

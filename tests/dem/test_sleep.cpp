@@ -24,6 +24,7 @@
 #include <omp.h>
 #endif
 
+#include "support/fixtures.hpp"
 #include "tabor/core/binary_io.hpp"
 #include "tabor/dem/geometry.hpp"
 #include "tabor/dem/simulation.hpp"
@@ -223,54 +224,7 @@ TEST(Sleep, RunnerReportsSleepersAndRestartsBitwise) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const auto file = dir / "fill.toml";
-    std::ofstream(file) << R"(
-[run]
-name = "sleep_fill"
-seed = 3
-timestep_s = 1e-7
-[run.sleep]
-enabled = true
-after_s = 1e-6
-
-[domain]
-min_m = [0.0, 0.0, 0.0]
-max_m = [4e-3, 4e-3, 4e-3]
-
-[output]
-timeseries_interval_s = 2e-6
-checkpoint_interval_s = 0.0
-vtk = false
-
-[[materials]]
-name = "pa6"
-youngs_modulus_pa = 3.4e9
-poisson_ratio = 0.35
-density_kg_m3 = 1140.0
-
-[[species]]
-name = "powder"
-material = "pa6"
-size_distribution = { kind = "mono", diameter_m = 2e-4 }
-
-[[interactions]]
-between = ["powder", "powder"]
-normal_model = "hertz"
-restitution = 0.5
-sliding_friction = 0.5
-
-[[factories]]
-name = "fill"
-kind = "static"
-species = "powder"
-region = { kind = "box", min_m = [0.5e-3, 0.5e-3, 0.5e-3], max_m = [3.5e-3, 3.5e-3, 3.5e-3] }
-count = 30
-
-[[stages]]
-name = "rest"
-gravity_m_s2 = [0.0, 0.0, 0.0]
-factories = ["fill"]
-max_duration_s = 1e-4
-)";
+    std::ofstream(file) << tabor::test::fixture_text("sleep_fill.toml");
     const auto a = tabor::test::run_file(file, dir / "a", 1);
     ASSERT_EQ(a.status, dem::RunStatus::finished) << a.message;
     const std::string series = tabor::test::read_file(dir / "a" / "timeseries.csv");

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/fixtures.hpp"
 #include "support/run_file.hpp"
 #include "tabor/dem/scenario.hpp"
 #include "tabor/dem/simulation.hpp"
@@ -71,65 +72,7 @@ TEST(SpeedQuantile, IsTheOrderStatistic) {
 TEST(SpeedQuantile, StageEndsWhileAFewParticlesStillMove) {
     const auto dir = temp_dir("stage");
     const auto file = dir / "s.toml";
-    std::ofstream(file) << R"([run]
-name = "speed_quantile"
-seed = 1
-timestep_fraction_of_rayleigh = 0.2
-
-[domain]
-min_m = [0.0, 0.0, 0.0]
-max_m = [2e-3, 2e-3, 2e-3]
-periodic = [true, true, false]
-
-[output]
-timeseries_interval_s = 1e-6
-vtk_interval_s = 0.0
-vtk = false
-
-[[materials]]
-name = "pa6"
-youngs_modulus_pa = 3.4e9
-poisson_ratio = 0.35
-density_kg_m3 = 1140.0
-
-[[species]]
-name = "powder"
-material = "pa6"
-size_distribution = { kind = "mono", diameter_m = 50e-6 }
-
-[[interactions]]
-between = ["powder", "powder"]
-normal_model = "hertz"
-restitution = 0.5
-sliding_friction = 0.5
-
-[[factories]]
-name = "at_rest"
-kind = "static"
-species = "powder"
-region = { kind = "box", min_m = [0.0, 0.0, 0.1e-3], max_m = [2e-3, 2e-3, 0.6e-3] }
-count = 19
-
-[[factories]]
-name = "roller"
-kind = "static"
-species = "powder"
-region = { kind = "box", min_m = [0.0, 0.9e-3, 1.4e-3], max_m = [2e-3, 1.1e-3, 1.5e-3] }
-count = 1
-initial_velocity_m_s = [0.1, 0.0, 0.0]
-
-[[stages]]
-name = "by_max_speed"
-gravity_m_s2 = [0.0, 0.0, 0.0]
-factories = ["at_rest", "roller"]
-max_duration_s = 2e-6
-stop = [{ kind = "max_speed", below_m_s = 5e-3 }]
-
-[[stages]]
-name = "by_quantile"
-max_duration_s = 2e-6
-stop = [{ kind = "speed_quantile", quantile = 0.9, below_m_s = 5e-3 }]
-)";
+    std::ofstream(file) << tabor::test::fixture_text("speed_quantile.toml");
     const dem::RunResult r = test::run_file(file, dir / "out", 1);
     ASSERT_EQ(r.status, dem::RunStatus::finished) << r.message;
     nlohmann::json s;

@@ -14,6 +14,7 @@
 #include <unistd.h>
 #include <vector>
 
+using namespace tabor;
 using namespace tabor::dem;
 namespace fs = std::filesystem;
 

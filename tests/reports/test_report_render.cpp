@@ -16,6 +16,7 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using namespace tabor;
 using namespace tabor::dem;
 
 namespace {

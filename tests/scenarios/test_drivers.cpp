@@ -50,8 +50,8 @@ nlohmann::json run_preset(const std::string& rel, const std::vector<std::string>
     for (const auto& [k, v] : r.result.readout.items()) EXPECT_EQ(s.at(k), v) << k;
     if (!figure_key.empty()) {
         EXPECT_FALSE(s.contains(figure_key));
-        ASSERT_EQ(r.figures.size(), 1u);
-        EXPECT_EQ(r.figures[0].summary_key, figure_key);
+        EXPECT_EQ(r.figures.size(), 1u);
+        if (!r.figures.empty()) EXPECT_EQ(r.figures[0].summary_key, figure_key);
     }
     return s;
 }

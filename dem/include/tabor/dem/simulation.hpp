@@ -16,10 +16,12 @@
 #include "tabor/dem/particles.hpp"
 #include "tabor/dem/size_distribution.hpp"
 
-namespace tabor::dem {
-
+namespace tabor {
 class BinaryWriter;
 class BinaryReader;
+}  // namespace tabor
+
+namespace tabor::dem {
 
 /// A particle species: a material, a size distribution and a shape. For a clump shape the size
 /// distribution is that of the volume-equivalent diameter.
