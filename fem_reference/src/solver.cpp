@@ -600,306 +600,350 @@ Setup make_setup(const FemProblem& p) {
     return st;
 }
 
-}  // namespace
 
-FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint&)>& progress) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Setup st = make_setup(p);
-    const Scaled& s = st.s;
-    const double ell = s.ell, E = p.contact.effective_modulus_pa;
-    const double Fs = E * ell * ell, Es = E * ell * ell * ell;
-    Solver solver(s, st.m, p.mesh);
+/// Displacement-controlled path following on one Solver: load from δ_start to δ_max, unload to
+/// δ_end, with secant prediction, step halving, jumps at folds and (optionally) adaptive
+/// refinement at the contact edge. solve_fem is start, two branches and summarise.
+class PathTracer {
+public:
+    PathTracer(const FemProblem& p, const Setup& st, const std::function<void(const FemPoint&)>& progress)
+        : p_(p), st_(st), s_(st.s), ell_(s_.ell), E_(p.contact.effective_modulus_pa), Fs_(E_ * ell_ * ell_), Es_(E_ * ell_ * ell_ * ell_),
+          solver_(s_, st.m, p.mesh), progress_(progress), lj_(p.law == SurfaceLaw::lennard_jones), tol_(p.newton_tolerance * st.u_scale),
+          cap_(lj_ ? s_.z0 : 0.0), edge_margin_(st.edge.cohesive_zone + st.edge.neck) {
+        if (std::getenv("TABOR_FEM_DEBUG"))
+            std::fprintf(stderr, "fem: %u cells, %u dofs, band %.3e cell %.3e zone %.3e far %.3e (scaled, ell = %.3e m)\n", solver_.n_cells(),
+                         solver_.n_dofs(), st.m.band, st.m.band_cell, st.m.zone, st.m.far, ell_);
+        res_.n_cells = res_.initial_cells = res_.max_cells = solver_.n_cells();
+        res_.n_dofs = res_.initial_dofs = res_.max_dofs = solver_.n_dofs();
+        res_.smallest_cell_m = solver_.smallest_cell() * ell_;
+        initial_surface_ = solver_.surface_cells();
+        res_.band_cell_m = st.m.band_cell * ell_;
+        res_.band_radius_m = st.m.band * ell_;
+        res_.zone_radius_m = st.m.zone * ell_;
+        res_.far_field_m = st.m.far * ell_;
+        res_.penalty_stiffness_pa_m = s_.k * E_ / ell_;
+        if (lj_) res_.tabor_parameter = tabor_parameter(p.contact.effective_radius_m, E_, p.work_of_adhesion_j_m2, p.equilibrium_distance_m);
+        u_ = solver_.zero();
+    }
 
-    FemResult res;
-    if (std::getenv("TABOR_FEM_DEBUG"))
-        std::fprintf(stderr, "fem: %u cells, %u dofs, band %.3e cell %.3e zone %.3e far %.3e (scaled, ell = %.3e m)\n", solver.n_cells(),
-                     solver.n_dofs(), st.m.band, st.m.band_cell, st.m.zone, st.m.far, ell);
-    res.n_cells = res.initial_cells = res.max_cells = solver.n_cells();
-    res.n_dofs = res.initial_dofs = res.max_dofs = solver.n_dofs();
-    res.smallest_cell_m = solver.smallest_cell() * ell;
-    // surface cells of the starting mesh (r_left, r_right, size): for the edge cell on it at the end
-    const std::vector<std::array<double, 3>> initial_surface = solver.surface_cells();
-    const auto cell_at = [](const std::vector<std::array<double, 3>>& cells, double r) {
-        for (const auto& c : cells)
-            if (r >= c[0] && r <= c[1]) return c[2];
-        return 0.0;
+    FemResult run() {
+        const double d0 = p_.path.delta_start_m / ell_, dmax = p_.path.delta_max_m / ell_, dend = p_.path.delta_end_m / ell_;
+        if (!start(d0)) return res_;
+        bool ok = branch(d0, dmax, +1, p_.path.log_spacing);
+        if (ok && dend < dmax) ok = branch(dmax, dend, -1, false);
+        summarise(ok, dend < dmax);
+        return res_;
+    }
+
+private:
+    /// One branch's moving state: the accepted δ, the previous state for the secant predictor and
+    /// the last accepted step (NaN: none, e.g. after a jump).
+    struct Branch {
+        double d = 0;
+        Vector<double> trial, u_prev;
+        double d_prev = std::numeric_limits<double>::quiet_NaN();
+        double last_step = std::numeric_limits<double>::quiet_NaN();
     };
-    res.band_cell_m = st.m.band_cell * ell;
-    res.band_radius_m = st.m.band * ell;
-    res.zone_radius_m = st.m.zone * ell;
-    res.far_field_m = st.m.far * ell;
-    res.penalty_stiffness_pa_m = s.k * E / ell;
-    const bool lj = p.law == SurfaceLaw::lennard_jones;
-    if (lj) res.tabor_parameter = tabor_parameter(p.contact.effective_radius_m, E, p.work_of_adhesion_j_m2, p.equilibrium_distance_m);
-    const double tol = p.newton_tolerance * st.u_scale;
-    const double cap = lj ? s.z0 : 0.0;
 
-    Vector<double> u = solver.zero();
-    auto record = [&](double delta, int branch, int its, bool after_jump) {
-        const auto sf = solver.surface(u, delta, nullptr, nullptr, false, true);
+    /// Record the state u_ at δ (scaled) as a point of the path.
+    FemPoint record(double delta, int branch, int its, bool after_jump) {
+        const auto sf = solver_.surface(u_, delta, nullptr, nullptr, false, true);
         FemPoint pt;
-        pt.delta_m = delta * ell;
-        pt.force_n = sf.force * Fs;
-        pt.contact_radius_m = sf.contact_radius * ell;
-        pt.elastic_energy_j = solver.elastic_energy(u) * Es;
-        pt.surface_energy_j = sf.energy * Es;
-        pt.min_gap_m = sf.min_gap * ell;
+        pt.delta_m = delta * ell_;
+        pt.force_n = sf.force * Fs_;
+        pt.contact_radius_m = sf.contact_radius * ell_;
+        pt.elastic_energy_j = solver_.elastic_energy(u_) * Es_;
+        pt.surface_energy_j = sf.energy * Es_;
+        pt.min_gap_m = sf.min_gap * ell_;
         pt.branch = branch;
         pt.newton_iterations = its;
         pt.after_jump = after_jump;
-        if (lj) res.min_gap_over_z0 = std::min(res.min_gap_over_z0, sf.min_gap / s.z0);
-        res.points.push_back(pt);
-        if (progress) progress(pt);
+        if (lj_) res_.min_gap_over_z0 = std::min(res_.min_gap_over_z0, sf.min_gap / s_.z0);
+        res_.points.push_back(pt);
+        if (progress_) progress_(pt);
         return pt;
-    };
-
-    const double d0 = p.path.delta_start_m / ell, dmax = p.path.delta_max_m / ell, dend = p.path.delta_end_m / ell;
-    int its = 0;
-    if (!solver.newton(u, d0, tol, p.newton_max_iterations, cap, its) && !solver.minimise(u, d0, tol, p.minimise_max_iterations, cap, its)) {
-        res.message = "no equilibrium at delta_start";
-        return res;
     }
-    res.total_newton_iterations += its;
-    record(d0, +1, its, false);
 
-    // Adaptive refinement at the contact edge (MeshSpec::adaptive), after an accepted state at δ = d:
-    // the edge is the contact radius of the recorded state (where the traction turns from
-    // compression to tension: Surface::contact_radius; 0 while separated, the edge is then the axis),
-    // the window and cell follow physics.hpp (contact_edge_window). When the mesh changes, `u` and
-    // the states the path keeps (`u_prev` for the secant predictor, the separated state for a later
-    // jump-out) are carried over, and the state at δ is re-solved by Newton from the carried one (the
-    // minimisation as fallback) and re-recorded in place of the state on the coarser mesh. At most 4
-    // events per state (the edge moves a little on the finer mesh; the refinement converges at once
-    // in practice). The margin (hysteresis of widened()) is s + neck, the window's inner half-width.
-    const double edge_margin = st.edge.cohesive_zone + st.edge.neck;
-    Vector<double> separated_state;
-    auto adapt_at = [&](double d, int sign, Vector<double>& u_prev) -> bool {
-        if (!p.mesh.adaptive) return true;
+    /// The equilibrium at δ_start (Newton, else minimisation of Π), recorded and adapted.
+    bool start(double d0) {
+        int its = 0;
+        if (!solver_.newton(u_, d0, tol_, p_.newton_max_iterations, cap_, its) &&
+            !solver_.minimise(u_, d0, tol_, p_.minimise_max_iterations, cap_, its)) {
+            res_.message = "no equilibrium at delta_start";
+            return false;
+        }
+        res_.total_newton_iterations += its;
+        record(d0, +1, its, false);
+        Vector<double> none;
+        return adapt(d0, +1, none);
+    }
+
+    /// Adaptive refinement at the contact edge (MeshSpec::adaptive), after an accepted state at δ = d:
+    /// the edge is the contact radius of the recorded state (where the traction turns from
+    /// compression to tension: Surface::contact_radius; 0 while separated, the edge is then the axis),
+    /// the window and cell follow physics.hpp (contact_edge_window). When the mesh changes, u_ and
+    /// the states the path keeps (`u_prev` for the secant predictor, the separated state for a later
+    /// jump-out) are carried over, and the state at δ is re-solved by Newton from the carried one (the
+    /// minimisation as fallback) and re-recorded in place of the state on the coarser mesh. At most 4
+    /// events per state (the edge moves a little on the finer mesh; the refinement converges at once
+    /// in practice). The margin (hysteresis of widened()) is s + neck, the window's inner half-width.
+    bool adapt(double d, int sign, Vector<double>& u_prev) {
+        if (!p_.mesh.adaptive) return true;
         for (int ev = 0; ev < 4; ++ev) {
-            const EdgeWindow win = contact_edge_window(res.points.back().contact_radius_m / ell, st.edge, st.edge_cell_scale);
-            if (!solver.adapt(win, edge_margin, p.mesh.adaptive_coarsen, {&u, &u_prev, &separated_state})) return true;
-            ++res.refinement_events;
-            res.max_cells = std::max(res.max_cells, solver.n_cells());
-            res.max_dofs = std::max(res.max_dofs, solver.n_dofs());
+            const EdgeWindow win = contact_edge_window(res_.points.back().contact_radius_m / ell_, st_.edge, st_.edge_cell_scale);
+            if (!solver_.adapt(win, edge_margin_, p_.mesh.adaptive_coarsen, {&u_, &u_prev, &separated_state_})) return true;
+            ++res_.refinement_events;
+            res_.max_cells = std::max(res_.max_cells, solver_.n_cells());
+            res_.max_dofs = std::max(res_.max_dofs, solver_.n_dofs());
             int it = 0;
-            const bool ok = solver.newton(u, d, tol, p.newton_max_iterations, cap, it) || solver.minimise(u, d, tol, p.minimise_max_iterations, cap, it);
-            res.total_newton_iterations += it;
+            const bool ok = solver_.newton(u_, d, tol_, p_.newton_max_iterations, cap_, it) ||
+                            solver_.minimise(u_, d, tol_, p_.minimise_max_iterations, cap_, it);
+            res_.total_newton_iterations += it;
             if (!ok) {
                 char buf[160];
-                std::snprintf(buf, sizeof buf, "no equilibrium after adaptive refinement at delta = %.6e m", d * ell);
-                res.message = buf;
+                std::snprintf(buf, sizeof buf, "no equilibrium after adaptive refinement at delta = %.6e m", d * ell_);
+                res_.message = buf;
                 return false;
             }
-            const FemPoint before = res.points.back();
-            res.points.pop_back();
+            const FemPoint before = res_.points.back();
+            res_.points.pop_back();
             const FemPoint now = record(d, sign, before.newton_iterations + it, before.after_jump);
-            if (solver.debug_)
-                std::fprintf(stderr, "fem adapt: delta %.6e edge %.3e cell %.3e -> %u cells %u dofs, force %.6e -> %.6e N\n", d * ell,
-                             win.inner * ell, win.cell * ell, solver.n_cells(), solver.n_dofs(), before.force_n, now.force_n);
+            if (solver_.debug_)
+                std::fprintf(stderr, "fem adapt: delta %.6e edge %.3e cell %.3e -> %u cells %u dofs, force %.6e -> %.6e N\n", d * ell_,
+                             win.inner * ell_, win.cell * ell_, solver_.n_cells(), solver_.n_dofs(), before.force_n, now.force_n);
         }
         return true;
-    };
-    {
-        Vector<double> none;
-        if (!adapt_at(d0, +1, none)) return res;
     }
 
-    // separated_state (above): the last state on the separated (approach) side before the jump-in,
-    // the starting guess for the state after a jump-out (see the jump below).
-    // One branch from `from` to `to` (nominal steps), with step halving and jump handling.
-    auto branch = [&](double from, double to, int sign, bool log_steps) -> bool {
-        const int n = p.path.steps_per_branch;
+    /// One branch from `from` to `to` (nominal steps, linear or logarithmic), each step halved
+    /// until it lands on the same branch, or carried across a fold (jump).
+    bool branch(double from, double to, int sign, bool log_steps) {
+        const int n = p_.path.steps_per_branch;
         const double ratio = log_steps ? std::pow(to / from, 1.0 / n) : 1.0;
-        double d = from;
-        Vector<double> trial = u;
+        Branch b;
+        b.d = from;
+        b.trial = u_;
         // secant predictor: u(d + Δ) ≈ u + (u − u_prev) Δ/(d − d_prev) along a smooth branch
-        Vector<double> u_prev = u;
-        double d_prev = std::numeric_limits<double>::quiet_NaN();
-        double last_step = std::numeric_limits<double>::quiet_NaN();
-        while ((to - d) * sign > 1e-14 * std::max(std::abs(to), std::abs(from))) {
-            const double nominal = log_steps ? d * (ratio - 1.0) : (to - from) / n;
+        b.u_prev = u_;
+        while ((to - b.d) * sign > 1e-14 * std::max(std::abs(to), std::abs(from))) {
+            const double nominal = log_steps ? b.d * (ratio - 1.0) : (to - from) / n;
             // restart from twice the last accepted step (not the nominal one) so that a run of small
             // steps towards a fold does not repeat the failed large ones
-            double step = std::isfinite(last_step) ? std::copysign(std::min(std::abs(nominal), 2.0 * std::abs(last_step)), nominal) : nominal;
-            bool done = false;
-            while (!done) {
-                double target = d + step;
+            double step =
+                std::isfinite(b.last_step) ? std::copysign(std::min(std::abs(nominal), 2.0 * std::abs(b.last_step)), nominal) : nominal;
+            for (;;) {
+                double target = b.d + step;
                 if ((target - to) * sign > 0) target = to;
-                trial = u;
-                if (std::isfinite(d_prev)) trial.add((target - d) / (d - d_prev), u), trial.add(-(target - d) / (d - d_prev), u_prev);
                 int it = 0;
-                const bool ok = solver.newton(trial, target, tol, p.newton_max_iterations, cap, it);
-                res.total_newton_iterations += it;
-                Vector<double> diff = trial;
-                diff -= u;
-                // A step is on the same branch if the surface moved by little AND the force is where
-                // the branch leads: within the jump threshold (0.05 πwR*, the one below) of the
-                // secant extrapolation of the last two states (of the last state when there is no
-                // secant, e.g. after a jump). At μ ≈ 1 the neck that forms at the jump-in lifts the
-                // surface by less than z0, so the displacement test alone let a full step straddle
-                // the jump-in (measured: μ = 1, a step of 0.05 Δ̄ took F from −0.56 to −1.41 πwR*
-                // with no jump recorded). Against the secant, not the last force: on a steep but
-                // smooth branch (μ = 0.1) a test on |ΔF| alone cut every step to ~1/8.
-                const double jump_force = std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m * 0.05;
-                double f_pred = res.points.back().force_n;
-                if (std::isfinite(d_prev) && res.points.size() >= 2) {
-                    const FemPoint& p1 = res.points[res.points.size() - 1];
-                    const FemPoint& p0 = res.points[res.points.size() - 2];
-                    f_pred = p1.force_n + (p1.force_n - p0.force_n) * (target - d) / (d - d_prev);
-                }
-                const bool small_change =
-                    !lj || (solver.max_surface_dz(diff) <= 3.0 * std::abs(target - d) + s.z0 &&
-                            (!ok || !p.path.force_jump_test ||
-                             std::abs(solver.surface(trial, target, nullptr, nullptr, false).force * Fs - f_pred) < jump_force));
-                if (ok && small_change) {
-                    u_prev = u;
-                    d_prev = d;
-                    last_step = target - d;
-                    u = trial;
-                    d = target;
-                    record(d, sign, it, false);
-                    if (!adapt_at(d, sign, u_prev)) return false;
-                    done = true;
+                bool ok = false;
+                if (try_step(b, target, it, ok)) {
+                    if (!accept(b, target, sign, it)) return false;
                     break;
                 }
-                if (std::abs(step) > p.path.min_step_fraction * std::abs(nominal) * 1.0000001) {
+                if (std::abs(step) > p_.path.min_step_fraction * std::abs(nominal) * 1.0000001) {
                     // (the secant predictor is kept: it points along the branch)
                     step *= 0.5;
                     continue;
                 }
                 // a fold: no nearby equilibrium. Carry the state to the other branch at `target`.
-                FemJump j;
-                j.branch = sign;
-                j.delta_before_m = d * ell;
-                j.force_before_n = res.points.back().force_n;
-                const double pi_before = solver.potential(u, d);
-                // energy at the new δ from the old state is what the system holds just after the imposed step
-                if (!ok) {
-                    // Jump-out (unloading): the neck snaps and the surfaces fall back to the separated
-                    // branch. Minimising Π from the fold state crawls here (measured: μ = 5, 18686
-                    // dofs, 400 iterations moved the surface by < 1e-3 z0): the convexified tangent is
-                    // dominated by the stiff repulsive core of the contact zone, so its descent
-                    // direction barely peels the neck. The separated equilibrium is instead found at
-                    // once by Newton from a separated state — the last one before the jump-in, or the
-                    // rigid far-field state u = 0 — and accepted if it converges below the fold's
-                    // energy Π(u_fold; δ_target) (a jump goes downhill) with a different force.
-                    bool found = false;
-                    if (sign < 0 && lj) {
-                        std::vector<Vector<double>> guesses;
-                        if (separated_state.size() == u.size()) guesses.push_back(separated_state);
-                        guesses.push_back(solver.zero());
-                        const double pi_fold = solver.potential(u, target);
-                        for (const auto& g : guesses) {
-                            trial = g;
-                            int itg = 0;
-                            const bool conv = solver.newton(trial, target, tol, p.newton_max_iterations, cap, itg);
-                            res.total_newton_iterations += itg;
-                            if (!conv) continue;
-                            const double f_g = solver.surface(trial, target, nullptr, nullptr, false).force * Fs;
-                            if (solver.potential(trial, target) < pi_fold &&
-                                std::abs(f_g - j.force_before_n) >= 0.05 * std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m) {
-                                found = true;
-                                it = itg;
-                                break;
-                            }
-                        }
-                    }
-                    if (!found) trial = u;
-                    if (!found && !solver.minimise(trial, target, tol, p.minimise_max_iterations, cap, it)) {
-                        char buf[160];
-                        std::snprintf(buf, sizeof buf, "no equilibrium found after a jump at delta = %.6e m", target * ell);
-                        res.message = buf;
-                        return false;
-                    }
-                    if (!found) res.total_newton_iterations += it;
-                }
-                const double pi_after = solver.potential(trial, target);
-                // A real jump changes the force by a finite amount; a "fold" whose new state is
-                // on the same branch (the step only needed to be smaller than the smallest
-                // allowed one) is recorded as an ordinary point.
-                const double f_after = solver.surface(trial, target, nullptr, nullptr, false).force * Fs;
-                const double force_scale = lj ? std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m : std::abs(j.force_before_n);
-                // At the first step of a branch (the turn at δ_max) there is no secant yet, and the
-                // force test above compared with the last force: on a steep unloading branch (F ≈ 40
-                // πwR* at Δ̄ ≈ 11) even the smallest step changed F by more than 0.05 πwR*, and each
-                // was recorded as a jump-out, which reset the secant again (measured: 151 false
-                // jump-outs, then the DEM table could not be built). A converged state whose force
-                // lies on the secant of the last two recorded states (the path reverses along the
-                // same equilibrium curve) is an ordinary point. Only this case changes: a path that
-                // never declares a fold at a turn is unchanged. (Using that secant as f_pred above
-                // instead also fixes it, one level deeper, but accepts the first unloading step of
-                // every path unhalved: measured on maugis.toml, the pull-off moved by 0.02 % and the
-                // shipped tables would no longer be reproduced by their presets.)
-                bool on_turn_secant = false;
-                if (ok && lj && !std::isfinite(d_prev) && res.points.size() >= 2 && !res.points.back().after_jump) {
-                    const FemPoint& p1 = res.points[res.points.size() - 1];
-                    const FemPoint& p0 = res.points[res.points.size() - 2];
-                    if (p1.delta_m != p0.delta_m) {
-                        const double f_sec = p1.force_n + (p1.force_n - p0.force_n) * (target * ell - p1.delta_m) / (p1.delta_m - p0.delta_m);
-                        on_turn_secant = std::abs(f_after - f_sec) < 0.05 * force_scale;
-                    }
-                }
-                // (the penalty law's energy is convex: it has no jumps at all)
-                if (!lj || on_turn_secant || std::abs(f_after - j.force_before_n) < 0.05 * force_scale) {
-                    u_prev = u;
-                    d_prev = d;
-                    last_step = target - d;
-                    u = trial;
-                    d = target;
-                    record(d, sign, it, false);
-                    if (!adapt_at(d, sign, u_prev)) return false;
-                    done = true;
-                    break;
-                }
-                d_prev = std::numeric_limits<double>::quiet_NaN();  // no secant across a jump
-                last_step = std::numeric_limits<double>::quiet_NaN();
-                if (sign > 0) separated_state = u;  // the last separated state, before the jump-in
-                u = trial;
-                d = target;
-                record(d, sign, it, true);
-                if (!adapt_at(d, sign, u_prev)) return false;
-                j.delta_after_m = d * ell;
-                j.force_after_n = res.points.back().force_n;
-                j.energy_drop_j = (pi_before - pi_after) * Es;
-                // the step itself moves the energy by ∫F dδ over [d_before, target]; that is in the trapezoid.
-                res.jumps.push_back(j);
-                done = true;
+                if (!jump(b, target, sign, it, ok)) return false;
+                break;
             }
         }
         return true;
-    };
-
-    bool ok = branch(d0, dmax, +1, p.path.log_spacing);
-    if (ok && dend < dmax) ok = branch(dmax, dend, -1, false);
-    res.factorizations = solver.factorizations;
-    res.n_cells = solver.n_cells();
-    res.n_dofs = solver.n_dofs();
-    res.smallest_cell_m = solver.smallest_cell() * ell;
-    if (!res.points.empty()) {
-        const double a = res.points.back().contact_radius_m / ell;
-        res.final_edge_radius_m = a * ell;
-        res.edge_cell_final_m = cell_at(solver.surface_cells(), a) * ell;
-        res.edge_cell_initial_m = cell_at(initial_surface, a) * ell;
     }
 
-    // Summary: pull-off (largest tension, on unloading if there is one), jumps, hysteresis.
-    double fmin = 0, dmin = 0;
-    const bool has_unload = dend < dmax;
-    for (const auto& pt : res.points)
-        if ((!has_unload || pt.branch < 0) && pt.force_n < fmin) { fmin = pt.force_n; dmin = pt.delta_m; }
-    res.pull_off_force_n = -fmin;
-    res.pull_off_delta_m = dmin;
-    for (const auto& j : res.jumps) {
-        if (j.branch > 0 && std::isnan(res.jump_in_delta_m)) res.jump_in_delta_m = j.delta_before_m;
-        if (j.branch < 0 && std::isnan(res.jump_out_delta_m)) res.jump_out_delta_m = j.delta_before_m;
-        res.jump_energy_j += j.energy_drop_j;
+    /// Newton from the secant prediction at `target` into b.trial; true when it converged (`ok`)
+    /// on the same branch. A step is on the same branch if the surface moved by little AND the
+    /// force is where the branch leads: within the jump threshold (0.05 πwR*) of the secant
+    /// extrapolation of the last two states (of the last state when there is no secant, e.g. after
+    /// a jump). At μ ≈ 1 the neck that forms at the jump-in lifts the surface by less than z0, so
+    /// the displacement test alone let a full step straddle the jump-in (measured: μ = 1, a step of
+    /// 0.05 Δ̄ took F from −0.56 to −1.41 πwR* with no jump recorded). Against the secant, not the
+    /// last force: on a steep but smooth branch (μ = 0.1) a test on |ΔF| alone cut every step to ~1/8.
+    bool try_step(Branch& b, double target, int& it, bool& ok) {
+        b.trial = u_;
+        if (std::isfinite(b.d_prev)) b.trial.add((target - b.d) / (b.d - b.d_prev), u_), b.trial.add(-(target - b.d) / (b.d - b.d_prev), b.u_prev);
+        ok = solver_.newton(b.trial, target, tol_, p_.newton_max_iterations, cap_, it);
+        res_.total_newton_iterations += it;
+        Vector<double> diff = b.trial;
+        diff -= u_;
+        const double jump_force = std::numbers::pi * p_.work_of_adhesion_j_m2 * p_.contact.effective_radius_m * 0.05;
+        double f_pred = res_.points.back().force_n;
+        if (std::isfinite(b.d_prev) && res_.points.size() >= 2) {
+            const FemPoint& p1 = res_.points[res_.points.size() - 1];
+            const FemPoint& p0 = res_.points[res_.points.size() - 2];
+            f_pred = p1.force_n + (p1.force_n - p0.force_n) * (target - b.d) / (b.d - b.d_prev);
+        }
+        const bool small_change =
+            !lj_ || (solver_.max_surface_dz(diff) <= 3.0 * std::abs(target - b.d) + s_.z0 &&
+                     (!ok || !p_.path.force_jump_test ||
+                      std::abs(solver_.surface(b.trial, target, nullptr, nullptr, false).force * Fs_ - f_pred) < jump_force));
+        return ok && small_change;
     }
-    double W = 0;
-    for (std::size_t k = 1; k < res.points.size(); ++k)
-        W += 0.5 * (res.points[k].force_n + res.points[k - 1].force_n) * (res.points[k].delta_m - res.points[k - 1].delta_m);
-    res.hysteresis_energy_j = W;
-    res.completed = ok;
-    if (ok) res.message = "completed";
+
+    /// b.trial at `target` becomes the accepted state: recorded, the secant moved on, adapted.
+    bool accept(Branch& b, double target, int sign, int it) {
+        b.u_prev = u_;
+        b.d_prev = b.d;
+        b.last_step = target - b.d;
+        u_ = b.trial;
+        b.d = target;
+        record(b.d, sign, it, false);
+        return adapt(b.d, sign, b.u_prev);
+    }
+
+    /// At a fold (no nearby equilibrium even at the smallest step): find the state at `target` on
+    /// the other branch and record the jump, or, if its force is on the same branch after all,
+    /// accept it as an ordinary point. `ok`: whether Newton converged at `target` in the last try.
+    bool jump(Branch& b, double target, int sign, int it, bool ok) {
+        FemJump j;
+        j.branch = sign;
+        j.delta_before_m = b.d * ell_;
+        j.force_before_n = res_.points.back().force_n;
+        // energy at the new δ from the old state is what the system holds just after the imposed step
+        const double pi_before = solver_.potential(u_, b.d);
+        if (!ok && !jump_out(b, target, sign, j.force_before_n, it)) return false;
+        const double pi_after = solver_.potential(b.trial, target);
+        // A real jump changes the force by a finite amount; a "fold" whose new state is on the same
+        // branch (the step only needed to be smaller than the smallest allowed one) is recorded as
+        // an ordinary point.
+        const double f_after = solver_.surface(b.trial, target, nullptr, nullptr, false).force * Fs_;
+        const double force_scale = lj_ ? std::numbers::pi * p_.work_of_adhesion_j_m2 * p_.contact.effective_radius_m : std::abs(j.force_before_n);
+        // (the penalty law's energy is convex: it has no jumps at all)
+        if (!lj_ || on_turn_secant(b, ok, target, f_after, force_scale) || std::abs(f_after - j.force_before_n) < 0.05 * force_scale)
+            return accept(b, target, sign, it);
+        b.d_prev = std::numeric_limits<double>::quiet_NaN();  // no secant across a jump
+        b.last_step = std::numeric_limits<double>::quiet_NaN();
+        if (sign > 0) separated_state_ = u_;  // the last separated state, before the jump-in
+        u_ = b.trial;
+        b.d = target;
+        record(b.d, sign, it, true);
+        if (!adapt(b.d, sign, b.u_prev)) return false;
+        j.delta_after_m = b.d * ell_;
+        j.force_after_n = res_.points.back().force_n;
+        j.energy_drop_j = (pi_before - pi_after) * Es_;
+        // the step itself moves the energy by ∫F dδ over [d_before, target]; that is in the trapezoid.
+        res_.jumps.push_back(j);
+        return true;
+    }
+
+    /// Jump-out (unloading): the neck snaps and the surfaces fall back to the separated branch.
+    /// Minimising Π from the fold state crawls here (measured: μ = 5, 18686 dofs, 400 iterations
+    /// moved the surface by < 1e-3 z0): the convexified tangent is dominated by the stiff repulsive
+    /// core of the contact zone, so its descent direction barely peels the neck. The separated
+    /// equilibrium is instead found at once by Newton from a separated state — the last one before
+    /// the jump-in, or the rigid far-field state u = 0 — and accepted if it converges below the
+    /// fold's energy Π(u_fold; δ_target) (a jump goes downhill) with a different force. Otherwise
+    /// the minimisation from the fold state. The state goes into b.trial; false if none is found.
+    bool jump_out(Branch& b, double target, int sign, double force_before_n, int& it) {
+        bool found = false;
+        if (sign < 0 && lj_) {
+            std::vector<Vector<double>> guesses;
+            if (separated_state_.size() == u_.size()) guesses.push_back(separated_state_);
+            guesses.push_back(solver_.zero());
+            const double pi_fold = solver_.potential(u_, target);
+            for (const auto& g : guesses) {
+                b.trial = g;
+                int itg = 0;
+                const bool conv = solver_.newton(b.trial, target, tol_, p_.newton_max_iterations, cap_, itg);
+                res_.total_newton_iterations += itg;
+                if (!conv) continue;
+                const double f_g = solver_.surface(b.trial, target, nullptr, nullptr, false).force * Fs_;
+                if (solver_.potential(b.trial, target) < pi_fold &&
+                    std::abs(f_g - force_before_n) >= 0.05 * std::numbers::pi * p_.work_of_adhesion_j_m2 * p_.contact.effective_radius_m) {
+                    found = true;
+                    it = itg;
+                    break;
+                }
+            }
+        }
+        if (!found) b.trial = u_;
+        if (!found && !solver_.minimise(b.trial, target, tol_, p_.minimise_max_iterations, cap_, it)) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "no equilibrium found after a jump at delta = %.6e m", target * ell_);
+            res_.message = buf;
+            return false;
+        }
+        if (!found) res_.total_newton_iterations += it;
+        return true;
+    }
+
+    /// At the first step of a branch (the turn at δ_max) there is no secant yet, and the force test
+    /// of try_step compared with the last force: on a steep unloading branch (F ≈ 40 πwR* at Δ̄ ≈ 11)
+    /// even the smallest step changed F by more than 0.05 πwR*, and each was recorded as a
+    /// jump-out, which reset the secant again (measured: 151 false jump-outs, then the DEM table
+    /// could not be built). A converged state whose force lies on the secant of the last two
+    /// recorded states (the path reverses along the same equilibrium curve) is an ordinary point.
+    /// Only this case changes: a path that never declares a fold at a turn is unchanged. (Using that
+    /// secant as f_pred in try_step instead also fixes it, one level deeper, but accepts the first
+    /// unloading step of every path unhalved: measured on maugis.toml, the pull-off moved by 0.02 %
+    /// and the shipped tables would no longer be reproduced by their presets.)
+    bool on_turn_secant(const Branch& b, bool ok, double target, double f_after, double force_scale) const {
+        if (!(ok && lj_ && !std::isfinite(b.d_prev) && res_.points.size() >= 2 && !res_.points.back().after_jump)) return false;
+        const FemPoint& p1 = res_.points[res_.points.size() - 1];
+        const FemPoint& p0 = res_.points[res_.points.size() - 2];
+        if (p1.delta_m == p0.delta_m) return false;
+        const double f_sec = p1.force_n + (p1.force_n - p0.force_n) * (target * ell_ - p1.delta_m) / (p1.delta_m - p0.delta_m);
+        return std::abs(f_after - f_sec) < 0.05 * force_scale;
+    }
+
+    /// Mesh figures at the end; pull-off (largest tension, on unloading if there is one), jumps,
+    /// hysteresis (trapezoid of F dδ over the path).
+    void summarise(bool ok, bool has_unload) {
+        const auto cell_at = [](const std::vector<std::array<double, 3>>& cells, double r) {
+            for (const auto& c : cells)
+                if (r >= c[0] && r <= c[1]) return c[2];
+            return 0.0;
+        };
+        res_.factorizations = solver_.factorizations;
+        res_.n_cells = solver_.n_cells();
+        res_.n_dofs = solver_.n_dofs();
+        res_.smallest_cell_m = solver_.smallest_cell() * ell_;
+        if (!res_.points.empty()) {
+            const double a = res_.points.back().contact_radius_m / ell_;
+            res_.final_edge_radius_m = a * ell_;
+            res_.edge_cell_final_m = cell_at(solver_.surface_cells(), a) * ell_;
+            res_.edge_cell_initial_m = cell_at(initial_surface_, a) * ell_;
+        }
+        double fmin = 0, dmin = 0;
+        for (const auto& pt : res_.points)
+            if ((!has_unload || pt.branch < 0) && pt.force_n < fmin) { fmin = pt.force_n; dmin = pt.delta_m; }
+        res_.pull_off_force_n = -fmin;
+        res_.pull_off_delta_m = dmin;
+        for (const auto& j : res_.jumps) {
+            if (j.branch > 0 && std::isnan(res_.jump_in_delta_m)) res_.jump_in_delta_m = j.delta_before_m;
+            if (j.branch < 0 && std::isnan(res_.jump_out_delta_m)) res_.jump_out_delta_m = j.delta_before_m;
+            res_.jump_energy_j += j.energy_drop_j;
+        }
+        double W = 0;
+        for (std::size_t k = 1; k < res_.points.size(); ++k)
+            W += 0.5 * (res_.points[k].force_n + res_.points[k - 1].force_n) * (res_.points[k].delta_m - res_.points[k - 1].delta_m);
+        res_.hysteresis_energy_j = W;
+        res_.completed = ok;
+        if (ok) res_.message = "completed";
+    }
+
+    const FemProblem& p_;
+    const Setup& st_;
+    const Scaled& s_;
+    const double ell_, E_, Fs_, Es_;  ///< length scale; force and energy scales E*ℓ², E*ℓ³
+    Solver solver_;
+    const std::function<void(const FemPoint&)>& progress_;
+    const bool lj_;
+    const double tol_, cap_, edge_margin_;
+    FemResult res_;
+    Vector<double> u_;                 ///< the accepted state
+    Vector<double> separated_state_;   ///< the last state before the jump-in: a guess after a jump-out
+    std::vector<std::array<double, 3>> initial_surface_;  ///< surface cells of the starting mesh (r_left, r_right, size)
+};
+
+}  // namespace
+
+FemResult solve_fem(const FemProblem& p, const std::function<void(const FemPoint&)>& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Setup st = make_setup(p);
+    FemResult res = PathTracer(p, st, progress).run();
     res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
 }

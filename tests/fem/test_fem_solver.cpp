@@ -3,6 +3,8 @@
 // physics); Hertz F = (4/3)E*√R* δ^{3/2} [Johnson 1985 §4.2] for the repulsive law; the mapping
 // of two spheres to (R*, E*) [Johnson 1985 §3.4, §4.2] against a run with the mapped values.
 // Meshes are coarser than in `tabor verify` (quick); the tolerances say what they still hold.
+// Verification (against the closed forms above): FemTangent, FemHertz, FemMapping. Regression
+// (against this solver's own earlier output, labelled so at each value): FemAdaptive, FemPath.
 #include "tabor/fem/input.hpp"
 #include "tabor/fem/solver.hpp"
 
@@ -63,7 +65,7 @@ TEST(FemHertz, RepulsiveLawReproducesHertzOnACoarseMesh) {
     ASSERT_GE(r.points.size(), 5u);  // 4 nominal geometric steps (halved where Newton needs it)
     for (const auto& pt : r.points) {
         const double ref = hertz(pt.delta_m, p.contact.effective_modulus_pa, p.contact.effective_radius_m);
-        // coarse quick mesh (12 cells per contact radius): 1 % is the acceptance of the issue
+        // coarse quick mesh (12 cells per contact radius): 1 % is the acceptance criterion
         EXPECT_NEAR(pt.force_n / ref, 1.0, 0.01) << pt.delta_m;
         // contact radius √(R*δ): resolved to a fraction of a surface cell (1/12 of a)
         EXPECT_NEAR(pt.contact_radius_m / std::sqrt(p.contact.effective_radius_m * pt.delta_m), 1.0, 0.1) << pt.delta_m;
@@ -162,14 +164,15 @@ TEST(FemInput, AdaptiveKeysAreOptInAndRefusedForTheRepulsiveLaw) {
 // Adaptive refinement at the contact edge (MeshSpec::adaptive) on the μ = 1 preset
 // (examples/fem/maugis.toml: the verification's μ = 1 PA6 pair, Δ̄ to 1 and back past the jump-out)
 // at refinement_offset −2, the coarsest of the adaptive mesh study (docs/fem_reference.md).
-// Reference: the a-priori mesh at refinement_offset 0 on the same path, pull-off 1.67020 πwR*
+// REGRESSION value, not a verification: the reference is this solver's own a-priori mesh at
+// refinement_offset 0 on the same path, pull-off 1.67020 πwR*
 // (`tabor fem examples/fem/maugis.toml`; 1.670 in the verification case fem_maugis, and its own
 // mesh study changed it by 0.005 % on the last refinement). Measured: adaptive at −2
 // gives 1.670136 (−0.004 %); the adaptive study at −2, −1, 0, 1, 2 gives 1.670136, 1.670202,
 // 1.670223, 1.670226, 1.670226 (changes ≤ 0.004 %), so −2 is 0.0054 % below its converged value.
 // The tolerance 0.1 % is about 20× that (room for a path that halves its steps differently on
 // another platform: the a-priori −2 run sampled one more point and moved by 0.014 %) and 5× below
-// the issue's 0.5 % mesh acceptance.
+// the 0.5 % mesh acceptance of the FEM reference (docs/fem_reference.md).
 TEST(FemAdaptive, EdgeEndsFinerThanItStartedAndMatchesTheFineAPrioriPullOff) {
     const tf::FemRun run = tf::load_fem_input(std::string(TABOR_SOURCE_DIR) + "/examples/fem/maugis.toml",
                                               {"mesh.adaptive=true", "mesh.refinement_offset=-2"});
@@ -185,11 +188,12 @@ TEST(FemAdaptive, EdgeEndsFinerThanItStartedAndMatchesTheFineAPrioriPullOff) {
     EXPECT_LE(r.edge_cell_final_m, 0.25 * r.edge_cell_initial_m) << r.edge_cell_initial_m << " -> " << r.edge_cell_final_m;
     const tf::FemProblem& p = run.problem;
     const double pull_off = r.pull_off_force_n / (std::numbers::pi * p.work_of_adhesion_j_m2 * p.contact.effective_radius_m);
-    EXPECT_NEAR(pull_off / 1.67020, 1.0, 1e-3) << pull_off;
+    constexpr double kRegressionPullOff = 1.67020;  // πwR*: this solver, a-priori mesh at offset 0 (above)
+    EXPECT_NEAR(pull_off / kRegressionPullOff, 1.0, 1e-3) << pull_off;
     EXPECT_EQ(r.jumps.size(), 2u);  // one jump-in, one jump-out, as on the a-priori mesh
 }
 
-// Regression: a deep, coarse path whose unloading branch starts steep (Δ̄ ≈ 11, F ≈ 40
+// Regression (a behaviour of this solver, no reference value): a deep, coarse path whose unloading branch starts steep (Δ̄ ≈ 11, F ≈ 40
 // πwR* at the turn). Before the turn-secant rule in solve_fem every smallest step after the turn
 // changed F by more than the 0.05 πwR* jump threshold and was recorded as a jump-out (151 of them),
 // after which the DEM table could not be built. The physics has one jump-in and one jump-out.

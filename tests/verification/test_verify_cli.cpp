@@ -1,5 +1,5 @@
 // `tabor verify --quick` as ctest runs it: every check of the quick set passes, and every record
-// carries the fields the issue asks for (case, quantity, value, reference, reference_source,
+// carries the fields a report needs (case, quantity, value, reference, reference_source,
 // rel_error, tolerance, passed). The tolerances themselves are stated once, in verification/src/cases.cpp.
 #include <gtest/gtest.h>
 

@@ -303,7 +303,7 @@ CaseResult fem_mesh_convergence(bool quick) {
 
 /// The adaptive mesh (MeshSpec::adaptive, refinement at the contact edge) at μ = 1: its own mesh
 /// study, and its pull-off against the a-priori mesh at refinement_offset 0 (the finest of
-/// fem_mesh_convergence, which shares that run). Both are within kFem.mesh (0.5 %, the issue's
+/// fem_mesh_convergence, which shares that run). Both are within kFem.mesh (0.5 %, the
 /// mesh acceptance). Neither is an independent reference: the a-priori mesh's own study
 /// (fem_mesh_convergence) says how far that one is converged.
 CaseResult fem_adaptive_mesh(bool quick) {

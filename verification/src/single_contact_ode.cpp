@@ -327,40 +327,41 @@ NormalImpactResult tabulated_normal_impact(const ContactPair& p, const Tabulated
 // =============================================================================================
 namespace {
 enum class TMode { stick, slip, gross, layer, none };
+
+const char* mode_name(TMode m) {
+    switch (m) {
+        case TMode::stick: return "stick";
+        case TMode::slip: return "slip";
+        case TMode::gross: return "gross slip";
+        case TMode::layer: return "slip (singular start)";
+        default: return "frictionless";
+    }
 }
 
-ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, const ObliqueInitial& init, const OdeSettings& o) {
-    const double vn = init.normal_speed;
-    if (!(vn > 0.0)) throw std::invalid_argument("oblique_impact: normal speed must be > 0");
-    const Law L(p, s.normal);
-    const bool wall_j = p.j.wall();
-    const double mu = s.friction;
-    const double Ct = (s.normal.damping && s.tangential_damping)
-                          ? -2.0 * std::sqrt(5.0 / 6.0) * ct::edem_damping_beta(s.normal.restitution) * std::sqrt(8.0 * p.g_star * L.m)
-                          : 0.0;
-    const double inv_mi = 1.0 / p.i.mass, inv_mj = wall_j ? 0.0 : 1.0 / p.j.mass;
-    const double inv_Ii = 1.0 / p.i.inertia, inv_Ij = wall_j ? 0.0 : 1.0 / p.j.inertia;
-    const double lever_rate = s.lever_from_overlap ? (wall_j ? 1.0 : 0.5) : 0.0;  // l = R − k δ
-    auto lever_i = [&](double d) { return p.i.radius - lever_rate * d; };
-    auto lever_j = [&](double d) { return wall_j ? 0.0 : p.j.radius - lever_rate * d; };
-
-    const double ds = time_scale_overlap(L, vn);
-    const double ts = ds / vn;
-    const double t_max = o.t_max > 0.0 ? o.t_max : 1000.0 * ts;
-    const double vt0 = init.tangential_velocity;
-    const double vs = std::max({vn, std::abs(vt0), std::abs(init.omega_i * p.i.radius), wall_j ? 0.0 : std::abs(init.omega_j * p.j.radius)});
-    const double Fs = hertz_impact(vn, L.E, L.R, L.m).peak_force + L.offset;
-
-    // state: δ, δ̇, u_i, u_j, ω_i, ω_j, ξ, W_damp_n, W_damp_t
+/// The oblique-impact ODE: its right-hand side and root functions in the current tangential mode,
+/// and the mode changes at its events. State: δ, δ̇, u_i, u_j, ω_i, ω_j, ξ, W_damp_n, W_damp_t.
+class ObliqueOde {
+public:
     enum { D = 0, DD, UI, UJ, WI, WJ, XI, WN, WT, NS };
-    TMode mode = TMode::stick;
-    double sigma = 0.0;
-    // The DEM's rule with tangential damping has a gross-slip mode of its own (spring at the cap,
-    // sliding against the force, until v_t = 0); without damping both rules are the same slip mode.
-    const bool dem_rule = s.slip_rule == SlipRule::spring_carries_cap && Ct > 0.0;
+
+    ObliqueOde(const ContactPair& p, const ObliqueSpec& s, double vn, double vt0, double omega_i, double omega_j)
+        : p_(p), L(p, s.normal), wall_j(p.j.wall()), mu(s.friction),
+          Ct((s.normal.damping && s.tangential_damping)
+                 ? -2.0 * std::sqrt(5.0 / 6.0) * ct::edem_damping_beta(s.normal.restitution) * std::sqrt(8.0 * p.g_star * L.m)
+                 : 0.0),
+          inv_mi(1.0 / p.i.mass), inv_mj(wall_j ? 0.0 : 1.0 / p.j.mass), inv_Ii(1.0 / p.i.inertia), inv_Ij(wall_j ? 0.0 : 1.0 / p.j.inertia),
+          lever_rate(s.lever_from_overlap ? (wall_j ? 1.0 : 0.5) : 0.0),  // l = R − k δ
+          vn_(vn), ds(time_scale_overlap(L, vn)),
+          vs(std::max({vn, std::abs(vt0), std::abs(omega_i * p.i.radius), wall_j ? 0.0 : std::abs(omega_j * p.j.radius)})),
+          Fs(hertz_impact(vn, L.E, L.R, L.m).peak_force + L.offset),
+          // The DEM's rule with tangential damping has a gross-slip mode of its own (spring at the
+          // cap, sliding against the force, until v_t = 0); without damping both rules are the same
+          // slip mode.
+          dem_rule(s.slip_rule == SlipRule::spring_carries_cap && Ct > 0.0) {}
 
     struct Kin { LawEval e; double cn, Fn, N, li, lj, vt, St, ctt, Ft, Fstick; };
-    auto kin = [&](const double* y) {
+
+    Kin kin(const double* y) const {
         Kin k;
         k.e = L.eval(y[D]);
         k.cn = L.damping(k.e.a);
@@ -369,15 +370,16 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
         k.li = lever_i(y[D]);
         k.lj = lever_j(y[D]);
         k.vt = (y[UI] - y[UJ]) - (k.li * y[WI] + (wall_j ? 0.0 : k.lj * y[WJ]));
-        k.St = 8.0 * p.g_star * k.e.a;
+        k.St = 8.0 * p_.g_star * k.e.a;
         k.ctt = Ct * std::sqrt(k.e.a);
         k.Fstick = -k.St * y[XI] - k.ctt * k.vt;
         if (mu <= 0.0 || k.e.a <= 0.0 || mode == TMode::none) k.Ft = 0.0;
         else if (mode == TMode::stick) k.Ft = k.Fstick;
         else k.Ft = sigma * mu * k.N;
         return k;
-    };
-    auto rhs = [&](double, const double* y, double* yd) {
+    }
+
+    void rhs(const double* y, double* yd) const {
         const Kin k = kin(y);
         yd[D] = y[DD];
         yd[DD] = -k.Fn / L.m;
@@ -388,22 +390,25 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
         yd[XI] = (mode == TMode::stick) ? k.vt : 0.0;
         yd[WN] = k.cn * y[DD] * y[DD];
         yd[WT] = (mode == TMode::stick) ? k.ctt * k.vt * k.vt : 0.0;
-    };
-    // regularised plastic slip rate a·D·S_t·σ(ξ̇_slaved − v_t) in slip with F_t = σμN (derivation in header)
-    auto slip_rate = [&](const double* y) {
+    }
+
+    /// Regularised plastic slip rate a·D·S_t·σ(ξ̇_slaved − v_t) in slip with F_t = σμN (derivation in the header).
+    double slip_rate(const double* y) const {
         const Kin k = kin(y);
         const double a = k.e.a, Dd = k.e.D, dd = y[DD];
         const double ddd = -k.Fn / L.m;
         const double Ft = sigma * mu * k.N;
         const double lidot = -lever_rate * dd, ljdot = wall_j ? 0.0 : -lever_rate * dd;
-        const double vtdot = Ft * (inv_mi + inv_mj + k.li * k.li * inv_Ii + k.lj * k.lj * inv_Ij) -
-                             (lidot * y[WI] + (wall_j ? 0.0 : ljdot * y[WJ]));
+        const double vtdot = Ft * (inv_mi + inv_mj + k.li * k.li * inv_Ii + k.lj * k.lj * inv_Ij) - (lidot * y[WI] + (wall_j ? 0.0 : ljdot * y[WJ]));
         const double aDNdot = (k.Fn + L.offset > 0.0) ? (a * k.e.dFda * dd + 0.5 * k.cn * dd * dd + a * Dd * k.cn * ddd) : 0.0;
         const double aDPdot = sigma * mu * aDNdot + 0.5 * k.ctt * dd * k.vt + a * Dd * k.ctt * vtdot;
         const double P = sigma * mu * k.N + k.ctt * k.vt;
         return sigma * (-aDPdot + P * dd - a * Dd * k.St * k.vt);
-    };
-    auto roots = [&](double, const double* y, double* g) {
+    }
+
+    /// g[0]: separation; g[1], g[2]: the current mode's end (stick → slip at the cap, slip → stick
+    /// where the slip rate vanishes, gross slip → stick at v_t = 0, the singular layer's two exits).
+    void roots(const double* y, double* g) const {
         g[0] = (y[D] - L.d_end) / ds;
         g[1] = 1.0;
         g[2] = 1.0;
@@ -416,55 +421,32 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
             g[1] = (mu * k.N - k.ctt * std::abs(k.vt)) / Fs;
             g[2] = slip_rate(y);
         }
-    };
-    auto directions = [&]() -> std::vector<int> {
+    }
+
+    std::vector<int> directions() const {
         if (mode == TMode::layer) return {-1, +1, +1};
         return {-1, -1, -1};
-    };
-
-    std::array<double, NS> y{};
-    y[D] = L.d_start;
-    y[DD] = vn;
-    if (wall_j) { y[UI] = vt0; y[UJ] = 0.0; }
-    else {
-        const double mt = p.i.mass + p.j.mass;
-        y[UI] = vt0 * p.j.mass / mt;
-        y[UJ] = -vt0 * p.i.mass / mt;
     }
-    y[WI] = init.omega_i;
-    y[WJ] = wall_j ? 0.0 : init.omega_j;
 
-    ObliqueImpactResult res;
-    // contact-point velocity with the undeformed radii (before / after contact)
-    auto contact_vt = [&](const double* yy) {
-        return (yy[UI] - yy[UJ]) - (p.i.radius * yy[WI] + (wall_j ? 0.0 : p.j.radius * yy[WJ]));
-    };
-    auto kinetic = [&](const double* yy) {
-        double K = 0.5 * L.m * yy[DD] * yy[DD] + 0.5 * p.i.mass * yy[UI] * yy[UI] + 0.5 * p.i.inertia * yy[WI] * yy[WI];
-        if (!wall_j) K += 0.5 * p.j.mass * yy[UJ] * yy[UJ] + 0.5 * p.j.inertia * yy[WJ] * yy[WJ];
-        return K;
-    };
-    res.contact_vt_in = contact_vt(y.data());
-    const double K_in = kinetic(y.data());
-
-    // ---- initial tangential mode -------------------------------------------------------------
-    {
-        const Kin k = kin(y.data());
+    /// The tangential mode at first touch: stick, slip (or the DEM rule's gross slip), or the
+    /// singular layer where the slip rate starts negative.
+    void initial_mode(const double* y, ObliqueImpactResult& res) {
+        const Kin k = kin(y);
         const double vt = k.vt;
         if (mu <= 0.0) mode = TMode::none;
         else if (vt == 0.0) mode = TMode::stick;
         else {
             bool slip = false;
             if (k.e.a > 0.0) slip = std::abs(k.ctt * vt) > mu * k.N;
-            else if (Ct > 0.0) slip = Ct * std::abs(vt) > mu * L.C * vn;          // both ∝ √a as a → 0
-            else slip = 6.0 * p.g_star * std::abs(vt) > mu * L.E * vn;            // both ∝ a δ as a → 0
+            else if (Ct > 0.0) slip = Ct * std::abs(vt) > mu * L.C * vn_;          // both ∝ √a as a → 0
+            else slip = 6.0 * p_.g_star * std::abs(vt) > mu * L.E * vn_;            // both ∝ a δ as a → 0
             if (slip) {
                 sigma = -sgn(vt);
                 mode = dem_rule ? TMode::gross : TMode::slip;
                 const bool damped_start = (k.e.a > 0.0) ? (k.ctt > 0.0) : (Ct > 0.0);
                 if (damped_start) {
                     // sign of the slip rate at the start: leading term (δ̇/2)(μc_nδ̇ − c_t|v_t|) at a → 0
-                    const double sr = (k.e.a > 0.0) ? slip_rate(y.data()) : (mu * L.C * vn - Ct * std::abs(vt));
+                    const double sr = (k.e.a > 0.0) ? slip_rate(y) : (mu * L.C * vn_ - Ct * std::abs(vt));
                     if (sr < 0.0) {
                         res.singular_start = true;
                         if (!dem_rule) mode = TMode::layer;  // the DEM's rule has no singular start
@@ -473,33 +455,12 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
             }
         }
     }
-    CvodeRunner cv(NS, 3, o.rtol,
-                   {o.rtol * o.atol_scale * ds, o.rtol * o.atol_scale * vn, o.rtol * o.atol_scale * vs, o.rtol * o.atol_scale * vs,
-                    o.rtol * o.atol_scale * vs / p.i.radius, o.rtol * o.atol_scale * vs / (wall_j ? p.i.radius : p.j.radius),
-                    o.rtol * o.atol_scale * ds, o.rtol * o.atol_scale * K_in, o.rtol * o.atol_scale * K_in});
-    cv.rhs = rhs;
-    cv.roots = roots;
-    cv.set_directions(directions());
-    cv.start(0.0, y.data());
-    auto mode_name = [](TMode m) {
-        switch (m) {
-            case TMode::stick: return "stick";
-            case TMode::slip: return "slip";
-            case TMode::gross: return "gross slip";
-            case TMode::layer: return "slip (singular start)";
-            default: return "frictionless";
-        }
-    };
-    res.events.push_back({0.0, mode_name(mode)});
 
-    double t = 0.0;
-    std::vector<int> found;
-    while (t < t_max) {
-        const bool root = cv.step(t_max, t, y.data(), found);
-        if (!root) continue;
-        if (found[0] && y[DD] < 0.0) { res.separated = true; break; }
+    /// The mode change at a root of g[1] or g[2] (the state y may be reset: the spring when stick
+    /// is entered or cap-limited). Returns true when the integrator must restart from y.
+    bool on_root(double t, double* y, const std::vector<int>& found, ObliqueImpactResult& res) {
         TMode next = mode;
-        const Kin k = kin(y.data());
+        const Kin k = kin(y);
         // Enter stick with the spring a hair (1e-9 of the cap) inside the Coulomb cone: exactly on
         // it, the stick root function starts at 0 and a rounding dip re-triggers slip at once
         // (seen at rtol 1e-12 for Chung–Ooi test 4, Al alloy at 15°: a spurious slip reversal).
@@ -530,34 +491,115 @@ ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, c
         } else if (mode == TMode::layer && found[2]) {
             next = TMode::slip;
         }
+        bool restart = false;
         if (reset) {
             ++res.spring_resets;
             if (res.spring_resets > 1000000) throw std::runtime_error("oblique_impact: too many cap-limited spring resets");
-            cv.start(t, y.data());
+            restart = true;
         }
         if (next != mode) {
             if (mode != TMode::layer || next != TMode::slip) ++res.stick_slip_transitions;
             mode = next;
             res.events.push_back({t, mode_name(mode)});
             if (res.stick_slip_transitions > 100000) throw std::runtime_error("oblique_impact: too many stick-slip transitions");
-            cv.set_directions(directions());
+            restart = true;
+        }
+        return restart;
+    }
+
+    /// Contact-point tangential velocity with the undeformed radii (before / after contact).
+    double contact_vt(const double* y) const { return (y[UI] - y[UJ]) - (p_.i.radius * y[WI] + (wall_j ? 0.0 : p_.j.radius * y[WJ])); }
+
+    double kinetic(const double* y) const {
+        double K = 0.5 * L.m * y[DD] * y[DD] + 0.5 * p_.i.mass * y[UI] * y[UI] + 0.5 * p_.i.inertia * y[WI] * y[WI];
+        if (!wall_j) K += 0.5 * p_.j.mass * y[UJ] * y[UJ] + 0.5 * p_.j.inertia * y[WJ] * y[WJ];
+        return K;
+    }
+
+    TMode mode = TMode::stick;
+    double sigma = 0.0;  ///< slip direction
+
+private:
+    double lever_i(double d) const { return p_.i.radius - lever_rate * d; }
+    double lever_j(double d) const { return wall_j ? 0.0 : p_.j.radius - lever_rate * d; }
+
+    const ContactPair& p_;
+
+public:
+    const Law L;
+    const bool wall_j;
+    const double mu, Ct, inv_mi, inv_mj, inv_Ii, inv_Ij, lever_rate, vn_;
+    const double ds, vs, Fs;  ///< scales of overlap, velocity and force (tolerances, root functions)
+    const bool dem_rule;
+};
+}  // namespace
+
+ObliqueImpactResult oblique_impact(const ContactPair& p, const ObliqueSpec& s, const ObliqueInitial& init, const OdeSettings& o) {
+    const double vn = init.normal_speed;
+    if (!(vn > 0.0)) throw std::invalid_argument("oblique_impact: normal speed must be > 0");
+    const double vt0 = init.tangential_velocity;
+    ObliqueOde ode(p, s, vn, vt0, init.omega_i, init.omega_j);
+    using O = ObliqueOde;
+    const bool wall_j = ode.wall_j;
+    const double ds = ode.ds, vs = ode.vs;
+    const double ts = ds / vn;
+    const double t_max = o.t_max > 0.0 ? o.t_max : 1000.0 * ts;
+
+    // ---- the state at first touch and its tangential mode ------------------------------------
+    std::array<double, O::NS> y{};
+    y[O::D] = ode.L.d_start;
+    y[O::DD] = vn;
+    if (wall_j) { y[O::UI] = vt0; y[O::UJ] = 0.0; }
+    else {
+        const double mt = p.i.mass + p.j.mass;
+        y[O::UI] = vt0 * p.j.mass / mt;
+        y[O::UJ] = -vt0 * p.i.mass / mt;
+    }
+    y[O::WI] = init.omega_i;
+    y[O::WJ] = wall_j ? 0.0 : init.omega_j;
+    ObliqueImpactResult res;
+    res.contact_vt_in = ode.contact_vt(y.data());
+    const double K_in = ode.kinetic(y.data());
+    ode.initial_mode(y.data(), res);
+
+    // ---- integrate from event to event -------------------------------------------------------
+    CvodeRunner cv(O::NS, 3, o.rtol,
+                   {o.rtol * o.atol_scale * ds, o.rtol * o.atol_scale * vn, o.rtol * o.atol_scale * vs, o.rtol * o.atol_scale * vs,
+                    o.rtol * o.atol_scale * vs / p.i.radius, o.rtol * o.atol_scale * vs / (wall_j ? p.i.radius : p.j.radius),
+                    o.rtol * o.atol_scale * ds, o.rtol * o.atol_scale * K_in, o.rtol * o.atol_scale * K_in});
+    cv.rhs = [&](double, const double* yy, double* yd) { ode.rhs(yy, yd); };
+    cv.roots = [&](double, const double* yy, double* g) { ode.roots(yy, g); };
+    cv.set_directions(ode.directions());
+    cv.start(0.0, y.data());
+    res.events.push_back({0.0, mode_name(ode.mode)});
+    double t = 0.0;
+    std::vector<int> found;
+    while (t < t_max) {
+        const bool root = cv.step(t_max, t, y.data(), found);
+        if (!root) continue;
+        if (found[0] && y[O::DD] < 0.0) { res.separated = true; break; }
+        const TMode before = ode.mode;
+        if (ode.on_root(t, y.data(), found, res)) {
+            if (ode.mode != before) cv.set_directions(ode.directions());
             cv.start(t, y.data());
         }
     }
+
+    // ---- the rebound -----------------------------------------------------------------------------
     res.steps = cv.steps;
     res.contact_duration = t;
     res.events.push_back({t, res.separated ? "separation" : "t_max"});
-    const double vn_out = -y[DD];
+    const double vn_out = -y[O::DD];
     res.normal_restitution = vn_out / vn;
-    res.vt_out = y[UI] - y[UJ];
-    res.omega_i_out = y[WI];
-    res.omega_j_out = y[WJ];
-    res.contact_vt_out = contact_vt(y.data());
+    res.vt_out = y[O::UI] - y[O::UJ];
+    res.omega_i_out = y[O::WI];
+    res.omega_j_out = y[O::WJ];
+    res.contact_vt_out = ode.contact_vt(y.data());
     res.tangential_restitution = res.contact_vt_in != 0.0 ? res.contact_vt_out / res.contact_vt_in : nan;
     res.rebound_angle_deg = std::atan2(res.contact_vt_out, vn_out) * 180.0 / pi;
     res.rebound_angle_centre_deg = std::atan2(res.vt_out, vn_out) * 180.0 / pi;
-    res.tangential_damping_work = y[WT];
-    res.tangential_dissipated_energy = (K_in - kinetic(y.data())) - 0.5 * L.m * (vn * vn - vn_out * vn_out);
+    res.tangential_damping_work = y[O::WT];
+    res.tangential_dissipated_energy = (K_in - ode.kinetic(y.data())) - 0.5 * ode.L.m * (vn * vn - vn_out * vn_out);
     return res;
 }
 
