@@ -40,7 +40,7 @@ HertzImpact hertz_impact(double es, double rs, double ms, double v) {
 }  // namespace
 
 // Chung & Ooi (2011) test 1: two identical glass spheres, R = 0.010 m, ±10 m/s (relative 20 m/s),
-// E = 48 GPa, ν = 0.20, ρ = 2800 kg/m³ (inputs: data/impact_benchmarks.md). Tolerance 1 % as the
+// E = 48 GPa, ν = 0.20, ρ = 2800 kg/m³ (inputs: data/impact_benchmarks.md). Tolerance 1 % (the acceptance
 // criterion of the contact laws), at 5 % of the Rayleigh step (the contact lasts only ~3 Rayleigh steps here).
 TEST(HertzImpact, ChungOoiTest1GlassPeakForceOverlapDuration) {
     Body glass{0.010, {"glass", 48e9, 0.20, 2800.0}};
