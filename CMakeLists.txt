@@ -53,6 +53,21 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3 -fno-math-errno)
 endif()
 
+# One Tabor library: target tabor_NAME (alias tabor::NAME, exported as NAME) from SOURCES, its
+# include/ folder public, the project's warnings, installed with its headers.
+function(tabor_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  add_library(tabor_${name} STATIC ${ARG_SOURCES})
+  add_library(tabor::${name} ALIAS tabor_${name})
+  set_target_properties(tabor_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(tabor_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_options(tabor_${name} PRIVATE ${TABOR_WARNINGS})
+  install(TARGETS tabor_${name} EXPORT TaborTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
 # Libraries, bottom up (docs/architecture.md): core and laws use no other Tabor library; the
 # engine uses both; scenarios use the engine; the FEM reference uses core and laws only.
 add_subdirectory(core)
