@@ -222,6 +222,52 @@ inline double rolling_stiffness_type_c(double normal_stiffness, double rolling_f
     return 2.25 * normal_stiffness * rolling_friction * rolling_friction * rolling_radius * rolling_radius;
 }
 
+/// Type A rolling resistance of one body as a static/kinetic friction of its spin, the torque
+/// applied in one velocity-Verlet step (V: any 3-vector with +, −, scalar · and an ADL `dot`).
+///
+/// The continuous law. Each type A contact k of body i resists its spin with a torque of size
+/// μ_r N_k R_i along −ω̂_i (EDEM's τ = −μ_r N R ω̂, the body's OWN spin), so all of them act along
+/// one direction and add to one torque of size S = Σ_k μ_r N_k R_i. As for Coulomb friction:
+///   ω ≠ 0:  τ = −S ω̂                                   (kinetic: rolling, braked by S)
+///   ω = 0:  τ = −T_other  if |T_other| ≤ S               (static: the body does not start to roll)
+///           else S along −T_other                         (it starts to roll)
+/// where T_other is the sum of the body's other torques (the contact forces' levers, type C,
+/// ...). A body under a driving torque below the threshold S does not roll.
+///
+/// The discrete rule. Velocity Verlet gives ω_{n+3/2} = ω_{n+1/2} + (Δt/I)(T_other + τ), so the
+/// torque that stops the spin within the step is
+///   τ_stop = −(I ω_{n+1/2}/Δt + T_other).
+/// If |τ_stop| ≤ S the friction can supply it: τ = τ_stop (stick; ω_{n+3/2} = 0 to rounding).
+/// Otherwise it saturates: τ = S τ_stop/|τ_stop| (roll). Once I|ω|/Δt ≫ |T_other| the direction
+/// of τ_stop is −ω̂ and τ = −S ω̂, the kinetic law; at rest (ω = 0) it is the static law above.
+/// As Δt → 0 at fixed ω ≠ 0, I|ω|/Δt → ∞: the rule converges to the continuous law.
+///
+/// Why not a cap per contact. Capping each contact at min(μ_r N_k R_i, I|ω|/Δt) (EDEM's device
+/// against the sign function's chatter; run.type_a_rolling = "per_contact_cap") makes the torque
+/// the viscous I ω/Δt wherever |ω| < S Δt/I. Under a steady driving torque T < S that reaches
+/// ω_{n+1} = ω_n + (Δt/I)(T − I ω_n/Δt) = T Δt/I: the body rolls on for ever at a spin
+/// proportional to the time step instead of sticking. And K contacts each allowed to stop the spin
+/// change it by −K ω a step (a period-2 chatter for K ≥ 2). Both need the per-body sum S and
+/// T_other, which one contact does not know: hence a rule on the body, after all its contacts.
+///
+/// `momentum_half` is the body's angular momentum at the half step, L_{n+1/2} (I ω_{n+1/2} for a
+/// sphere; the lab-frame L of a clump, which NO_SQUISH advances by Δt T over a step like a
+/// sphere's I ω); S ≥ 0 (0: no type A contact, no torque).
+template <class V>
+V type_a_rolling_torque_from_momentum(double S, const V& momentum_half, double dt, const V& T_other) {
+    if (!(S > 0.0)) return V{};
+    const V stop = -(momentum_half / dt + T_other);
+    const double s2 = dot(stop, stop);
+    if (s2 <= S * S) return stop;
+    return (S / std::sqrt(s2)) * stop;
+}
+
+/// The same for a sphere of moment of inertia I spinning at ω_{n+1/2}: L = I ω.
+template <class V>
+V type_a_rolling_torque(double S, double I, const V& omega_half, double dt, const V& T_other) {
+    return type_a_rolling_torque_from_momentum(S, I * omega_half, dt, T_other);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Thornton–Ning (1998): elastic–plastic adhesive spheres [TN98; non-adhesive limit T97]
 //
