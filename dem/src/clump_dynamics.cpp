@@ -82,6 +82,15 @@ void Simulation::sum_clump_forces() {
         }
         c.force = f;
         c.torque = t;
+        if (type_a_rolling == TypeARolling::static_kinetic && rolling_a_sum_.size() == p.size()) {
+            // type A rolling of the clump as one body (Simulation::TypeARolling): every member's
+            // contacts resist the body's spin, so S is the sum over all of them (in member order),
+            // T_other the body's total torque, and the clump's lab angular momentum L_{n+1/2}
+            // (which NO_SQUISH advances by Δt T over a step) plays the sphere's I ω_{n+1/2}
+            double s = 0.0;
+            for (std::uint32_t i = c.first; i < c.first + c.count; ++i) s += rolling_a_sum_[i];
+            if (s > 0.0) c.torque += contact::type_a_rolling_torque_from_momentum(s, rot.apply(c.angular_momentum_body), dt, c.torque);
+        }
     }
 }
 

@@ -37,6 +37,7 @@ void Simulation::compute_forces_at(bool) {
     ensure_neighbors();
     compute_pair_forces();  // gravity and the pair forces
     compute_wall_forces();
+    apply_type_a_rolling();  // free spheres (clumps: sum_clump_forces)
     sum_clump_forces();
     if (monitor_) measure_stiffness();
 }
@@ -173,6 +174,8 @@ void Simulation::compute_pair_forces() {
     const bool sleeping = sleep.enabled;
     const bool skip_sleepers = sleeping && asleep_count_ > 0;
     const std::uint8_t* asleep = p.asleep.data();
+    const bool defer_type_a = type_a_rolling == TypeARolling::static_kinetic;
+    rolling_a_sum_.resize(p.size());
 
     // one pair's wrench; false (and its history reset) where it carries no force
     auto evaluate = [&](std::size_t sl, PairWrench& w) __attribute__((always_inline)) -> bool {
@@ -209,6 +212,7 @@ void Simulation::compute_pair_forces() {
         q.v_rel_increment = (p.v[i] + cross(p.omega[i], -q.lever_i_m * q.normal)) -
                             (p.v[j] + cross(p.omega[j], q.lever_j_m * q.normal));
         q.omega_rel_increment = p.omega[i] - p.omega[j];
+        q.defer_type_a = defer_type_a;
         const PairCoefficients& c = table.pair(static_cast<std::size_t>(p.species[i]), static_cast<std::size_t>(p.species[j]));
         const ContactResult r = evaluate_contact(c, q, hist, h);
         if (r.law_error != ContactResult::LawError::none) {
@@ -227,16 +231,19 @@ void Simulation::compute_pair_forces() {
         }
         if (sleeping) hist.sleep_active = 1;
         if (monitor) pair_stiffness_[k] = r.normal_stiffness_n_m;
-        w = {r.force_on_i, r.torque_i, r.torque_j};
+        w = {r.force_on_i, r.torque_i, r.torque_j, r.rolling_a_i, r.rolling_a_j};
         return true;
     };
+    // (the type A sizes go the same way: S of each particle is the same sum for any thread count)
     auto add_to_i = [&](std::uint32_t i, const PairWrench& w) {
         p.force[i] += w.force_on_i;
         p.torque[i] += w.torque_i;
+        rolling_a_sum_[i] += w.rolling_a_i;
     };
     auto add_to_j = [&](std::uint32_t j, const PairWrench& w) {
         p.force[j] -= w.force_on_i;
         p.torque[j] += w.torque_j;
+        rolling_a_sum_[j] += w.rolling_a_j;
     };
 
 #pragma omp parallel num_threads(chunks) reduction(+ : active) if (chunks > 1)
@@ -257,6 +264,7 @@ void Simulation::compute_pair_forces() {
                 // a clump member carries the body's mass: gravity goes onto the clump once (sum_clump_forces)
                 p.force[i] = p.clump[i] < 0 ? p.mass_kg[i] * gravity : Vec3{};
                 p.torque[i] = Vec3{};
+                rolling_a_sum_[i] = 0.0;
                 for (std::uint32_t e = incoming_offsets_[i]; e < incoming_offsets_[i + 1]; ++e) {
                     const std::int32_t ce = incoming_entries_[e];
                     const std::size_t c = static_cast<std::size_t>(ce > 0 ? ce - 1 : -ce - 1);
@@ -325,6 +333,7 @@ void Simulation::compute_wall_forces() {
     if (monitor) wall_stiffness_.assign(n, 0.0);
     const bool sleeping = sleep.enabled;
     if (sleeping) wall_touch_.assign(n, 0);
+    const bool defer_type_a = type_a_rolling == TypeARolling::static_kinetic;
 #pragma omp parallel num_threads(nt)
     {
         const int t = thread_id();
@@ -380,6 +389,7 @@ void Simulation::compute_wall_forces() {
                     q.v_rel_contact = v_pred_[i] + cross(omega_pred_[i], -s.distance * s.normal) - vw;
                     q.v_rel_increment = particles.v[i] + cross(particles.omega[i], -s.distance * s.normal) - vw;
                     q.omega_rel_increment = particles.omega[i] - q.omega_j;
+                    q.defer_type_a = defer_type_a;
                     const ContactResult r = evaluate_contact(c, q, wc.state, h);
                     if (r.law_error != ContactResult::LawError::none) {
 #pragma omp critical(tabor_law_error)
@@ -395,6 +405,7 @@ void Simulation::compute_wall_forces() {
                     }
                     particles.force[i] += r.force_on_i;
                     particles.torque[i] += r.torque_i;
+                    rolling_a_sum_[i] += r.rolling_a_i;  // after its pairs, walls and elements in order (one thread per particle)
                     if (sleeping) wall_touch_[i] |= (norm2(vw) > 0.0 || norm2(q.omega_j) > 0.0) ? 3 : 1;  // 2: a moving wall
                     if (monitor) wall_stiffness_[i] += r.normal_stiffness_n_m;
                     gf[g] -= r.force_on_i;
@@ -410,6 +421,27 @@ void Simulation::compute_wall_forces() {
         for (std::size_t g = 0; g < ng; ++g) geometries[g]->add_wrench(geo_force_scratch_[t][g], geo_torque_scratch_[t][g]);
     }
     if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));
+}
+
+void Simulation::apply_type_a_rolling() {
+    // Type A rolling resistance as a static/kinetic friction of each free sphere's spin
+    // (contact::type_a_rolling_torque; Simulation::TypeARolling). At this point p.torque holds
+    // every other torque of the step (pairs and walls: T_other) and p.omega the half-step spin
+    // ω_{n+1/2}; rolling_a_sum_ the sum S of the contacts' μ_r N R. A sleeper (ω = 0) gets the
+    // static part, so that a complete torque sum is there if it wakes with the half kick it missed.
+    // Clump members are left to sum_clump_forces: the clump is the body that spins.
+    if (type_a_rolling != TypeARolling::static_kinetic) return;
+    Particles& p = particles;
+    const std::size_t n = p.size();
+    if (rolling_a_sum_.size() != n) return;  // no force loop has run over these particles
+    const double h = dt;
+#pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
+    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+        const std::size_t i = static_cast<std::size_t>(ii);
+        const double s = rolling_a_sum_[i];
+        if (!(s > 0.0) || p.clump[i] >= 0) continue;
+        p.torque[i] += contact::type_a_rolling_torque(s, p.inertia_kg_m2[i], p.omega[i], h, p.torque[i]);
+    }
 }
 
 void Simulation::locate_old_wall_contacts() {

@@ -32,7 +32,7 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 9;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning); 6: the tabulated law in the interaction table; 7: stiffness_check section; 8: sleep section, ContactState.sleep_active (was padding); 9: Interaction.slip_rule
+constexpr std::uint64_t kCheckpointVersion = 10;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning); 6: the tabulated law in the interaction table; 7: stiffness_check section; 8: sleep section, ContactState.sleep_active (was padding); 9: Interaction.slip_rule; 10: Simulation::type_a_rolling (clock section)
 // Contact histories are written byte for byte: a change of their layout must bump the version.
 static_assert(sizeof(ContactState) == 88, "ContactState changed: bump kCheckpointVersion and update this size");
 

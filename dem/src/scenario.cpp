@@ -420,7 +420,7 @@ public:
     }
 
 private:
-    /// `[run]`: name, seed, time step, neighbour skin, spatial sort, stiffness check, sleeping.
+    /// `[run]`: name, seed, time step, neighbour skin, type A rolling rule, spatial sort, stiffness check, sleeping.
     void read_run() {
         const TableReader run = root.table("run");
         sc->name = run.string("name", std::filesystem::path(path).stem().string());
@@ -432,6 +432,11 @@ private:
         if (run.has("timestep_s")) sim.dt = run.positive("timestep_s");
         sim.timestep_fraction = run.in_range("timestep_fraction_of_rayleigh", 0.0, true, 1.0, false, 0.2);
         sim.skin_m = run.non_negative("neighbour_skin_m", 0.0);
+        // type A rolling resistance: static/kinetic friction of each body's spin, or the per-contact
+        // cap of earlier versions (Simulation::TypeARolling; docs/contact_physics.md)
+        sim.type_a_rolling = run.choice("type_a_rolling", {"static_kinetic", "per_contact_cap"}, std::string("static_kinetic")) == "per_contact_cap"
+                                 ? Simulation::TypeARolling::per_contact_cap
+                                 : Simulation::TypeARolling::static_kinetic;
         // memory locality only (Simulation::spatial_sort: on unless turned off; results differ from
         // an unsorted run in the last bits, tests/dem/test_spatial_sort.cpp)
         sim.spatial_sort = run.boolean("spatial_sort", true);

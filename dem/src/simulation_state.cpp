@@ -108,6 +108,9 @@ void Simulation::save_state(BinaryWriter& w) const {
     w.write(gravity.y);
     w.write(gravity.z);
     w.write(static_cast<std::uint64_t>(dirty_));
+    // checkpoint version 10: the type A rolling rule. Not in the hashed input when left at its
+    // default, and the default changed (static_kinetic; earlier versions: per_contact_cap)
+    w.write(static_cast<std::uint64_t>(type_a_rolling));
     w.end_section();
     w.begin_section("particles");
     const Particles& p = particles;
@@ -170,6 +173,10 @@ void Simulation::load_state(BinaryReader& r) {
     gravity.y = r.read<double>();
     gravity.z = r.read<double>();
     const bool dirty = r.read<std::uint64_t>() != 0;
+    const std::uint64_t rule = r.read<std::uint64_t>();
+    if (rule > static_cast<std::uint64_t>(TypeARolling::per_contact_cap))
+        throw CheckpointError(fmt::format("checkpoint: unknown type A rolling rule {}", rule));
+    type_a_rolling = static_cast<TypeARolling>(rule);
     r.end_section();
     r.expect_section("particles");
     Particles& p = particles;

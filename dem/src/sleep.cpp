@@ -90,7 +90,7 @@ void Simulation::update_sleep() {
                                 norm2(p.torque[i]) == 0.0;
         // No force or torque criterion: a particle at rest in a bed still vibrates in its contacts
         // (velocity amplitude v at the contact frequency ω_c: acceleration ω_c v, far above
-        // speed/after_s), and type A rolling resistance chatters (±μr R Fn with the sign of ω).
+        // speed/after_s), and type A rolling resistance with the per-contact cap chatters (±μr R Fn with the sign of ω).
         // Staying below the speed for the whole window bounds the mean acceleration by 2 speed/after_s.
         const bool calm = exact_rest || ((touching_[i] || wall) && speed(i) < vs);
         if (!calm) {

@@ -69,6 +69,11 @@ struct ContactInput {
     /// velocities, while the damping uses velocities predicted at the force time (second order).
     Vec3 v_rel_increment{};
     Vec3 omega_rel_increment{};
+    /// Type A rolling (Simulation::TypeARolling). false: the torque −μ_r N R ω̂ of this contact,
+    /// capped at I|ω|/Δt, is applied here (per_contact_cap). true (static_kinetic): no torque is
+    /// applied; the sizes μ_r N R_i, μ_r N R_j are returned in ContactResult::rolling_a_i/j for the
+    /// caller, which sums them per body and applies contact::type_a_rolling_torque to the sum.
+    bool defer_type_a = false;
 };
 
 struct ContactResult {
@@ -90,6 +95,9 @@ struct ContactResult {
     /// tabulated law only: the contact left the table's validity (the caller throws, naming it).
     enum class LawError : std::uint8_t { none, above_table, tabor_parameter } law_error = LawError::none;
     double law_error_value = 0.0;  ///< Δ̄ (above_table) or the contact's μ (tabor_parameter)
+    /// ContactInput::defer_type_a only: this contact's type A rolling torque sizes on i and j,
+    /// μ_r N R_i and μ_r N R_j (N m; 0 on a wall's side). 0 otherwise.
+    double rolling_a_i = 0.0, rolling_a_j = 0.0;
 };
 
 /// Overlap beyond which (in tension) the law can still act: 0 for Hertz/DMT/hysteretic-on-approach,
@@ -304,9 +312,17 @@ inline Vec3 tangential_slot(const PairCoefficients& c, const ContactInput& q, Co
 
 // ---- rolling slot: type A (constant torque) or type C (elastic–plastic spring–dashpot) ---------
 
-/// Type A: τ = −μ_r N R ω̂ on each body with its own spin, capped so that it cannot reverse the
-/// spin within one step.
+/// Type A: τ = −μ_r N R ω̂ on each body with its own spin. Deferred (ContactInput::defer_type_a,
+/// the default rule static_kinetic): only the sizes μ_r N R are returned, for the per-body rule
+/// contact::type_a_rolling_torque. Otherwise (per_contact_cap) each contact's torque is capped
+/// here at I|ω|/Δt so that it cannot reverse the spin within one step; below |ω| = μ_r N R Δt/I
+/// that is a viscous torque I ω/Δt, under which a body creeps at ω ≈ T Δt/I (contact_laws.hpp).
 inline void rolling_type_a(const ContactInput& q, double mur, double load, double dt, ContactResult& r) {
+    if (q.defer_type_a) {
+        r.rolling_a_i = mur * load * q.radius_i_m;
+        if (std::isfinite(q.inertia_j)) r.rolling_a_j = mur * load * q.radius_j_m;
+        return;
+    }
     const double wi = norm(q.omega_i);
     if (wi > 0.0) {
         double tau = mur * load * q.radius_i_m;
@@ -400,9 +416,10 @@ inline void rolling_slot(const PairCoefficients& c, const ContactInput& q, Conta
 /// μ|F + 2F_c| with the table's pull-off as F_c). No history layout change: checkpoint format
 /// unchanged for ContactState.
 /// An EEPA contact lasts while δ > 0. A dropped record is forgotten: touching again later is virgin.
-/// Rolling slot: type A τ_i = −μ_r N R_i ω̂_i (and τ_j likewise with the particle's own ω_j),
-/// each capped so that it cannot reverse the spin within one step (|τ| ≤ I|ω|/Δt; removes the
-/// chatter of the sign function); type C (Ai et al. 2011): M_k += −k_r Δθ_r, k_r = 2.25 S_n μ_r² R*²,
+/// Rolling slot: type A τ_i = −μ_r N R_i ω̂_i (and τ_j likewise with the particle's own ω_j):
+/// with ContactInput::defer_type_a only the sizes μ_r N R_i, μ_r N R_j are returned (the caller
+/// applies contact::type_a_rolling_torque to each body's sum), otherwise each is capped here so
+/// that it cannot reverse the spin within one step (|τ| ≤ I|ω|/Δt); type C (Ai et al. 2011): M_k += −k_r Δθ_r, k_r = 2.25 S_n μ_r² R*²,
 /// |M_k| ≤ μ_r R* N, damping −η_r 2√(I_r k_r) ω_r (switched off while the spring is at its cap).
 /// The same N (adhesion-augmented normal load) is used for rolling as for sliding: a documented choice.
 inline ContactResult evaluate_contact(const PairCoefficients& c, const ContactInput& q, ContactState& h, double dt) {

@@ -77,6 +77,21 @@ public:
     double dt = 0.0;                 ///< time step (s); 0 → timestep_fraction × Rayleigh step
     double timestep_fraction = 0.2;  ///< of the Rayleigh step of the smallest particle
     double skin_m = 0.0;             ///< Verlet skin; 0 → 0.2 × largest radius
+    /// How the type A rolling torques −μ_r N_k R_i ω̂_i of a body's contacts are applied
+    /// (run.type_a_rolling; kept in checkpoints):
+    ///  static_kinetic (default): as a static/kinetic friction of the body's spin. The force loop
+    ///    sums the sizes S_i = Σ_k μ_r N_k R_i per particle in its deterministic order; after the
+    ///    pair and wall forces, contact::type_a_rolling_torque(S_i, I, ω_{n+1/2}, Δt, T_other)
+    ///    stops the spin within the step if S_i can (stick), else applies S_i along the stopping
+    ///    torque (roll; −S_i ω̂ once I|ω|/Δt ≫ |T_other|). A clump is one body: S is summed over
+    ///    all its members' contacts and the rule acts on the clump's lab angular momentum and
+    ///    total torque (sum_clump_forces).
+    ///  per_contact_cap: each contact capped at I|ω|/Δt in the contact law (the rule of earlier
+    ///    versions, kept to reproduce their results). A numerical artefact: below the threshold
+    ///    its torque is the viscous I ω/Δt, so a body under a driving torque T < S does not stick
+    ///    but rolls on at ω ≈ T Δt/I, a creep proportional to the time step (tests/dem/test_rolling.cpp).
+    enum class TypeARolling : std::uint8_t { static_kinetic, per_contact_cap };
+    TypeARolling type_a_rolling = TypeARolling::static_kinetic;
     /// Sort the particle arrays in space at every neighbour-list build: bodies (a free sphere, or a
     /// clump's contiguous members) in the Z-order (Morton) of cells one largest diameter wide,
     /// ties in their previous order. Neighbours then lie close in memory, which the force loop's
@@ -127,7 +142,8 @@ public:
     /// bounds its mean acceleration by 2 speed_m_s / after_s; under gravity g a free particle
     /// cannot pass when g after_s > 2 speed_m_s (defaults: 4.9e-4 > 2e-4 m/s). There is no force
     /// criterion: a particle at rest in a bed still vibrates in its contacts (acceleration ω_c v
-    /// at the contact frequency ω_c), and type A rolling resistance chatters at rest.
+    /// at the contact frequency ω_c), and type A rolling resistance with the per-contact cap chatters
+    /// at rest (TypeARolling).
     /// Asleep it keeps its position with v = ω = 0 and is not integrated; the pairs of two
     /// sleepers are not evaluated (their histories and contact status stay as they were); a pair
     /// with one sleeper, and every wall contact, are evaluated as usual (so wall loads stay
@@ -277,7 +293,12 @@ private:
     /// force and the torques on i and j of one pair (i = the pair's i, the lower id)
     struct PairWrench {
         Vec3 force_on_i, torque_i, torque_j;
+        double rolling_a_i = 0.0, rolling_a_j = 0.0;  ///< type A sizes (ContactResult::rolling_a_i/j)
     };
+    /// per particle: S = Σ of its contacts' type A rolling torque sizes μ_r N R (N m), summed in
+    /// the force loop's order (static_kinetic only; apply_type_a_rolling, sum_clump_forces)
+    std::vector<double> rolling_a_sum_;
+    void apply_type_a_rolling();
     /// Inner pairs: the neighbour pairs (indices into the list) whose surfaces were closer than
     /// range + inner skin at inner_x_ref_. Until some particle has moved more than half the inner
     /// skin from there, no other pair can come within range, so the force loop visits only these;
