@@ -351,6 +351,64 @@ CaseResult rolling_type_a_case(bool) {
     return r;
 }
 
+/// Type A below the rolling threshold, against the continuous law: an adhesive sphere (the quick
+/// uniaxial preset's contact: soft PA6, R = 45 µm, jkr_edem_v1 w = 8e-3 J/m², μ = 0.57, μ_r = 0.3,
+/// e = 0.5) stuck to a plane of the same material at the JKR zero-load equilibrium δ0 = a0²/(3R)
+/// and pulled along it by g_t = 1000 m/s² for 1 ms. The rolling load is N = 2F_c = 3πwR, so type A
+/// holds the sphere while m g_t (R − δ0) ≤ μ_r N R, i.e. up to g_t* ≈ 2340 m/s² (sliding: μ N/m ≈
+/// 4450 m/s²); at 0.43 g_t* (twice that with the sudden pull's overshoot is still below g_t*) the
+/// sphere does not roll: ω = 0 and the centre moves by the tangential spring's elastic deflection
+/// F/k_t = m g_t/(8 G* a0) ≈ 1.35 nm. Checked at every fraction: the displacement within 1 % of
+/// F/k_t, and the final spin on the scale (F/k_t)/(R t_end), the spin that would roll the contact by
+/// the elastic deflection within the run (1 %: 3e-4 rad/s). The per-contact cap of earlier versions
+/// creeps at ω ≈ m g_t R Δt/I instead (reported in extra, not checked: a documented artefact).
+CaseResult rolling_type_a_below_threshold_case(bool quick) {
+    CaseResult r;
+    const double R = 45e-6, rho = 1140.0, E = 3.4e8, nu = 0.35, w = 8e-3, g_t = 1000.0, t_end = 1e-3;
+    ProbeBodies b{{"pa6_soft", E, nu, rho}, {"pa6_soft", E, nu, rho}, R, kInf};
+    const double es = contact::effective_modulus(E, nu, E, nu), gs = contact::effective_shear_modulus(E, nu, E, nu);
+    const double a0 = contact::jkr_zero_load_contact_radius(w, es, R);
+    const double m = rho * 4.0 / 3.0 * M_PI * R * R * R;
+    const double elastic = m * g_t / contact::tangential_contact_stiffness(a0, gs);
+    const double spin_scale = elastic / (R * t_end);
+    r.extra["rolling_threshold_g_m_s2"] = 0.3 * 2.0 * contact::jkr_pull_off_force(w, R) * R / (m * (R - a0 * a0 / (3 * R)));
+    r.extra["elastic_deflection_m"] = elastic;
+    const std::string src = "closed form: continuous type A law (static below mu_r N R) and the Mindlin spring F/(8 G* a0)";
+    std::vector<double> fr = quick ? kQuickFractions : kFractions, x_new, x_old, w_old;
+    for (double f : fr) {
+        RollingCase c;
+        c.bodies = b;
+        c.law.normal = dem::NormalModel::jkr_edem_v1;
+        c.law.work_of_adhesion_j_m2 = w;
+        c.law.restitution = 0.5;
+        c.law.sliding_friction = 0.57;
+        c.law.rolling_friction = 0.3;
+        c.law.rolling = dem::RollingModel::type_a;
+        c.incline_rad = M_PI / 2;  // gravity along the plane: g_t
+        c.g_m_s2 = g_t;
+        c.initial_overlap_m = a0 * a0 / (3 * R);
+        c.t_end_s = t_end;
+        c.timestep_fraction = f;
+        const RollingOutcome d = dem_rolling(c);
+        const std::string tag = fmt::format("f{:g}", f);
+        r.checks.push_back(make_check_on_scale("rolling_type_a_below_threshold", "displacement_" + tag + "_m", d.displacement_m, elastic,
+                                               elastic, 0.01, src, f, "error relative to the elastic deflection F/k_t"));
+        r.checks.push_back(make_check_on_scale("rolling_type_a_below_threshold", "omega_end_" + tag + "_rad_s", d.omega_end_rad_s, 0.0,
+                                               spin_scale, 0.01, src, f, "error relative to (F/k_t)/(R t_end)"));
+        c.per_contact_cap = true;
+        const RollingOutcome o = dem_rolling(c);
+        x_new.push_back(d.displacement_m);
+        x_old.push_back(o.displacement_m);
+        w_old.push_back(o.omega_end_rad_s);
+    }
+    r.extra["fractions"] = fr;
+    r.extra["per_contact_cap_displacement_m"] = x_old;
+    r.extra["per_contact_cap_omega_end_rad_s"] = w_old;
+    r.curves.push_back(Curve{"rolling_type_a_below_threshold", "displacement_vs_timestep", "timestep_fraction", "centre displacement after 1 ms (m)",
+                             {"static_kinetic", "per_contact_cap", "F/k_t"}, fr, {x_new, x_old, std::vector<double>(fr.size(), elastic)}});
+    return r;
+}
+
 /// Type C (elastic–plastic spring–dashpot) rolling resistance of a sphere rolling without slip on a
 /// plane (μ = 1 keeps the contact stuck), DEM vs the CVODE oscillator of Ai et al. (2011):
 /// (I + mR²)θ̈ = M_k + M_d, k_r = 2.25 S_n μ_r²R², cap μ_r R N, damping η_r 2√(I_r k_r) off at the cap.
@@ -621,6 +679,8 @@ const std::vector<Case>& all_cases() {
          [](bool q) { return chung_ooi_oblique(8, "aluminium alloy", "chung_ooi_8", q); }},
         {"rolling_type_a", "Type A rolling resistance: spin decay, slide-to-roll, incline rest/roll threshold", true,
          [](bool q) { return rolling_type_a_case(q); }},
+        {"rolling_type_a_below_threshold", "Type A below the rolling threshold: an adhesive sphere pulled along a plane does not roll", true,
+         [](bool q) { return rolling_type_a_below_threshold_case(q); }},
         {"rolling_type_c", "Type C rolling resistance: elastic and plastic rolling of a sphere on a plane", true,
          [](bool q) { return rolling_type_c_case(q); }},
         {"normal_law_matrix", "Every normal law × damping × {sphere–sphere, sphere–wall} against CVODE", true,

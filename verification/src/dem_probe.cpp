@@ -196,7 +196,9 @@ RollingOutcome dem_rolling(const RollingCase& c) {
     sim->gravity = {c.g_m_s2 * std::sin(c.incline_rad), 0.0, -gn};
     const double m = b.a.density_kg_m3 * 4.0 / 3.0 * M_PI * r * r * r;
     const double es = contact::effective_modulus(b.a.youngs_modulus_pa, b.a.poisson_ratio, b.b.youngs_modulus_pa, b.b.poisson_ratio);
-    const double d0 = std::pow(3.0 * m * gn / (4.0 * es * std::sqrt(r)), 2.0 / 3.0);  // static Hertz overlap
+    const double d0 = std::isnan(c.initial_overlap_m) ? std::pow(3.0 * m * gn / (4.0 * es * std::sqrt(r)), 2.0 / 3.0)  // static Hertz overlap
+                                                      : c.initial_overlap_m;
+    if (c.per_contact_cap) sim->type_a_rolling = dem::Simulation::TypeARolling::per_contact_cap;
     // a long domain along x: the sphere may travel u·t
     const double travel = std::abs(c.u0_m_s) * c.t_end_s + 0.5 * c.g_m_s2 * c.t_end_s * c.t_end_s + 10 * r;
     sim->domain.lo = {-travel - 10 * r, -10 * r, -10 * r};
