@@ -120,8 +120,10 @@ namespace {
 /// test_sleep's two-layer pyramid bed (8 × 8 spheres of 35 µm on 8 × 8 in the hollows above, on a
 /// steel floor) with adhesion w = 0.002 J/m², strong damping e = 0.1, sliding friction μ = 0.5 and
 /// type A rolling resistance μ_r = 0.1, at 20 % of the Rayleigh step.
-std::unique_ptr<dem::Simulation> damped_bed(dem::SlipRule rule) {
+std::unique_ptr<dem::Simulation> damped_bed(dem::SlipRule rule,
+                                            dem::Simulation::TypeARolling rolling = dem::Simulation::TypeARolling::static_kinetic) {
     auto sim = std::make_unique<dem::Simulation>();
+    sim->type_a_rolling = rolling;
     test::add_pyramid_bed(*sim, 8);
     sim->timestep_fraction = 0.2;
     dem::Interaction pp = test::adhesive_pair(), pw = test::hertz_wall();
@@ -141,8 +143,8 @@ struct BedEnd {
     std::size_t contacts_start = 0, contacts_end = 0;
 };
 
-BedEnd run_bed(dem::SlipRule rule, int steps) {
-    auto sim = damped_bed(rule);
+BedEnd run_bed(dem::SlipRule rule, int steps, dem::Simulation::TypeARolling rolling = dem::Simulation::TypeARolling::static_kinetic) {
+    auto sim = damped_bed(rule, rolling);
     BedEnd e;
     for (double m : sim->particles.mass_kg) e.weight_n += m * 9.81;
     EXPECT_FALSE(sim->advance());
@@ -170,10 +172,15 @@ BedEnd run_bed(dem::SlipRule rule, int steps) {
 // The bed starts at rest, every sphere touching its neighbours. Gravity alone can only settle it.
 // With spring_capped it stays a bed: every contact kept, its floor carrying its weight (1 %), and
 // speeds far below √(2 g Δz) ≈ 0.02 m/s of a fall by one layer (Δz = R√2). With the default
-// spring_carries_cap the same bed heats up within 40 000 steps (2.8 ms) — speeds of cm/s, contacts
-// lost, spheres lifted off — which is energy the slip rule makes (without
-// tangential damping, or with either rule's ξ never lengthened, the bed stays at rest).
-TEST(SlipRule, StaticDampedAdhesiveBedStaysAtRestOnlyWhenTheSpringIsCapped) {
+// spring_carries_cap and type A by the per-contact cap of earlier versions (run.type_a_rolling =
+// "per_contact_cap") the same bed heats up within 40 000 steps (2.8 ms) — speeds of cm/s (0.022),
+// 512 → 223 contacts, spheres lifted off — which is energy the slip rule makes (without
+// tangential damping, or with either rule's ξ never lengthened, the bed stays at rest). What it
+// feeds on is the per-contact cap's spin below the rolling threshold (its creep and chatter,
+// Simulation::TypeARolling): with the default static_kinetic rule the bed stays at rest with
+// either slip rule (measured: all 512 contacts kept, speeds 2.6e-14 m/s), so this expectation
+// changed with that default and the heating case now names the old rule.
+TEST(SlipRule, StaticDampedAdhesiveBedHeatsOnlyWithTheCarriedSpringAndThePerContactCap) {
     constexpr int kSteps = 40000;
     const BedEnd capped = run_bed(dem::SlipRule::spring_capped, kSteps);
     const double r = 35e-6, fall_speed = std::sqrt(2.0 * 9.81 * r * std::sqrt(2.0));
@@ -181,8 +188,14 @@ TEST(SlipRule, StaticDampedAdhesiveBedStaysAtRestOnlyWhenTheSpringIsCapped) {
     EXPECT_LT(capped.max_speed_m_s, 1e-4 * fall_speed);
     EXPECT_NEAR(capped.floor_load_n, capped.weight_n, 0.01 * capped.weight_n);
 
-    // The bed discriminates: with the default rule it does not stay at rest.
-    const BedEnd carried = run_bed(dem::SlipRule::spring_carries_cap, kSteps);
+    // With the static/kinetic type A rule the default slip rule keeps it at rest as well.
+    const BedEnd carried_sk = run_bed(dem::SlipRule::spring_carries_cap, kSteps);
+    EXPECT_EQ(carried_sk.contacts_end, carried_sk.contacts_start);
+    EXPECT_LT(carried_sk.max_speed_m_s, 1e-4 * fall_speed);
+    EXPECT_NEAR(carried_sk.floor_load_n, carried_sk.weight_n, 0.01 * carried_sk.weight_n);
+
+    // The bed discriminates: with the default slip rule and the per-contact cap it does not stay at rest.
+    const BedEnd carried = run_bed(dem::SlipRule::spring_carries_cap, kSteps, dem::Simulation::TypeARolling::per_contact_cap);
     EXPECT_GT(carried.max_speed_m_s, 0.1 * fall_speed);
     EXPECT_LT(carried.contacts_end, carried.contacts_start);
 }
