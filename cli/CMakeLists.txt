@@ -2,7 +2,7 @@
 # Python report renderers (report_scripts.hpp).
 add_executable(tabor main.cpp report_scripts.cpp)
 target_compile_options(tabor PRIVATE ${TABOR_WARNINGS})
-target_link_libraries(tabor PRIVATE tabor::scenarios CLI11::CLI11)
+target_link_libraries(tabor PRIVATE tabor::calibration tabor::scenarios CLI11::CLI11)
 install(TARGETS tabor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET tabor_verification)
   target_link_libraries(tabor PRIVATE tabor_verification)

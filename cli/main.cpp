@@ -5,6 +5,7 @@
 //   tabor report DIR
 //   tabor verify [--case NAME]... [--quick] [--out DIR] [--list]
 //   tabor fem FILE [--set k=v]... [--out DIR] [--quiet]   (built with deal.II: TABOR_WITH_FEM)
+//   tabor calibrate CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--scheduler local] [--resume] [--quiet]
 //
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
@@ -31,6 +32,7 @@
 #include "tabor/laws/contact_laws.hpp"
 #include "tabor/scenarios/drivers.hpp"
 #include "tabor/scenarios/run.hpp"
+#include "tabor/calibration/calibrate.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
 #endif
@@ -295,6 +297,52 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
 #endif
 }
 
+int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, bool resume, bool quiet) {
+    namespace tc = tabor::calibration;
+    std::signal(SIGPIPE, SIG_IGN);
+    tc::Campaign campaign;
+    try {
+        campaign = tc::load_campaign(file, sets);
+    } catch (const ConfigError& e) {
+        eprint("tabor: bad input: {}\n", e.what());
+        return 2;
+    }
+    tc::CalibrateOptions opt;
+    opt.out_dir = out.empty() ? std::filesystem::path("out") / campaign.name : std::filesystem::path(out);
+    opt.jobs = jobs;
+    opt.progress = !quiet;
+    const std::filesystem::path cache = campaign.run.cache_dir.empty() ? opt.out_dir / "cache" : campaign.run.cache_dir;
+    if (resume && !std::filesystem::is_directory(cache)) {
+        eprint("tabor: bad input: --resume: no run cache in {} (a first run needs no --resume)\n", cache.string());
+        return 2;
+    }
+    nlohmann::json result;
+    try {
+        result = tc::calibrate(campaign, opt);
+    } catch (const ConfigError& e) {
+        eprint("tabor: bad input: {}\n", e.what());
+        return 2;
+    } catch (const tc::InterruptedError& e) {
+        eprint("tabor calibrate: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        eprint("tabor calibrate: {}\n", e.what());
+        return 1;
+    }
+    if (tabor::cli::run_report_script("render_calibration.py", {opt.out_dir.string()}) != 0)
+        eprint("tabor calibrate: rendering calibration.html failed (calibration.json is written)\n");
+    const auto& j = result["joint"];
+    eprint("tabor calibrate: {} design points, {} runs ({} run now, {} from the cache); joint non-implausible fraction {:.3g}{}\n",
+           result["design_points"].size(), result["runs"]["distinct"].get<std::size_t>(), result["runs"]["ran_by_this_invocation"].get<std::size_t>(),
+           result["runs"]["reused_from_cache"].get<std::size_t>(), j["non_implausible_fraction"].get<double>(),
+           j["empty"].get<bool>() ? " (empty: no parameter set matches every observable)" : "");
+    for (const auto& o : result["observables"])
+        eprint("  {:32s} non-implausible fraction {:.3g}, emulator LOO coverage {:.2f}{}\n", o["name"].get<std::string>(),
+               o["non_implausible_fraction"].get<double>(), o["loo"]["coverage_2sigma"].get<double>(), o["loo"]["passed"].get<bool>() ? "" : " (FAILED its validation)");
+    eprint("tabor calibrate: results in {}\n", (opt.out_dir / "calibration.json").string());
+    return 0;
+}
+
 int cmd_report(const std::string& dir) {
     if (tabor::cli::find_report_script("render_report.py").empty()) {
         fmt::print(stderr, "tabor report: render_report.py not found in {} (set TABOR_REPORTS_DIR to the reports/ folder)\n",
@@ -365,6 +413,22 @@ int main(int argc, char** argv) {
     fem->add_option("--out", fem_out, "output directory (default out/<run.name>)");
     fem->add_flag("--quiet", fem_quiet, "no progress lines on stderr");
 
+    std::string cal_file, cal_out;
+    std::vector<std::string> cal_sets;
+    int cal_jobs = 1;
+    bool cal_resume = false, cal_quiet = false;
+    std::string cal_scheduler = "local";
+    auto* calibrate = app.add_subcommand("calibrate", "Calibrate DEM parameters against measurements: runs a campaign (design, waves of runs "
+                                                      "cached by input hash, one Gaussian-process emulator per observable, history matching); "
+                                                      "writes OUT/calibration.json and OUT/calibration.html. Resumes from its run cache.");
+    calibrate->add_option("file", cal_file, "campaign file (TOML); see docs/calibration.md")->required()->check(CLI::ExistingFile);
+    calibrate->add_option("--set", cal_sets, "override a key of the campaign file (TOML value syntax; repeatable)");
+    calibrate->add_option("--out", cal_out, "output directory (default out/<campaign.name>)");
+    calibrate->add_option("--jobs", cal_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::PositiveNumber);
+    calibrate->add_option("--scheduler", cal_scheduler, "where runs go: local (processes on this machine)")->check(CLI::IsMember({"local"}));
+    calibrate->add_flag("--resume", cal_resume, "continue a campaign from its run cache (refused when there is none)");
+    calibrate->add_flag("--quiet", cal_quiet, "no progress lines on stderr");
+
 #ifdef TABOR_HAVE_VERIFY
     std::vector<std::string> verify_cases;
     bool verify_quick = false, verify_list = false;
@@ -386,6 +450,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet, strict, seeds);
     if (*contact) return cmd_contact(co);
     if (*report) return cmd_report(report_dir);
+    if (*calibrate) return cmd_calibrate(cal_file, cal_sets, cal_out, cal_jobs, cal_resume, cal_quiet);
     if (*fem) return cmd_fem(fem_file, fem_sets, fem_out, fem_quiet);
 #ifdef TABOR_HAVE_VERIFY
     if (*verify) {

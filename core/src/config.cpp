@@ -129,6 +129,12 @@ const toml::node* TableReader::get(const std::string& key) const {
 
 bool TableReader::has(const std::string& key) const { return table_->get(key) != nullptr; }
 
+std::vector<std::string> TableReader::keys() const {
+    std::vector<std::string> k;
+    for (const auto& [name, node] : *table_) k.emplace_back(name.str());
+    return k;
+}
+
 int TableReader::line_of(const std::string& key) const {
     const toml::node* n = table_->get(key);
     if (n && n->source().begin.line > 0) return static_cast<int>(n->source().begin.line);

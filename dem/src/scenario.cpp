@@ -397,10 +397,10 @@ std::string toml_text(const toml::table& t) {
 /// (a later table refers to names an earlier one defined).
 class ScenarioReader {
 public:
-    ScenarioReader(const std::string& path, const std::vector<std::string>& overrides, const ScenarioPlugins& plugins)
-        : path(path), plugins(plugins), root_table(parse_config_file(path, overrides)), root(root_table, path), sc(std::make_unique<Scenario>()),
+    ScenarioReader(const std::string& file, const std::vector<std::string>& overrides, const ScenarioPlugins& extensions)
+        : path(file), plugins(extensions), root_table(parse_config_file(file, overrides)), root(root_table, file), sc(std::make_unique<Scenario>()),
           sim(sc->sim) {
-        sc->file = path;
+        sc->file = file;
         sc->effective_config = toml_text(root_table);
     }
 

@@ -51,7 +51,9 @@ nlohmann::json run_preset(const std::string& rel, const std::vector<std::string>
     if (!figure_key.empty()) {
         EXPECT_FALSE(s.contains(figure_key));
         EXPECT_EQ(r.figures.size(), 1u);
-        if (!r.figures.empty()) EXPECT_EQ(r.figures[0].summary_key, figure_key);
+        if (!r.figures.empty()) {
+            EXPECT_EQ(r.figures[0].summary_key, figure_key);
+        }
     }
     return s;
 }

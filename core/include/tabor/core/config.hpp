@@ -37,6 +37,8 @@ public:
     TableReader(const toml::table& table, std::string file);  ///< the root table
 
     bool has(const std::string& key) const;
+    /// The table's keys, in the file's order (a key is marked read only when read).
+    std::vector<std::string> keys() const;
 
     double number(const std::string& key) const;  ///< required
     double number(const std::string& key, double fallback) const;

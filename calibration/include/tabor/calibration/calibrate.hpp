@@ -1,0 +1,30 @@
+// Tabor calibration — a campaign from design to calibration.json: waves of runs, one emulator
+// per observable, history matching per observable and jointly, refocusing inside the current
+// non-implausible set.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tabor/calibration/campaign.hpp"
+#include "tabor/calibration/runner.hpp"
+
+namespace tabor::calibration {
+
+struct CalibrateOptions {
+    std::filesystem::path out_dir = "out/calibration";
+    int jobs = 1;
+    RunFunction run = run_scenario_request;  ///< what runs one request (tests: analytic functions)
+    bool progress = true;                    ///< a progress line with ETA on stderr
+};
+
+/// Run (or resume) the campaign and write OUT/calibration.json (atomically, at the end of each
+/// wave). Returns what it wrote. Throws ConfigError for a request that the scenario reader
+/// refuses (before any run), std::runtime_error if an emulator cannot be built (fewer than 3 design
+/// points with a readout for some observable: it says which and why).
+nlohmann::json calibrate(const Campaign& campaign, const CalibrateOptions& options);
+
+}  // namespace tabor::calibration

@@ -1,0 +1,470 @@
+// A campaign from design to calibration.json (calibrate.hpp).
+#include "tabor/calibration/calibrate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "tabor/calibration/design.hpp"
+#include "tabor/calibration/emulator.hpp"
+#include "tabor/calibration/history_matching.hpp"
+#include "tabor/core/files.hpp"
+#include "tabor/core/stderr_log.hpp"
+
+namespace tabor::calibration {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::map<std::string, double> values_of(const Campaign& c, const std::vector<double>& u) {
+    std::map<std::string, double> v;
+    for (std::size_t k = 0; k < c.parameters.size(); ++k) v[c.parameters[k].name] = c.parameters[k].scale.to_value(u[k]);
+    return v;
+}
+
+nlohmann::json values_json(const Campaign& c, const std::vector<double>& u) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [k, v] : values_of(c, u)) j[k] = v;
+    return j;
+}
+
+/// The requests of design points [first, end): for each observable and seed, the observable's
+/// preset with its overrides, each parameter's key paths set to its value, the observable's own
+/// overrides and run.seed. `index[p][o][s]` is the request of point p, observable o, seed s.
+std::vector<RunRequest> requests_for(const Campaign& c, const std::vector<std::vector<double>>& points,
+                                     std::vector<std::vector<std::vector<std::size_t>>>& index) {
+    std::vector<RunRequest> out;
+    index.assign(points.size(), {});
+    for (std::size_t p = 0; p < points.size(); ++p) {
+        const std::map<std::string, double> values = values_of(c, points[p]);
+        index[p].resize(c.observables.size());
+        for (std::size_t o = 0; o < c.observables.size(); ++o) {
+            const Observable& ob = c.observables[o];
+            const Preset& pr = c.preset(ob.preset);
+            for (int s = 0; s < ob.seeds; ++s) {
+                RunRequest r;
+                r.preset = pr.name;
+                r.file = pr.file;
+                r.overrides = pr.overrides;
+                for (const Parameter& par : c.parameters)
+                    for (const std::string& key : par.sets.at(pr.name)) r.overrides.push_back(fmt::format("{}={:.17g}", key, values.at(par.name)));
+                r.overrides.insert(r.overrides.end(), ob.overrides.begin(), ob.overrides.end());
+                r.seed = c.design.seed + static_cast<std::uint64_t>(s);
+                r.overrides.push_back(fmt::format("run.seed={}", r.seed));
+                r.parameters = values;
+                r.threads = c.run.threads_per_run;
+                r.key = resolve_key(r);
+                index[p][o].push_back(out.size());
+                out.push_back(std::move(r));
+            }
+        }
+    }
+    return out;
+}
+
+/// The observable's value in a run's record, or the reason there is none.
+std::optional<double> observed(const Observable& ob, const RunRecord& rec, std::string& why) {
+    if (rec.status != "finished") {
+        why = "run failed: " + rec.reason;
+        return std::nullopt;
+    }
+    const nlohmann::json& r = rec.readout;
+    if (r.contains("heap_ok") && r["heap_ok"].is_boolean() && !r["heap_ok"].get<bool>()) {
+        why = "no heap: " + r.value("heap_failure", std::string("heap_ok = false"));
+        return std::nullopt;
+    }
+    if (!r.contains(ob.readout) || !r[ob.readout].is_number()) {
+        why = fmt::format("no {} in the readout", ob.readout);
+        if (r.contains("plateau_failure") && r["plateau_failure"].is_string()) why += " (" + r["plateau_failure"].get<std::string>() + ")";
+        if (r.contains("readout_error") && r["readout_error"].is_string()) why += " (" + r["readout_error"].get<std::string>() + ")";
+        return std::nullopt;
+    }
+    const double v = r[ob.readout].get<double>();
+    if (!std::isfinite(v)) {
+        why = fmt::format("{} is not finite", ob.readout);
+        return std::nullopt;
+    }
+    return ob.transform == Observable::Transform::one_minus ? 1.0 - v : v;
+}
+
+/// One observable over the design: per point the seed values, their mean and the variance of the
+/// mean (the nugget); the points without a readout and why.
+struct ObservableData {
+    TrainingSet train;
+    std::vector<std::size_t> with, without;            ///< design point indices
+    std::vector<std::vector<double>> seed_values;       ///< per design point (empty: none)
+    std::map<std::string, int> reasons;                 ///< why points have no readout, with counts
+    double pooled_seed_variance = std::numeric_limits<double>::quiet_NaN();
+};
+
+ObservableData assemble(const Campaign& c, std::size_t o, const std::vector<std::vector<double>>& points,
+                        const std::vector<std::vector<std::vector<std::size_t>>>& index, const std::vector<RunRecord>& records) {
+    const Observable& ob = c.observables[o];
+    ObservableData d;
+    d.seed_values.resize(points.size());
+    double ss = 0.0;
+    int dof = 0;
+    for (std::size_t p = 0; p < points.size(); ++p) {
+        for (std::size_t r : index[p][o]) {
+            std::string why;
+            if (auto v = observed(ob, records[r], why)) d.seed_values[p].push_back(*v);
+            else ++d.reasons[why];
+        }
+        const auto& v = d.seed_values[p];
+        if (v.size() >= 2) {
+            const double m = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+            for (double x : v) ss += (x - m) * (x - m);
+            dof += static_cast<int>(v.size()) - 1;
+        }
+    }
+    // the seed-to-seed variance pooled over all points with two or more seeds
+    if (dof > 0) d.pooled_seed_variance = ss / dof;
+    for (std::size_t p = 0; p < points.size(); ++p) {
+        const auto& v = d.seed_values[p];
+        if (v.empty()) {
+            d.without.push_back(p);
+            continue;
+        }
+        d.with.push_back(p);
+        const double m = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+        d.train.x.push_back(points[p]);
+        d.train.y.push_back(m);
+        // variance of the mean from the pooled scatter (a point's own two seeds estimate it poorly)
+        d.train.noise_variance.push_back(std::isfinite(d.pooled_seed_variance) ? d.pooled_seed_variance / static_cast<double>(v.size()) : 0.0);
+    }
+    if (!std::isfinite(d.pooled_seed_variance)) {
+        // one seed per point: no scatter measured; a small nugget (1e-6 of the variance of y) keeps the
+        // emulator well conditioned, and calibration.json says the scatter was not measured
+        double my = 0.0, vy = 0.0;
+        for (double y : d.train.y) my += y;
+        my /= std::max<std::size_t>(1, d.train.y.size());
+        for (double y : d.train.y) vy += (y - my) * (y - my);
+        vy /= std::max<std::size_t>(1, d.train.y.size());
+        for (double& n : d.train.noise_variance) n = 1e-6 * std::max(vy, 1e-300);
+    }
+    return d;
+}
+
+double squared_distance(const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+    return s;
+}
+
+/// For each candidate, whether its nearest design point had no readout for the observable: the
+/// region that cannot match (a heap that built a column, a bed that fell apart), ruled out.
+std::vector<char> no_readout_region(const std::vector<std::vector<double>>& candidates, const std::vector<std::vector<double>>& points,
+                                    const ObservableData& d) {
+    std::vector<char> out(candidates.size(), 0);
+    if (d.without.empty()) return out;
+    std::vector<char> bad(points.size(), 0);
+    for (std::size_t p : d.without) bad[p] = 1;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+        double best = kInf;
+        std::size_t arg = 0;
+        for (std::size_t p = 0; p < points.size(); ++p) {
+            const double s = squared_distance(candidates[k], points[p]);
+            if (s < best) { best = s; arg = p; }
+        }
+        out[k] = bad[arg];
+    }
+    return out;
+}
+
+/// Pairs (p0, p1) where the emulator mean of an observable crosses its target, for two
+/// parameters: the curve of parameter sets that match it (on an 80 × 200 grid of the unit square).
+/// The value a matched curve follows: the measured value; for an interval its midpoint, for a
+/// one-sided bound the bound.
+double matched_target(const Measurement& m) {
+    if (!m.interval) return m.value;
+    return std::isfinite(m.lower) && std::isfinite(m.upper) ? 0.5 * (m.lower + m.upper) : (std::isfinite(m.lower) ? m.lower : m.upper);
+}
+
+nlohmann::json matched_curve(const Campaign& c, const Emulator& e, const Measurement& m) {
+    nlohmann::json curve = nlohmann::json::array();
+    if (c.parameters.size() != 2) return curve;
+    const double target = matched_target(m);
+    constexpr int n0 = 80, n1 = 200;
+    std::vector<std::vector<double>> grid;
+    grid.reserve(n0 * n1);
+    for (int i = 0; i < n0; ++i)
+        for (int j = 0; j < n1; ++j) grid.push_back({(i + 0.5) / n0, j / (n1 - 1.0)});
+    const std::vector<Prediction> pr = e.predict(grid);
+    for (int i = 0; i < n0; ++i)
+        for (int j = 1; j < n1; ++j) {
+            const double a = pr[i * n1 + j - 1].mean - target, b = pr[i * n1 + j].mean - target;
+            if ((a < 0) == (b < 0)) continue;
+            const double u1 = (j - 1 + a / (a - b)) / (n1 - 1.0);
+            const double u0 = (i + 0.5) / n0;
+            curve.push_back({c.parameters[0].scale.to_value(u0), c.parameters[1].scale.to_value(u1)});
+        }
+    return curve;
+}
+
+nlohmann::json measurement_json(const Measurement& m) {
+    nlohmann::json j;
+    if (m.interval) {
+        j["lower"] = std::isfinite(m.lower) ? nlohmann::json(m.lower) : nlohmann::json(nullptr);
+        j["upper"] = std::isfinite(m.upper) ? nlohmann::json(m.upper) : nlohmann::json(nullptr);
+    } else {
+        j["value"] = m.value;
+        j["sd"] = m.sd;
+    }
+    j["discrepancy_sd"] = m.discrepancy_sd;
+    return j;
+}
+
+/// The progress line: wave, runs done of this wave, the campaign's wall time and an ETA from the
+/// mean wall time of the runs done so far divided by the jobs.
+class Progress {
+public:
+    Progress(bool on, int jobs) : on_(on), jobs_(std::max(1, jobs)), t0_(std::chrono::steady_clock::now()) {}
+    void operator()(int wave, int waves, std::size_t done, std::size_t total, const RunRecord& r) {
+        run_wall_ += r.wall_time_s;
+        ++runs_;
+        if (!on_) return;
+        const double mean = run_wall_ / static_cast<double>(runs_);
+        const double eta = mean * static_cast<double>(total - done) / jobs_;
+        eprint("tabor calibrate: wave {}/{}: run {}/{} {} ({:.0f} s), {:.0f} s so far, wave ETA {:.0f} s\n", wave, waves, done, total, r.status,
+               r.wall_time_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(), eta);
+    }
+
+private:
+    bool on_;
+    int jobs_;
+    std::chrono::steady_clock::time_point t0_;
+    double run_wall_ = 0.0;
+    std::size_t runs_ = 0;
+};
+
+/// New design points inside `pool` (candidate indices): greedily the candidate with the largest
+/// score Σ_i v_i/(v_i + σ_i²) (how much the emulators are unsure relative to what matters), at
+/// least `spacing` (unit-cube distance) from every design point and from the points chosen.
+std::vector<std::vector<double>> refocus(const std::vector<std::vector<double>>& candidates, const std::vector<std::size_t>& pool,
+                                         const std::vector<double>& score, const std::vector<std::vector<double>>& design, int n, double spacing) {
+    std::vector<std::vector<double>> chosen;
+    std::vector<std::size_t> order = pool;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+    for (double sp = spacing; static_cast<int>(chosen.size()) < n && sp > 1e-6; sp *= 0.5) {
+        for (std::size_t k : order) {
+            if (static_cast<int>(chosen.size()) >= n) break;
+            const auto far = [&](const std::vector<double>& q) { return squared_distance(candidates[k], q) >= sp * sp; };
+            if (std::all_of(design.begin(), design.end(), far) && std::all_of(chosen.begin(), chosen.end(), far)) chosen.push_back(candidates[k]);
+        }
+    }
+    return chosen;
+}
+
+}  // namespace
+
+nlohmann::json calibrate(const Campaign& c, const CalibrateOptions& opt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t dim = c.parameters.size(), nobs = c.observables.size();
+    const RunCache cache(c.run.cache_dir.empty() ? opt.out_dir / "cache" : c.run.cache_dir);
+    cache.clean_work();
+    Progress progress(opt.progress, opt.jobs);
+
+    // ---- the initial design, the candidates on which implausibility is judged ------------------
+    std::vector<std::vector<double>> points = c.design.kind == DesignOptions::Kind::sobol
+                                                  ? sobol_points(static_cast<std::size_t>(c.design.initial_points), dim)
+                                                  : optimal_lhs(static_cast<std::size_t>(c.design.initial_points), dim, c.design.seed);
+    std::vector<int> point_wave(points.size(), 0);
+    const std::vector<std::vector<double>> candidates = sobol_points(static_cast<std::size_t>(c.design.candidates), dim, 4096);
+    const double spacing = 0.5 / std::pow(static_cast<double>(c.design.initial_points), 1.0 / static_cast<double>(dim));
+
+    nlohmann::json waves = nlohmann::json::array();
+    ExecutionStats stats;
+    nlohmann::json result;
+    for (int wave = 0; wave <= c.design.waves; ++wave) {
+        // ---- runs: every point × observable × seed, cached ----------------------------------------
+        std::vector<std::vector<std::vector<std::size_t>>> index;
+        const std::vector<RunRequest> requests = requests_for(c, points, index);
+        const std::size_t cached_before = stats.cached, ran_before = stats.ran;
+        const std::vector<RunRecord> records =
+            execute(requests, cache, opt.jobs, opt.run,
+                    [&](std::size_t done, std::size_t total, const RunRecord& r) { progress(wave, c.design.waves, done, total, r); }, stats);
+
+        // ---- emulators, validation, implausibility -------------------------------------------------
+        std::vector<ObservableData> data;
+        std::vector<Emulator> emulators;
+        std::vector<LooValidation> loo;
+        std::vector<std::vector<double>> implaus(nobs, std::vector<double>(candidates.size(), 0.0));
+        std::vector<std::vector<Prediction>> preds(nobs);
+        std::vector<std::vector<char>> failed_region(nobs);
+        for (std::size_t o = 0; o < nobs; ++o) {
+            data.push_back(assemble(c, o, points, index, records));
+            const ObservableData& d = data.back();
+            if (d.train.x.size() < 3)
+                throw std::runtime_error(fmt::format("calibration: observable '{}' has a readout at only {} of {} design points (at least 3 "
+                                                     "needed for its emulator); reasons: {}",
+                                                     c.observables[o].name, d.train.x.size(), points.size(), nlohmann::json(d.reasons).dump()));
+            emulators.push_back(Emulator::fit(d.train));
+            loo.push_back(emulators.back().leave_one_out());
+            preds[o] = emulators.back().predict(candidates);
+            failed_region[o] = no_readout_region(candidates, points, d);
+            for (std::size_t k = 0; k < candidates.size(); ++k)
+                implaus[o][k] = failed_region[o][k] ? kInf : implausibility(c.observables[o].measurement, preds[o][k]);
+        }
+        std::vector<double> joint(candidates.size());
+        for (std::size_t k = 0; k < candidates.size(); ++k) {
+            std::vector<double> per(nobs);
+            for (std::size_t o = 0; o < nobs; ++o) per[o] = implaus[o][k];
+            joint[k] = joint_implausibility(per, c.design.joint_rule);
+        }
+
+        // ---- this wave's result -------------------------------------------------------------------
+        const auto nroy = [&](const std::vector<double>& I) {
+            std::vector<std::size_t> v;
+            for (std::size_t k = 0; k < I.size(); ++k)
+                if (I[k] <= kImplausibilityCutoff) v.push_back(k);
+            return v;
+        };
+        const auto samples = [&](const std::vector<std::size_t>& idx) {
+            nlohmann::json s = nlohmann::json::array();
+            const std::size_t step = std::max<std::size_t>(1, idx.size() / 500);  // at most ~500 listed
+            for (std::size_t i = 0; i < idx.size(); i += step) {
+                nlohmann::json row = nlohmann::json::array();
+                for (std::size_t q = 0; q < dim; ++q) row.push_back(c.parameters[q].scale.to_value(candidates[idx[i]][q]));
+                s.push_back(row);
+            }
+            return s;
+        };
+        result = nlohmann::json::object();
+        result["tabor_version"] = TABOR_VERSION;
+        result["campaign"] = c.name;
+        result["campaign_file"] = c.file;
+        nlohmann::json params = nlohmann::json::array();
+        for (const Parameter& p : c.parameters) params.push_back({{"name", p.name}, {"min", p.scale.lo}, {"max", p.scale.hi}, {"scale", p.scale.log ? "log" : "linear"}});
+        result["parameters"] = params;  // the order of every row of values below
+        result["implausibility_cutoff"] = kImplausibilityCutoff;
+        result["joint_rule"] = c.design.joint_rule == JointRule::max ? "max" : "second_max";
+        result["candidates"] = candidates.size();
+        nlohmann::json obs = nlohmann::json::array();
+        std::vector<std::vector<std::size_t>> nroy_sets(nobs);
+        bool all_trusted = true;
+        for (std::size_t o = 0; o < nobs; ++o) {
+            const Observable& ob = c.observables[o];
+            const ObservableData& d = data[o];
+            nroy_sets[o] = nroy(implaus[o]);
+            nlohmann::json e;
+            e["name"] = ob.name;
+            e["preset"] = ob.preset;
+            e["readout"] = ob.readout;
+            e["transform"] = ob.transform == Observable::Transform::one_minus ? "one_minus" : "identity";
+            e["measurement"] = measurement_json(ob.measurement);
+            e["seeds"] = ob.seeds;
+            e["design_points_with_readout"] = d.with.size();
+            e["design_points_without_readout"] = d.without.size();
+            e["no_readout_reasons"] = d.reasons;
+            e["seed_scatter_sd"] = std::isfinite(d.pooled_seed_variance) ? nlohmann::json(std::sqrt(d.pooled_seed_variance)) : nlohmann::json(nullptr);
+            e["emulator"] = emulators[o].describe();
+            e["loo"] = {{"standardised_errors", loo[o].standardised_errors}, {"coverage_2sigma", loo[o].coverage_2sigma},
+                        {"rmse", loo[o].rmse}, {"max_abs_standardised", loo[o].max_abs_standardised}, {"passed", loo[o].passed}};
+            all_trusted = all_trusted && loo[o].passed;
+            e["non_implausible_fraction"] = static_cast<double>(nroy_sets[o].size()) / static_cast<double>(candidates.size());
+            e["no_readout_fraction"] = static_cast<double>(std::count(failed_region[o].begin(), failed_region[o].end(), 1)) / static_cast<double>(candidates.size());
+            e["non_implausible_samples"] = samples(nroy_sets[o]);
+            e["matched_curve"] = matched_curve(c, emulators[o], ob.measurement);
+            e["matched_target"] = matched_target(ob.measurement);
+            obs.push_back(e);
+        }
+        result["observables"] = obs;
+        // pairwise: the fraction of the candidates non-implausible for both
+        nlohmann::json pairs = nlohmann::json::array();
+        for (std::size_t a = 0; a < nobs; ++a)
+            for (std::size_t b = a + 1; b < nobs; ++b) {
+                std::size_t both = 0;
+                for (std::size_t k = 0; k < candidates.size(); ++k) both += implaus[a][k] <= kImplausibilityCutoff && implaus[b][k] <= kImplausibilityCutoff;
+                pairs.push_back({{"observables", {c.observables[a].name, c.observables[b].name}},
+                                 {"non_implausible_fraction", static_cast<double>(both) / static_cast<double>(candidates.size())}});
+            }
+        result["pairs"] = pairs;
+        const std::vector<std::size_t> joint_set = nroy(joint);
+        std::vector<std::size_t> order(candidates.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return joint[a] < joint[b]; });
+        nlohmann::json best = nlohmann::json::array();
+        for (std::size_t i = 0; i < std::min<std::size_t>(5, order.size()); ++i) {
+            const std::size_t k = order[i];
+            nlohmann::json per = nlohmann::json::object(), mean = nlohmann::json::object();
+            for (std::size_t o = 0; o < nobs; ++o) {
+                per[c.observables[o].name] = std::isfinite(implaus[o][k]) ? nlohmann::json(implaus[o][k]) : nlohmann::json("no readout");
+                mean[c.observables[o].name] = {{"mean", preds[o][k].mean}, {"sd", std::sqrt(std::max(0.0, preds[o][k].variance))}};
+            }
+            best.push_back({{"parameters", values_json(c, candidates[k])}, {"joint_implausibility", joint[k]}, {"implausibility", per}, {"emulated", mean}});
+        }
+        result["joint"] = {{"non_implausible_fraction", static_cast<double>(joint_set.size()) / static_cast<double>(candidates.size())},
+                           {"non_implausible_samples", samples(joint_set)},
+                           {"empty", joint_set.empty()},
+                           {"min_implausibility", std::isfinite(joint[order.front()]) ? nlohmann::json(joint[order.front()]) : nlohmann::json(nullptr)},
+                           {"argmin", values_json(c, candidates[order.front()])},
+                           {"best", best}};
+        result["emulators_trusted"] = all_trusted;
+        nlohmann::json design = nlohmann::json::array();
+        for (std::size_t p = 0; p < points.size(); ++p) {
+            nlohmann::json per = nlohmann::json::object();
+            for (std::size_t o = 0; o < nobs; ++o) per[c.observables[o].name] = data[o].seed_values[p];
+            design.push_back({{"wave", point_wave[p]}, {"unit", points[p]}, {"parameters", values_json(c, points[p])}, {"observed", per}});
+        }
+        result["design_points"] = design;
+        waves.push_back({{"wave", wave},
+                         {"design_points", points.size()},
+                         {"runs_new", stats.ran - ran_before},
+                         {"runs_cached", stats.cached - cached_before},
+                         {"joint_non_implausible_fraction", static_cast<double>(joint_set.size()) / static_cast<double>(candidates.size())},
+                         {"emulators_trusted", all_trusted}});
+        result["waves"] = waves;
+        std::size_t finished = 0, failed = 0;
+        std::set<std::string> keys;
+        for (const RunRecord& r : records)
+            if (keys.insert(r.key).second) (r.status == "finished" ? finished : failed)++;
+        result["runs"] = {{"distinct", keys.size()}, {"finished", finished}, {"failed", failed}, {"ran_by_this_invocation", stats.ran},
+                          {"reused_from_cache", stats.cached}, {"run_wall_time_s_this_invocation", stats.wall_time_s},
+                          {"run_cpu_time_s_this_invocation", stats.cpu_time_s}, {"jobs", opt.jobs}};
+        result["wall_time_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        result["cache_dir"] = cache.dir().string();
+        std::filesystem::create_directories(opt.out_dir);
+        write_text_file_atomic(opt.out_dir / "calibration.json", result.dump(1) + "\n");
+        if (wave == c.design.waves) break;
+
+        // ---- refocus: new points where the emulators are least sure, inside the current set --------
+        // (the joint set if non-empty, else the union of the observables' sets, else everywhere; an
+        // emulator that failed its own validation gets its points anywhere it is unsure)
+        std::vector<std::size_t> pool = joint_set;
+        if (!all_trusted) {
+            pool.clear();
+        } else if (pool.empty()) {
+            std::set<std::size_t> u;
+            for (std::size_t o = 0; o < nobs; ++o) u.insert(nroy_sets[o].begin(), nroy_sets[o].end());
+            pool.assign(u.begin(), u.end());
+        }
+        if (pool.empty()) {
+            pool.resize(candidates.size());
+            std::iota(pool.begin(), pool.end(), 0);
+        }
+        std::vector<double> score(candidates.size(), 0.0);
+        for (std::size_t o = 0; o < nobs; ++o) {
+            const Measurement& m = c.observables[o].measurement;
+            const double s2 = m.interval ? 0.0 : m.sd * m.sd;
+            for (std::size_t k = 0; k < candidates.size(); ++k) {
+                const double v = preds[o][k].variance;
+                score[k] += v / (v + s2 + m.discrepancy_sd * m.discrepancy_sd + 1e-300);
+            }
+        }
+        for (const auto& q : refocus(candidates, pool, score, points, c.design.points_per_wave, spacing)) {
+            points.push_back(q);
+            point_wave.push_back(wave + 1);
+        }
+    }
+    return result;
+}
+
+}  // namespace tabor::calibration

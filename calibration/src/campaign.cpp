@@ -1,0 +1,158 @@
+// Reading a campaign file (campaign.hpp). Every key is validated and every unknown key refused.
+#include "tabor/calibration/campaign.hpp"
+
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "tabor/core/config.hpp"
+
+namespace tabor::calibration {
+
+namespace {
+
+Preset read_preset(const TableReader& t, const std::filesystem::path& dir) {
+    Preset p;
+    p.name = t.string("name");
+    const std::string f = t.string("file");
+    p.file = std::filesystem::absolute(dir / f).lexically_normal();
+    if (!std::filesystem::is_regular_file(p.file)) t.fail("file", "a scenario file (relative to the campaign file)", "\"" + f + "\" (not found)");
+    p.overrides = t.strings("overrides", {});
+    t.finish();
+    return p;
+}
+
+Parameter read_parameter(const TableReader& t, const std::set<std::string>& presets) {
+    Parameter p;
+    p.name = t.string("name");
+    p.scale.lo = t.number("min");
+    p.scale.hi = t.number("max");
+    p.scale.log = t.choice("scale", {"linear", "log"}, std::string("linear")) == "log";
+    if (!(std::isfinite(p.scale.lo) && std::isfinite(p.scale.hi))) t.fail("max", "finite min and max", "a non-finite bound");
+    if (!(p.scale.hi > p.scale.lo)) t.fail("max", fmt::format("max > min (a non-empty range; min = {:g})", p.scale.lo), fmt::format("{:g}", p.scale.hi));
+    if (p.scale.log && !(p.scale.lo > 0.0))
+        t.fail("min", "min > 0 for scale = \"log\"", fmt::format("{:g}", p.scale.lo));
+    const TableReader sets = t.table("sets");
+    for (const std::string& preset : sets.keys()) {
+        if (!presets.count(preset)) sets.fail(preset, "the name of a [[presets]] entry", "\"" + preset + "\"");
+        std::vector<std::string> keys = sets.strings(preset, {});
+        if (keys.empty()) sets.fail(preset, "a non-empty array of key paths (e.g. [\"interactions.0.rolling_friction\"])", "[]");
+        for (const std::string& k : keys)
+            if (k.empty() || k.find('=') != std::string::npos) sets.fail(preset, "key paths such as \"interactions.0.rolling_friction\" (no value)", "\"" + k + "\"");
+        p.sets[preset] = std::move(keys);
+    }
+    sets.finish();
+    if (p.sets.empty()) t.fail("sets", "at least one preset = [key paths] entry", "none");
+    t.finish();
+    return p;
+}
+
+Observable read_observable(const TableReader& t, const std::set<std::string>& presets) {
+    Observable o;
+    o.name = t.string("name");
+    o.preset = t.string("preset");
+    if (!presets.count(o.preset)) t.fail("preset", "the name of a [[presets]] entry", "\"" + o.preset + "\"");
+    o.readout = t.string("readout");
+    if (o.readout.empty()) t.fail("readout", "a key of the preset's summary (e.g. \"angle_of_repose_deg\")", "\"\"");
+    o.transform = t.choice("transform", {"identity", "one_minus"}, std::string("identity")) == "one_minus" ? Observable::Transform::one_minus
+                                                                                                        : Observable::Transform::identity;
+    Measurement& m = o.measurement;
+    const bool has_value = t.has("value"), has_bound = t.has("lower") || t.has("upper");
+    if (has_value == has_bound) t.fail(has_value ? "lower" : "value", "either value (with sd) or an interval (lower and/or upper)", has_value ? "both" : "neither");
+    if (has_value) {
+        m.value = t.number("value");
+        m.sd = t.positive("sd");
+    } else {
+        m.interval = true;
+        if (t.has("lower")) m.lower = t.number("lower");
+        if (t.has("upper")) m.upper = t.number("upper");
+        if (!(m.upper > m.lower)) t.fail("upper", fmt::format("upper > lower (lower = {:g})", m.lower), fmt::format("{:g}", m.upper));
+    }
+    m.discrepancy_sd = t.non_negative("discrepancy_sd", 0.0);
+    const std::int64_t seeds = t.integer("seeds", 1);
+    if (seeds < 1 || seeds > 1000) t.fail("seeds", "an integer in [1, 1000]", std::to_string(seeds));
+    o.seeds = static_cast<int>(seeds);
+    o.overrides = t.strings("overrides", {});
+    t.finish();
+    return o;
+}
+
+DesignOptions read_design(const TableReader& t) {
+    DesignOptions d;
+    d.kind = t.choice("kind", {"sobol", "lhs"}, std::string("sobol")) == "lhs" ? DesignOptions::Kind::lhs : DesignOptions::Kind::sobol;
+    auto count = [&](const char* key, int fallback, int lo, int hi) {
+        const std::int64_t v = t.integer(key, fallback);
+        if (v < lo || v > hi) t.fail(key, fmt::format("an integer in [{}, {}]", lo, hi), std::to_string(v));
+        return static_cast<int>(v);
+    };
+    d.initial_points = count("initial_points", d.initial_points, 3, 100000);
+    d.waves = count("waves", d.waves, 0, 100);
+    d.points_per_wave = count("points_per_wave", d.points_per_wave, 1, 100000);
+    d.candidates = count("candidates", d.candidates, 100, 10000000);
+    const std::int64_t seed = t.integer("seed", 1);
+    if (seed < 0) t.fail("seed", "an integer >= 0", std::to_string(seed));
+    d.seed = static_cast<std::uint64_t>(seed);
+    d.joint_rule = t.choice("joint_rule", {"max", "second_max"}, std::string("max")) == "max" ? JointRule::max : JointRule::second_max;
+    t.finish();
+    return d;
+}
+
+}  // namespace
+
+const Preset& Campaign::preset(const std::string& n) const {
+    for (const Preset& p : presets)
+        if (p.name == n) return p;
+    throw std::out_of_range("campaign: no preset '" + n + "'");
+}
+
+Campaign load_campaign(const std::string& path, const std::vector<std::string>& overrides) {
+    const toml::table root_table = parse_config_file(path, overrides);
+    const TableReader root(root_table, path);
+    const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+    Campaign c;
+    c.file = path;
+    {
+        const TableReader t = root.table("campaign");
+        c.name = t.string("name", std::filesystem::path(path).stem().string());
+        t.finish();
+    }
+    std::set<std::string> preset_names;
+    for (const TableReader& t : root.tables("presets")) {
+        Preset p = read_preset(t, dir);
+        if (!preset_names.insert(p.name).second) t.fail("name", "a unique preset name", "\"" + p.name + "\" again");
+        c.presets.push_back(std::move(p));
+    }
+    if (c.presets.empty()) root.fail("presets", "at least one [[presets]] entry (name, file)", "none");
+    std::set<std::string> names;
+    for (const TableReader& t : root.tables("parameters")) {
+        Parameter p = read_parameter(t, preset_names);
+        if (!names.insert(p.name).second) t.fail("name", "a unique parameter name", "\"" + p.name + "\" again");
+        c.parameters.push_back(std::move(p));
+    }
+    if (c.parameters.empty()) root.fail("parameters", "at least one [[parameters]] entry", "none");
+    std::set<std::string> obs_names;
+    for (const TableReader& t : root.tables("observables")) {
+        Observable o = read_observable(t, preset_names);
+        if (!obs_names.insert(o.name).second) t.fail("name", "a unique observable name", "\"" + o.name + "\" again");
+        // every parameter must act on every preset an observable runs
+        for (const Parameter& p : c.parameters)
+            if (!p.sets.count(o.preset))
+                t.fail("preset", fmt::format("a preset that parameter '{}' sets (its sets: add {} = [key paths])", p.name, o.preset),
+                       "\"" + o.preset + "\"");
+        c.observables.push_back(std::move(o));
+    }
+    if (c.observables.empty()) root.fail("observables", "at least one [[observables]] entry", "none");
+    if (auto t = root.optional_table("design")) c.design = read_design(*t);
+    if (auto t = root.optional_table("run")) {
+        if (t->has("cache_dir")) c.run.cache_dir = std::filesystem::absolute(dir / t->string("cache_dir")).lexically_normal();
+        const std::int64_t th = t->integer("threads_per_run", 1);
+        if (th < 1 || th > 1024) t->fail("threads_per_run", "an integer in [1, 1024]", std::to_string(th));
+        c.run.threads_per_run = static_cast<int>(th);
+        t->finish();
+    }
+    root.finish();
+    return c;
+}
+
+}  // namespace tabor::calibration
