@@ -12,6 +12,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <thread>
 
@@ -238,4 +239,49 @@ TEST(Calibrate, ShippedPa6CampaignLoadsAndItsRunsResolve) {
         r.overrides.insert(r.overrides.end(), o.overrides.begin(), o.overrides.end());
         EXPECT_EQ(tc::resolve_key(r).size(), 16u) << o.name;
     }
+}
+
+// Parameter recovery with the DEM: the porosity at 988 Pa of a tiny uniaxial bed at a known
+// rolling friction μ_r* = 3e-3 (one run, seed 1) is the "measurement", with sd 0.01 (about the
+// seed-to-seed scatter of the quick preset's porosity, 0.616–0.633 over seeds 1–3). The campaign
+// over μ_r ∈ [1e-3, 1] (8 Sobol points, the same seed) must keep μ_r* non-implausible (its
+// non-implausible samples bracket it) and rule part of the range out (the measured porosities
+// span 0.49 at μ_r = 1e-3 to 0.54 at 3e-2: more than 3 sd). Real runs through the run API in
+// child processes.
+TEST(Calibrate, DemParameterRecoveryKeepsTheTrueRollingFrictionNonImplausible) {
+    const fs::path out = temp_dir("dem_recovery");
+    const fs::path fixture = tabor::test::fixture_path("calibration/dem_recovery.toml");
+    tc::Campaign c = tc::load_campaign(fixture.string());
+    const double mu_true = 3e-3;
+    tc::RunRequest truth;
+    truth.preset = "tiny_uniaxial";
+    truth.file = c.presets[0].file;
+    truth.overrides = c.presets[0].overrides;
+    truth.overrides.push_back("interactions.0.rolling_friction=0.003");
+    truth.overrides.push_back("run.seed=1");
+    truth.key = tc::resolve_key(truth);
+    const tc::RunRecord t = tc::run_scenario_request(truth, out / "truth");
+    ASSERT_EQ(t.status, "finished") << t.reason;
+    const double porosity = t.readout.at("porosity_at_consolidation").get<double>();
+    c = tc::load_campaign(fixture.string(), {"observables.0.value=" + std::to_string(porosity)});
+    tc::CalibrateOptions o;
+    o.out_dir = out / "campaign";
+    o.jobs = 2;
+    o.progress = false;
+    const nlohmann::json j = tc::calibrate(c, o);
+    const auto& samples = j["observables"][0]["non_implausible_samples"];
+    ASSERT_FALSE(samples.empty()) << j["observables"][0].dump();
+    double lo = 1e9, hi = 0;
+    for (const auto& s : samples) {
+        lo = std::min(lo, s[0].get<double>());
+        hi = std::max(hi, s[0].get<double>());
+    }
+    EXPECT_LE(lo, mu_true) << "non-implausible μ_r in [" << lo << ", " << hi << "], porosity " << porosity;
+    EXPECT_GE(hi, mu_true) << "non-implausible μ_r in [" << lo << ", " << hi << "], porosity " << porosity;
+    EXPECT_EQ(j["runs"]["finished"].get<std::size_t>(), 8u);
+    // and the measurement constrains μ_r: part of the range is ruled out
+    const double fraction = j["observables"][0]["non_implausible_fraction"].get<double>();
+    EXPECT_LT(fraction, 0.9) << j["design_points"].dump();
+    std::cout << "non-implausible fraction " << fraction << ", μ_r in [" << lo << ", " << hi << "], porosity at μ_r* " << porosity << "\n";
+    fs::remove_all(out);
 }
