@@ -5,7 +5,7 @@
 //   tabor report DIR
 //   tabor verify [--case NAME]... [--quick] [--out DIR] [--list]
 //   tabor fem FILE [--set k=v]... [--out DIR] [--quiet]   (built with deal.II: TABOR_WITH_FEM)
-//   tabor calibrate CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--scheduler local] [--resume] [--quiet]
+//   tabor calibrate CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--scheduler local|mpi] [--resume] [--quiet]
 //
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
@@ -33,6 +33,7 @@
 #include "tabor/scenarios/drivers.hpp"
 #include "tabor/scenarios/run.hpp"
 #include "tabor/calibration/calibrate.hpp"
+#include "tabor/calibration/mpi_scheduler.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
 #endif
@@ -297,7 +298,8 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
 #endif
 }
 
-int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, bool resume, bool quiet) {
+int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, bool resume, bool quiet,
+                  const std::string& scheduler, int& argc, char**& argv) {
     namespace tc = tabor::calibration;
     std::signal(SIGPIPE, SIG_IGN);
     tc::Campaign campaign;
@@ -316,6 +318,32 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
         eprint("tabor: bad input: --resume: no run cache in {} (a first run needs no --resume)\n", cache.string());
         return 2;
     }
+    // --scheduler mpi: every rank runs this command; rank 0 runs the campaign, the others its runs
+    const bool mpi = scheduler == "mpi";
+    int ranks = 1;
+    if (mpi) {
+        const int rank = tc::mpi_start(argc, argv, ranks);
+        if (rank != 0) {
+            tc::serve_runs(tc::RunCache(cache), tc::run_scenario_request);
+            tc::mpi_stop();
+            return 0;
+        }
+        if (ranks < 2) {
+            eprint("tabor: bad input: --scheduler mpi needs at least 2 ranks (rank 0 coordinates): mpirun -np N tabor calibrate ... with N >= 2\n");
+            tc::mpi_stop();
+            return 2;
+        }
+        opt.executor = tc::execute_on_ranks;
+    }
+    struct Ranks {
+        bool on;
+        ~Ranks() {
+            if (on) {
+                tc::release_ranks();
+                tc::mpi_stop();
+            }
+        }
+    } ranks_guard{mpi};
     nlohmann::json result;
     try {
         result = tc::calibrate(campaign, opt);
@@ -328,6 +356,11 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
     } catch (const std::exception& e) {
         eprint("tabor calibrate: {}\n", e.what());
         return 1;
+    }
+    if (mpi) {  // the ranks are done before the renderer is started (no fork inside MPI)
+        ranks_guard.on = false;
+        tc::release_ranks();
+        tc::mpi_stop();
     }
     if (tabor::cli::run_report_script("render_calibration.py", {opt.out_dir.string()}) != 0)
         eprint("tabor calibrate: rendering calibration.html failed (calibration.json is written)\n");
@@ -425,7 +458,9 @@ int main(int argc, char** argv) {
     calibrate->add_option("--set", cal_sets, "override a key of the campaign file (TOML value syntax; repeatable)");
     calibrate->add_option("--out", cal_out, "output directory (default out/<campaign.name>)");
     calibrate->add_option("--jobs", cal_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::PositiveNumber);
-    calibrate->add_option("--scheduler", cal_scheduler, "where runs go: local (processes on this machine)")->check(CLI::IsMember({"local"}));
+    calibrate->add_option("--scheduler", cal_scheduler, "where runs go: local (processes on this machine, --jobs at a time) or mpi "
+                                                        "(the ranks of mpirun -np N tabor calibrate ...: rank 0 coordinates)")
+        ->check(CLI::IsMember({"local", "mpi"}));
     calibrate->add_flag("--resume", cal_resume, "continue a campaign from its run cache (refused when there is none)");
     calibrate->add_flag("--quiet", cal_quiet, "no progress lines on stderr");
 
@@ -450,7 +485,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet, strict, seeds);
     if (*contact) return cmd_contact(co);
     if (*report) return cmd_report(report_dir);
-    if (*calibrate) return cmd_calibrate(cal_file, cal_sets, cal_out, cal_jobs, cal_resume, cal_quiet);
+    if (*calibrate) return cmd_calibrate(cal_file, cal_sets, cal_out, cal_jobs, cal_resume, cal_quiet, cal_scheduler, argc, argv);
     if (*fem) return cmd_fem(fem_file, fem_sets, fem_out, fem_quiet);
 #ifdef TABOR_HAVE_VERIFY
     if (*verify) {

@@ -288,9 +288,9 @@ nlohmann::json calibrate(const Campaign& c, const CalibrateOptions& opt) {
         std::vector<std::vector<std::vector<std::size_t>>> index;
         const std::vector<RunRequest> requests = requests_for(c, points, index);
         const std::size_t cached_before = stats.cached, ran_before = stats.ran;
+        const auto on_run = [&](std::size_t done, std::size_t total, const RunRecord& r) { progress(wave, c.design.waves, done, total, r); };
         const std::vector<RunRecord> records =
-            execute(requests, cache, opt.jobs, opt.run,
-                    [&](std::size_t done, std::size_t total, const RunRecord& r) { progress(wave, c.design.waves, done, total, r); }, stats);
+            opt.executor ? opt.executor(requests, cache, on_run, stats) : execute(requests, cache, opt.jobs, opt.run, on_run, stats);
 
         // ---- emulators, validation, implausibility -------------------------------------------------
         std::vector<ObservableData> data;

@@ -285,3 +285,23 @@ TEST(Calibrate, DemParameterRecoveryKeepsTheTrueRollingFrictionNonImplausible) {
     std::cout << "non-implausible fraction " << fraction << ", μ_r in [" << lo << ", " << hi << "], porosity at μ_r* " << porosity << "\n";
     fs::remove_all(out);
 }
+
+// --scheduler mpi: the same campaign on 3 MPI ranks (rank 0 coordinates, 2 run) and on 2 local
+// processes gives the same calibration.json (timings aside). Real DEM runs of the tiny bed.
+TEST(Calibrate, MpiRanksGiveTheSameResultAsLocalJobs) {
+    if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin)";
+    const fs::path out = temp_dir("mpi");
+    const std::string campaign = tabor::test::fixture_path("calibration/dem_recovery.toml").string() + " --set design.initial_points=4 --quiet";
+    const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --allow-run-as-root --oversubscribe -np 3 " +
+                            std::string(TABOR_CLI) + " calibrate " + campaign + " --scheduler mpi --out " + (out / "mpi").string() + " > " +
+                            (out / "mpi.log").string() + " 2>&1";
+    const std::string local = std::string(TABOR_CLI) + " calibrate " + campaign + " --jobs 2 --out " + (out / "local").string() + " > " +
+                              (out / "local.log").string() + " 2>&1";
+    ASSERT_EQ(std::system(mpi.c_str()), 0) << tabor::test::read_text(out / "mpi.log");
+    ASSERT_EQ(std::system(local.c_str()), 0) << tabor::test::read_text(out / "local.log");
+    std::ifstream a(out / "mpi" / "calibration.json"), b(out / "local" / "calibration.json");
+    const nlohmann::json ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
+    EXPECT_EQ(ja["runs"]["finished"].get<std::size_t>(), 4u);
+    EXPECT_EQ(without_timing(ja), without_timing(jb));
+    fs::remove_all(out);
+}

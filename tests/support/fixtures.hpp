@@ -21,4 +21,10 @@ inline std::string fixture_text(const std::string& name) {
     return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
+/// The text of any file ("" if it cannot be read): for messages.
+inline std::string read_text(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
 }  // namespace tabor::test

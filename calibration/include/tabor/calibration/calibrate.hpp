@@ -18,6 +18,10 @@ struct CalibrateOptions {
     std::filesystem::path out_dir = "out/calibration";
     int jobs = 1;
     RunFunction run = run_scenario_request;  ///< what runs one request (tests: analytic functions)
+    /// where the runs go: empty for local processes (`jobs` at a time), else e.g. execute_on_ranks
+    std::function<std::vector<RunRecord>(const std::vector<RunRequest>&, const RunCache&,
+                                         const std::function<void(std::size_t, std::size_t, const RunRecord&)>&, ExecutionStats&)>
+        executor;
     bool progress = true;                    ///< a progress line with ETA on stderr
 };
 
