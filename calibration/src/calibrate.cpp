@@ -263,208 +263,257 @@ std::vector<std::vector<double>> refocus(const std::vector<std::vector<double>>&
     return chosen;
 }
 
-}  // namespace
+/// One wave's analysis: per observable its data, emulator, validation, predictions at the
+/// candidates, implausibilities and no-readout region; the joint implausibility.
+struct Analysis {
+    std::vector<ObservableData> data;
+    std::vector<Emulator> emulators;
+    std::vector<LooValidation> loo;
+    std::vector<std::vector<Prediction>> preds;
+    std::vector<std::vector<double>> implaus;
+    std::vector<std::vector<char>> failed_region;
+    std::vector<std::vector<std::size_t>> nroy;  ///< candidate indices with I ≤ 3, per observable
+    std::vector<double> joint;
+    std::vector<std::size_t> joint_set;
+    bool trusted = true;                         ///< every emulator passed its validation
+};
 
-nlohmann::json calibrate(const Campaign& c, const CalibrateOptions& opt) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t dim = c.parameters.size(), nobs = c.observables.size();
-    const RunCache cache(c.run.cache_dir.empty() ? opt.out_dir / "cache" : c.run.cache_dir);
-    cache.clean_work();
-    Progress progress(opt.progress, opt.jobs);
+/// The campaign's algorithm: waves of runs, each analysed and written, then refocused.
+class CampaignRun {
+public:
+    CampaignRun(const Campaign& c, const CalibrateOptions& opt)
+        : c_(c), opt_(opt), dim_(c.parameters.size()), nobs_(c.observables.size()),
+          cache_(c.run.cache_dir.empty() ? opt.out_dir / "cache" : c.run.cache_dir), progress_(opt.progress, opt.jobs),
+          t0_(std::chrono::steady_clock::now()) {
+        cache_.clean_work();
+        points_ = c.design.kind == DesignOptions::Kind::sobol ? sobol_points(static_cast<std::size_t>(c.design.initial_points), dim_)
+                                                              : optimal_lhs(static_cast<std::size_t>(c.design.initial_points), dim_, c.design.seed);
+        point_wave_.assign(points_.size(), 0);
+        // the candidates on which implausibility is judged: Sobol points after the design's
+        candidates_ = sobol_points(static_cast<std::size_t>(c.design.candidates), dim_, 4096);
+        spacing_ = 0.5 / std::pow(static_cast<double>(c.design.initial_points), 1.0 / static_cast<double>(dim_));
+    }
 
-    // ---- the initial design, the candidates on which implausibility is judged ------------------
-    std::vector<std::vector<double>> points = c.design.kind == DesignOptions::Kind::sobol
-                                                  ? sobol_points(static_cast<std::size_t>(c.design.initial_points), dim)
-                                                  : optimal_lhs(static_cast<std::size_t>(c.design.initial_points), dim, c.design.seed);
-    std::vector<int> point_wave(points.size(), 0);
-    const std::vector<std::vector<double>> candidates = sobol_points(static_cast<std::size_t>(c.design.candidates), dim, 4096);
-    const double spacing = 0.5 / std::pow(static_cast<double>(c.design.initial_points), 1.0 / static_cast<double>(dim));
+    nlohmann::json run() {
+        nlohmann::json result;
+        for (int wave = 0; wave <= c_.design.waves; ++wave) {
+            std::vector<std::vector<std::vector<std::size_t>>> index;
+            const std::size_t cached_before = stats_.cached, ran_before = stats_.ran;
+            const std::vector<RunRecord> records = run_wave(wave, index);
+            const Analysis an = analyse(index, records);
+            waves_.push_back({{"wave", wave},
+                              {"design_points", points_.size()},
+                              {"runs_new", stats_.ran - ran_before},
+                              {"runs_cached", stats_.cached - cached_before},
+                              {"joint_non_implausible_fraction", fraction(an.joint_set.size())},
+                              {"emulators_trusted", an.trusted}});
+            result = report(an, records);
+            std::filesystem::create_directories(opt_.out_dir);
+            write_text_file_atomic(opt_.out_dir / "calibration.json", result.dump(1) + "\n");
+            if (wave < c_.design.waves) refocus_points(an, wave + 1);
+        }
+        return result;
+    }
 
-    nlohmann::json waves = nlohmann::json::array();
-    ExecutionStats stats;
-    nlohmann::json result;
-    for (int wave = 0; wave <= c.design.waves; ++wave) {
-        // ---- runs: every point × observable × seed, cached ----------------------------------------
-        std::vector<std::vector<std::vector<std::size_t>>> index;
-        const std::vector<RunRequest> requests = requests_for(c, points, index);
-        const std::size_t cached_before = stats.cached, ran_before = stats.ran;
-        const auto on_run = [&](std::size_t done, std::size_t total, const RunRecord& r) { progress(wave, c.design.waves, done, total, r); };
-        const std::vector<RunRecord> records =
-            opt.executor ? opt.executor(requests, cache, on_run, stats) : execute(requests, cache, opt.jobs, opt.run, on_run, stats);
+private:
+    double fraction(std::size_t n) const { return static_cast<double>(n) / static_cast<double>(candidates_.size()); }
 
-        // ---- emulators, validation, implausibility -------------------------------------------------
-        std::vector<ObservableData> data;
-        std::vector<Emulator> emulators;
-        std::vector<LooValidation> loo;
-        std::vector<std::vector<double>> implaus(nobs, std::vector<double>(candidates.size(), 0.0));
-        std::vector<std::vector<Prediction>> preds(nobs);
-        std::vector<std::vector<char>> failed_region(nobs);
-        for (std::size_t o = 0; o < nobs; ++o) {
-            data.push_back(assemble(c, o, points, index, records));
-            const ObservableData& d = data.back();
+    /// Every design point × observable × seed, run (or taken from the cache).
+    std::vector<RunRecord> run_wave(int wave, std::vector<std::vector<std::vector<std::size_t>>>& index) {
+        const std::vector<RunRequest> requests = requests_for(c_, points_, index);
+        const auto on_run = [&](std::size_t done, std::size_t total, const RunRecord& r) { progress_(wave, c_.design.waves, done, total, r); };
+        return opt_.executor ? opt_.executor(requests, cache_, on_run, stats_) : execute(requests, cache_, opt_.jobs, opt_.run, on_run, stats_);
+    }
+
+    /// Emulators, their validation, the implausibilities per observable and jointly.
+    Analysis analyse(const std::vector<std::vector<std::vector<std::size_t>>>& index, const std::vector<RunRecord>& records) const {
+        Analysis an;
+        const std::size_t nc = candidates_.size();
+        an.implaus.assign(nobs_, std::vector<double>(nc, 0.0));
+        an.preds.resize(nobs_);
+        an.failed_region.resize(nobs_);
+        an.nroy.resize(nobs_);
+        for (std::size_t o = 0; o < nobs_; ++o) {
+            an.data.push_back(assemble(c_, o, points_, index, records));
+            const ObservableData& d = an.data.back();
             if (d.train.x.size() < 3)
                 throw std::runtime_error(fmt::format("calibration: observable '{}' has a readout at only {} of {} design points (at least 3 "
                                                      "needed for its emulator); reasons: {}",
-                                                     c.observables[o].name, d.train.x.size(), points.size(), nlohmann::json(d.reasons).dump()));
-            emulators.push_back(Emulator::fit(d.train));
-            loo.push_back(emulators.back().leave_one_out());
-            preds[o] = emulators.back().predict(candidates);
-            failed_region[o] = no_readout_region(candidates, points, d);
-            for (std::size_t k = 0; k < candidates.size(); ++k)
-                implaus[o][k] = failed_region[o][k] ? kInf : implausibility(c.observables[o].measurement, preds[o][k]);
+                                                     c_.observables[o].name, d.train.x.size(), points_.size(), nlohmann::json(d.reasons).dump()));
+            an.emulators.push_back(Emulator::fit(d.train));
+            an.loo.push_back(an.emulators.back().leave_one_out());
+            an.trusted = an.trusted && an.loo.back().passed;
+            an.preds[o] = an.emulators.back().predict(candidates_);
+            an.failed_region[o] = no_readout_region(candidates_, points_, d);
+            for (std::size_t k = 0; k < nc; ++k) {
+                an.implaus[o][k] = an.failed_region[o][k] ? kInf : implausibility(c_.observables[o].measurement, an.preds[o][k]);
+                if (an.implaus[o][k] <= kImplausibilityCutoff) an.nroy[o].push_back(k);
+            }
         }
-        std::vector<double> joint(candidates.size());
-        for (std::size_t k = 0; k < candidates.size(); ++k) {
-            std::vector<double> per(nobs);
-            for (std::size_t o = 0; o < nobs; ++o) per[o] = implaus[o][k];
-            joint[k] = joint_implausibility(per, c.design.joint_rule);
+        an.joint.resize(nc);
+        for (std::size_t k = 0; k < nc; ++k) {
+            std::vector<double> per(nobs_);
+            for (std::size_t o = 0; o < nobs_; ++o) per[o] = an.implaus[o][k];
+            an.joint[k] = joint_implausibility(per, c_.design.joint_rule);
+            if (an.joint[k] <= kImplausibilityCutoff) an.joint_set.push_back(k);
         }
+        return an;
+    }
 
-        // ---- this wave's result -------------------------------------------------------------------
-        const auto nroy = [&](const std::vector<double>& I) {
-            std::vector<std::size_t> v;
-            for (std::size_t k = 0; k < I.size(); ++k)
-                if (I[k] <= kImplausibilityCutoff) v.push_back(k);
-            return v;
-        };
-        const auto samples = [&](const std::vector<std::size_t>& idx) {
-            nlohmann::json s = nlohmann::json::array();
-            const std::size_t step = std::max<std::size_t>(1, idx.size() / 500);  // at most ~500 listed
-            for (std::size_t i = 0; i < idx.size(); i += step) {
-                nlohmann::json row = nlohmann::json::array();
-                for (std::size_t q = 0; q < dim; ++q) row.push_back(c.parameters[q].scale.to_value(candidates[idx[i]][q]));
-                s.push_back(row);
-            }
-            return s;
-        };
-        result = nlohmann::json::object();
-        result["tabor_version"] = TABOR_VERSION;
-        result["campaign"] = c.name;
-        result["campaign_file"] = c.file;
-        nlohmann::json params = nlohmann::json::array();
-        for (const Parameter& p : c.parameters) params.push_back({{"name", p.name}, {"min", p.scale.lo}, {"max", p.scale.hi}, {"scale", p.scale.log ? "log" : "linear"}});
-        result["parameters"] = params;  // the order of every row of values below
-        result["implausibility_cutoff"] = kImplausibilityCutoff;
-        result["joint_rule"] = c.design.joint_rule == JointRule::max ? "max" : "second_max";
-        result["candidates"] = candidates.size();
-        nlohmann::json obs = nlohmann::json::array();
-        std::vector<std::vector<std::size_t>> nroy_sets(nobs);
-        bool all_trusted = true;
-        for (std::size_t o = 0; o < nobs; ++o) {
-            const Observable& ob = c.observables[o];
-            const ObservableData& d = data[o];
-            nroy_sets[o] = nroy(implaus[o]);
-            nlohmann::json e;
-            e["name"] = ob.name;
-            e["preset"] = ob.preset;
-            e["readout"] = ob.readout;
-            e["transform"] = ob.transform == Observable::Transform::one_minus ? "one_minus" : "identity";
-            e["measurement"] = measurement_json(ob.measurement);
-            e["seeds"] = ob.seeds;
-            e["design_points_with_readout"] = d.with.size();
-            e["design_points_without_readout"] = d.without.size();
-            e["no_readout_reasons"] = d.reasons;
-            e["seed_scatter_sd"] = std::isfinite(d.pooled_seed_variance) ? nlohmann::json(std::sqrt(d.pooled_seed_variance)) : nlohmann::json(nullptr);
-            e["emulator"] = emulators[o].describe();
-            e["loo"] = {{"standardised_errors", loo[o].standardised_errors}, {"coverage_2sigma", loo[o].coverage_2sigma},
-                        {"rmse", loo[o].rmse}, {"max_abs_standardised", loo[o].max_abs_standardised}, {"passed", loo[o].passed}};
-            all_trusted = all_trusted && loo[o].passed;
-            e["non_implausible_fraction"] = static_cast<double>(nroy_sets[o].size()) / static_cast<double>(candidates.size());
-            e["no_readout_fraction"] = static_cast<double>(std::count(failed_region[o].begin(), failed_region[o].end(), 1)) / static_cast<double>(candidates.size());
-            e["non_implausible_samples"] = samples(nroy_sets[o]);
-            e["matched_curve"] = matched_curve(c, emulators[o], ob.measurement);
-            e["matched_target"] = matched_target(ob.measurement);
-            obs.push_back(e);
+    /// Up to ~500 of the candidates `idx`, as rows of physical values in the parameters' order.
+    nlohmann::json samples(const std::vector<std::size_t>& idx) const {
+        nlohmann::json s = nlohmann::json::array();
+        const std::size_t step = std::max<std::size_t>(1, idx.size() / 500);
+        for (std::size_t i = 0; i < idx.size(); i += step) {
+            nlohmann::json row = nlohmann::json::array();
+            for (std::size_t q = 0; q < dim_; ++q) row.push_back(c_.parameters[q].scale.to_value(candidates_[idx[i]][q]));
+            s.push_back(row);
         }
-        result["observables"] = obs;
-        // pairwise: the fraction of the candidates non-implausible for both
-        nlohmann::json pairs = nlohmann::json::array();
-        for (std::size_t a = 0; a < nobs; ++a)
-            for (std::size_t b = a + 1; b < nobs; ++b) {
-                std::size_t both = 0;
-                for (std::size_t k = 0; k < candidates.size(); ++k) both += implaus[a][k] <= kImplausibilityCutoff && implaus[b][k] <= kImplausibilityCutoff;
-                pairs.push_back({{"observables", {c.observables[a].name, c.observables[b].name}},
-                                 {"non_implausible_fraction", static_cast<double>(both) / static_cast<double>(candidates.size())}});
-            }
-        result["pairs"] = pairs;
-        const std::vector<std::size_t> joint_set = nroy(joint);
-        std::vector<std::size_t> order(candidates.size());
+        return s;
+    }
+
+    nlohmann::json observable_json(const Analysis& an, std::size_t o) const {
+        const Observable& ob = c_.observables[o];
+        const ObservableData& d = an.data[o];
+        const LooValidation& l = an.loo[o];
+        nlohmann::json e;
+        e["name"] = ob.name;
+        e["preset"] = ob.preset;
+        e["readout"] = ob.readout;
+        e["transform"] = ob.transform == Observable::Transform::one_minus ? "one_minus" : "identity";
+        e["measurement"] = measurement_json(ob.measurement);
+        e["seeds"] = ob.seeds;
+        e["design_points_with_readout"] = d.with.size();
+        e["design_points_without_readout"] = d.without.size();
+        e["no_readout_reasons"] = d.reasons;
+        e["seed_scatter_sd"] = std::isfinite(d.pooled_seed_variance) ? nlohmann::json(std::sqrt(d.pooled_seed_variance)) : nlohmann::json(nullptr);
+        e["emulator"] = an.emulators[o].describe();
+        e["loo"] = {{"standardised_errors", l.standardised_errors}, {"coverage_2sigma", l.coverage_2sigma}, {"rmse", l.rmse},
+                    {"max_abs_standardised", l.max_abs_standardised}, {"passed", l.passed}};
+        e["non_implausible_fraction"] = fraction(an.nroy[o].size());
+        e["no_readout_fraction"] = fraction(static_cast<std::size_t>(std::count(an.failed_region[o].begin(), an.failed_region[o].end(), 1)));
+        e["non_implausible_samples"] = samples(an.nroy[o]);
+        e["matched_curve"] = matched_curve(c_, an.emulators[o], ob.measurement);
+        e["matched_target"] = matched_target(ob.measurement);
+        return e;
+    }
+
+    /// The joint set: fraction, samples, the minimum joint implausibility and the five best sets.
+    nlohmann::json joint_json(const Analysis& an) const {
+        std::vector<std::size_t> order(candidates_.size());
         std::iota(order.begin(), order.end(), 0);
-        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return joint[a] < joint[b]; });
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return an.joint[a] < an.joint[b]; });
         nlohmann::json best = nlohmann::json::array();
         for (std::size_t i = 0; i < std::min<std::size_t>(5, order.size()); ++i) {
             const std::size_t k = order[i];
             nlohmann::json per = nlohmann::json::object(), mean = nlohmann::json::object();
-            for (std::size_t o = 0; o < nobs; ++o) {
-                per[c.observables[o].name] = std::isfinite(implaus[o][k]) ? nlohmann::json(implaus[o][k]) : nlohmann::json("no readout");
-                mean[c.observables[o].name] = {{"mean", preds[o][k].mean}, {"sd", std::sqrt(std::max(0.0, preds[o][k].variance))}};
+            for (std::size_t o = 0; o < nobs_; ++o) {
+                per[c_.observables[o].name] = std::isfinite(an.implaus[o][k]) ? nlohmann::json(an.implaus[o][k]) : nlohmann::json("no readout");
+                mean[c_.observables[o].name] = {{"mean", an.preds[o][k].mean}, {"sd", std::sqrt(std::max(0.0, an.preds[o][k].variance))}};
             }
-            best.push_back({{"parameters", values_json(c, candidates[k])}, {"joint_implausibility", joint[k]}, {"implausibility", per}, {"emulated", mean}});
+            best.push_back({{"parameters", values_json(c_, candidates_[k])}, {"joint_implausibility", an.joint[k]}, {"implausibility", per}, {"emulated", mean}});
         }
-        result["joint"] = {{"non_implausible_fraction", static_cast<double>(joint_set.size()) / static_cast<double>(candidates.size())},
-                           {"non_implausible_samples", samples(joint_set)},
-                           {"empty", joint_set.empty()},
-                           {"min_implausibility", std::isfinite(joint[order.front()]) ? nlohmann::json(joint[order.front()]) : nlohmann::json(nullptr)},
-                           {"argmin", values_json(c, candidates[order.front()])},
-                           {"best", best}};
-        result["emulators_trusted"] = all_trusted;
+        const double jmin = an.joint[order.front()];
+        return {{"non_implausible_fraction", fraction(an.joint_set.size())},
+                {"non_implausible_samples", samples(an.joint_set)},
+                {"empty", an.joint_set.empty()},
+                {"min_implausibility", std::isfinite(jmin) ? nlohmann::json(jmin) : nlohmann::json(nullptr)},
+                {"argmin", values_json(c_, candidates_[order.front()])},
+                {"best", best}};
+    }
+
+    /// calibration.json of the wave just analysed.
+    nlohmann::json report(const Analysis& an, const std::vector<RunRecord>& records) const {
+        nlohmann::json result = nlohmann::json::object();
+        result["tabor_version"] = TABOR_VERSION;
+        result["campaign"] = c_.name;
+        result["campaign_file"] = c_.file;
+        nlohmann::json params = nlohmann::json::array();
+        for (const Parameter& p : c_.parameters) params.push_back({{"name", p.name}, {"min", p.scale.lo}, {"max", p.scale.hi}, {"scale", p.scale.log ? "log" : "linear"}});
+        result["parameters"] = params;  // the order of every row of values below
+        result["implausibility_cutoff"] = kImplausibilityCutoff;
+        result["joint_rule"] = c_.design.joint_rule == JointRule::max ? "max" : "second_max";
+        result["candidates"] = candidates_.size();
+        nlohmann::json obs = nlohmann::json::array();
+        for (std::size_t o = 0; o < nobs_; ++o) obs.push_back(observable_json(an, o));
+        result["observables"] = obs;
+        // pairwise: the fraction of the candidates non-implausible for both
+        nlohmann::json pairs = nlohmann::json::array();
+        for (std::size_t a = 0; a < nobs_; ++a)
+            for (std::size_t b = a + 1; b < nobs_; ++b) {
+                std::size_t both = 0;
+                for (std::size_t k = 0; k < candidates_.size(); ++k) both += an.implaus[a][k] <= kImplausibilityCutoff && an.implaus[b][k] <= kImplausibilityCutoff;
+                pairs.push_back({{"observables", {c_.observables[a].name, c_.observables[b].name}}, {"non_implausible_fraction", fraction(both)}});
+            }
+        result["pairs"] = pairs;
+        result["joint"] = joint_json(an);
+        result["emulators_trusted"] = an.trusted;
         nlohmann::json design = nlohmann::json::array();
-        for (std::size_t p = 0; p < points.size(); ++p) {
+        for (std::size_t p = 0; p < points_.size(); ++p) {
             nlohmann::json per = nlohmann::json::object();
-            for (std::size_t o = 0; o < nobs; ++o) per[c.observables[o].name] = data[o].seed_values[p];
-            design.push_back({{"wave", point_wave[p]}, {"unit", points[p]}, {"parameters", values_json(c, points[p])}, {"observed", per}});
+            for (std::size_t o = 0; o < nobs_; ++o) per[c_.observables[o].name] = an.data[o].seed_values[p];
+            design.push_back({{"wave", point_wave_[p]}, {"unit", points_[p]}, {"parameters", values_json(c_, points_[p])}, {"observed", per}});
         }
         result["design_points"] = design;
-        waves.push_back({{"wave", wave},
-                         {"design_points", points.size()},
-                         {"runs_new", stats.ran - ran_before},
-                         {"runs_cached", stats.cached - cached_before},
-                         {"joint_non_implausible_fraction", static_cast<double>(joint_set.size()) / static_cast<double>(candidates.size())},
-                         {"emulators_trusted", all_trusted}});
-        result["waves"] = waves;
+        result["waves"] = waves_;
         std::size_t finished = 0, failed = 0;
         std::set<std::string> keys;
         for (const RunRecord& r : records)
             if (keys.insert(r.key).second) (r.status == "finished" ? finished : failed)++;
-        result["runs"] = {{"distinct", keys.size()}, {"finished", finished}, {"failed", failed}, {"ran_by_this_invocation", stats.ran},
-                          {"reused_from_cache", stats.cached}, {"run_wall_time_s_this_invocation", stats.wall_time_s},
-                          {"run_cpu_time_s_this_invocation", stats.cpu_time_s}, {"jobs", opt.jobs}};
-        result["wall_time_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        result["cache_dir"] = cache.dir().string();
-        std::filesystem::create_directories(opt.out_dir);
-        write_text_file_atomic(opt.out_dir / "calibration.json", result.dump(1) + "\n");
-        if (wave == c.design.waves) break;
+        result["runs"] = {{"distinct", keys.size()}, {"finished", finished}, {"failed", failed}, {"ran_by_this_invocation", stats_.ran},
+                          {"reused_from_cache", stats_.cached}, {"run_wall_time_s_this_invocation", stats_.wall_time_s},
+                          {"run_cpu_time_s_this_invocation", stats_.cpu_time_s}, {"jobs", opt_.jobs}};
+        result["wall_time_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+        result["cache_dir"] = cache_.dir().string();
+        return result;
+    }
 
-        // ---- refocus: new points where the emulators are least sure, inside the current set --------
-        // (the joint set if non-empty, else the union of the observables' sets, else everywhere; an
-        // emulator that failed its own validation gets its points anywhere it is unsure)
-        std::vector<std::size_t> pool = joint_set;
-        if (!all_trusted) {
+    /// New points where the emulators are least sure, inside the current set: the joint set if
+    /// non-empty, else the union of the observables' sets, else everywhere; an emulator that failed
+    /// its own validation gets its points anywhere.
+    void refocus_points(const Analysis& an, int next_wave) {
+        std::vector<std::size_t> pool = an.joint_set;
+        if (!an.trusted) {
             pool.clear();
         } else if (pool.empty()) {
             std::set<std::size_t> u;
-            for (std::size_t o = 0; o < nobs; ++o) u.insert(nroy_sets[o].begin(), nroy_sets[o].end());
+            for (std::size_t o = 0; o < nobs_; ++o) u.insert(an.nroy[o].begin(), an.nroy[o].end());
             pool.assign(u.begin(), u.end());
         }
         if (pool.empty()) {
-            pool.resize(candidates.size());
+            pool.resize(candidates_.size());
             std::iota(pool.begin(), pool.end(), 0);
         }
-        std::vector<double> score(candidates.size(), 0.0);
-        for (std::size_t o = 0; o < nobs; ++o) {
-            const Measurement& m = c.observables[o].measurement;
+        std::vector<double> score(candidates_.size(), 0.0);
+        for (std::size_t o = 0; o < nobs_; ++o) {
+            const Measurement& m = c_.observables[o].measurement;
             const double s2 = m.interval ? 0.0 : m.sd * m.sd;
-            for (std::size_t k = 0; k < candidates.size(); ++k) {
-                const double v = preds[o][k].variance;
+            for (std::size_t k = 0; k < candidates_.size(); ++k) {
+                const double v = an.preds[o][k].variance;
                 score[k] += v / (v + s2 + m.discrepancy_sd * m.discrepancy_sd + 1e-300);
             }
         }
-        for (const auto& q : refocus(candidates, pool, score, points, c.design.points_per_wave, spacing)) {
-            points.push_back(q);
-            point_wave.push_back(wave + 1);
+        for (const auto& q : refocus(candidates_, pool, score, points_, c_.design.points_per_wave, spacing_)) {
+            points_.push_back(q);
+            point_wave_.push_back(next_wave);
         }
     }
-    return result;
-}
+
+    const Campaign& c_;
+    const CalibrateOptions& opt_;
+    const std::size_t dim_, nobs_;
+    const RunCache cache_;
+    Progress progress_;
+    const std::chrono::steady_clock::time_point t0_;
+    std::vector<std::vector<double>> points_, candidates_;
+    std::vector<int> point_wave_;
+    double spacing_ = 0.1;
+    ExecutionStats stats_;
+    nlohmann::json waves_ = nlohmann::json::array();
+};
+
+}  // namespace
+
+nlohmann::json calibrate(const Campaign& campaign, const CalibrateOptions& options) { return CampaignRun(campaign, options).run(); }
 
 }  // namespace tabor::calibration
