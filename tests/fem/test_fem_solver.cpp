@@ -5,6 +5,7 @@
 // Meshes are coarser than in `tabor verify` (quick); the tolerances say what they still hold.
 // Verification (against the closed forms above): FemTangent, FemHertz, FemMapping. Regression
 // (against this solver's own earlier output, labelled so at each value): FemAdaptive, FemPath.
+#include "support/fixtures.hpp"
 #include "tabor/fem/input.hpp"
 #include "tabor/fem/solver.hpp"
 
@@ -107,19 +108,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
     std::ofstream(path) << text;
     return path.string();
 }
-const char* kGood = R"([contact]
-radius_m = 27.5e-6
-youngs_modulus_pa = 3.4e9
-poisson_ratio = 0.35
-[surface]
-law = "lennard_jones"
-edem_interfacial_energy_j_m2 = 0.001
-equilibrium_distance_m = 4e-10
-[path]
-delta_start_over_z0 = -3
-delta_max_maugis = 1.0
-delta_end_over_z0 = -3
-)";
+const std::string kGood = tabor::test::fixture_text("fem_lennard_jones.toml");
 }  // namespace
 
 TEST(FemInput, ReadsPresetStyleInputAndConvertsGammaAndUnits) {
