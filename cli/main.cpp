@@ -5,7 +5,7 @@
 //   tabor report DIR
 //   tabor verify [--case NAME]... [--quick] [--out DIR] [--list]
 //   tabor fem FILE [--set k=v]... [--out DIR] [--quiet]   (built with deal.II: TABOR_WITH_FEM)
-//   tabor calibrate CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--scheduler local|mpi] [--resume] [--quiet]
+//   tabor calibrate CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--scheduler local|mpi|slurm] [--resume] [--quiet]
 //
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
@@ -34,6 +34,7 @@
 #include "tabor/scenarios/run.hpp"
 #include "tabor/calibration/calibrate.hpp"
 #include "tabor/calibration/mpi_scheduler.hpp"
+#include "tabor/calibration/slurm_scheduler.hpp"
 #ifdef TABOR_HAVE_VERIFY
 #include "tabor/verification/harness.hpp"
 #endif
@@ -334,6 +335,13 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
             return 2;
         }
         opt.executor = tc::execute_on_ranks;
+    } else if (scheduler == "slurm") {
+        std::error_code ec;
+        const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+        opt.executor = [self](const std::vector<tc::RunRequest>& r, const tc::RunCache& c,
+                              const std::function<void(std::size_t, std::size_t, const tc::RunRecord&)>& progress, tc::ExecutionStats& stats) {
+            return tc::execute_on_slurm(r, c, self, progress, stats);
+        };
     }
     struct Ranks {
         bool on;
@@ -459,10 +467,19 @@ int main(int argc, char** argv) {
     calibrate->add_option("--out", cal_out, "output directory (default out/<campaign.name>)");
     calibrate->add_option("--jobs", cal_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::PositiveNumber);
     calibrate->add_option("--scheduler", cal_scheduler, "where runs go: local (processes on this machine, --jobs at a time) or mpi "
-                                                        "(the ranks of mpirun -np N tabor calibrate ...: rank 0 coordinates)")
-        ->check(CLI::IsMember({"local", "mpi"}));
+                                                        "(the ranks of mpirun -np N tabor calibrate ...: rank 0 coordinates) or slurm (each wave a job array "
+                                                        "through sbatch; extra sbatch options in $TABOR_SBATCH_OPTIONS)")
+        ->check(CLI::IsMember({"local", "mpi", "slurm"}));
     calibrate->add_flag("--resume", cal_resume, "continue a campaign from its run cache (refused when there is none)");
     calibrate->add_flag("--quiet", cal_quiet, "no progress lines on stderr");
+
+    // one run of a SLURM job array (started by `tabor calibrate --scheduler slurm`, not by users)
+    std::string task_file, task_cache;
+    std::size_t task_index = 0;
+    auto* task = app.add_subcommand("calibrate-run", "one run of a calibration job array")->group("");
+    task->add_option("requests", task_file)->required();
+    task->add_option("index", task_index)->required();
+    task->add_option("--cache", task_cache)->required();
 
 #ifdef TABOR_HAVE_VERIFY
     std::vector<std::string> verify_cases;
@@ -485,6 +502,14 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet, strict, seeds);
     if (*contact) return cmd_contact(co);
     if (*report) return cmd_report(report_dir);
+    if (*task) {
+        try {
+            return tabor::calibration::run_slurm_task(task_file, task_index, task_cache, tabor::calibration::run_scenario_request);
+        } catch (const std::exception& e) {
+            eprint("tabor calibrate-run: {}\n", e.what());
+            return 2;
+        }
+    }
     if (*calibrate) return cmd_calibrate(cal_file, cal_sets, cal_out, cal_jobs, cal_resume, cal_quiet, cal_scheduler, argc, argv);
     if (*fem) return cmd_fem(fem_file, fem_sets, fem_out, fem_quiet);
 #ifdef TABOR_HAVE_VERIFY

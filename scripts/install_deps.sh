@@ -5,7 +5,8 @@
 set -euo pipefail
 
 core=(cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev
-      nlohmann-json3-dev libfmt-dev libeigen3-dev libopenturns-dev libopenmpi-dev openmpi-bin libsundials-dev libdeal.ii-dev
+      nlohmann-json3-dev libfmt-dev libeigen3-dev libopenturns-dev libopenmpi-dev openmpi-bin
+      slurm-wlm munge libsundials-dev libdeal.ii-dev
       python3 python3-matplotlib python3-numpy python3-scipy)
 bench=(lammps liggghts)
 fem=(libdeal.ii-dev)   # also in core: `make test` builds and tests the FEM reference

@@ -305,3 +305,34 @@ TEST(Calibrate, MpiRanksGiveTheSameResultAsLocalJobs) {
     EXPECT_EQ(without_timing(ja), without_timing(jb));
     fs::remove_all(out);
 }
+
+// --scheduler slurm, for real: a one-node SLURM cluster started for the test
+// (tests/support/slurm_cluster.sh: munged, slurmctld and slurmd as root, stopped by pid), each wave
+// submitted as a job array; the same calibration.json (timings aside) as 2 local processes.
+TEST(Calibrate, SlurmJobArraysGiveTheSameResultAsLocalJobs) {
+    if (geteuid() != 0) GTEST_SKIP() << "the test's one-node SLURM cluster runs its daemons as root";
+    ASSERT_EQ(std::system("command -v slurmctld > /dev/null && command -v slurmd > /dev/null && command -v munged > /dev/null"), 0)
+        << "SLURM or munge missing (scripts/install_deps.sh installs slurm-wlm and munge)";
+    const fs::path out = temp_dir("slurm");
+    const std::string script = (fs::path(TABOR_SOURCE_DIR) / "tests/support/slurm_cluster.sh").string();
+    const fs::path cluster = out / "cluster";
+    ASSERT_EQ(std::system((script + " up " + cluster.string() + " > " + (out / "up.log").string() + " 2>&1").c_str()), 0)
+        << tabor::test::read_text(out / "up.log");
+    struct Down {
+        std::string cmd;
+        ~Down() { (void)std::system(cmd.c_str()); }
+    } down{script + " down " + cluster.string()};
+    const std::string campaign = tabor::test::fixture_path("calibration/dem_recovery.toml").string() + " --set design.initial_points=4 --quiet";
+    const std::string slurm = "SLURM_CONF=" + (cluster / "slurm.conf").string() + " " + std::string(TABOR_CLI) + " calibrate " + campaign +
+                              " --scheduler slurm --out " + (out / "slurm").string() + " > " + (out / "slurm.log").string() + " 2>&1";
+    const std::string local = std::string(TABOR_CLI) + " calibrate " + campaign + " --jobs 2 --out " + (out / "local").string() + " > " +
+                              (out / "local.log").string() + " 2>&1";
+    ASSERT_EQ(std::system(slurm.c_str()), 0) << tabor::test::read_text(out / "slurm.log");
+    ASSERT_EQ(std::system(local.c_str()), 0) << tabor::test::read_text(out / "local.log");
+    std::ifstream a(out / "slurm" / "calibration.json"), b(out / "local" / "calibration.json");
+    const nlohmann::json ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
+    EXPECT_EQ(ja["runs"]["finished"].get<std::size_t>(), 4u);
+    EXPECT_EQ(without_timing(ja), without_timing(jb));
+    // the array's tasks wrote their logs beside the cache
+    EXPECT_TRUE(fs::exists(out / "slurm" / "cache" / "slurm"));
+}
