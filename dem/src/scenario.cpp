@@ -397,10 +397,10 @@ std::string toml_text(const toml::table& t) {
 /// (a later table refers to names an earlier one defined).
 class ScenarioReader {
 public:
-    ScenarioReader(const std::string& path, const std::vector<std::string>& overrides, const ScenarioPlugins& plugins)
-        : path(path), plugins(plugins), root_table(parse_config_file(path, overrides)), root(root_table, path), sc(std::make_unique<Scenario>()),
+    ScenarioReader(const std::string& file, const std::vector<std::string>& overrides, const ScenarioPlugins& extensions)
+        : path(file), plugins(extensions), root_table(parse_config_file(file, overrides)), root(root_table, file), sc(std::make_unique<Scenario>()),
           sim(sc->sim) {
-        sc->file = path;
+        sc->file = file;
         sc->effective_config = toml_text(root_table);
     }
 
@@ -434,7 +434,7 @@ private:
         sim.skin_m = run.non_negative("neighbour_skin_m", 0.0);
         // type A rolling resistance: static/kinetic friction of each body's spin, or the per-contact
         // cap of earlier versions (Simulation::TypeARolling; docs/contact_physics.md)
-        sim.type_a_rolling = run.choice("type_a_rolling", {"static_kinetic", "per_contact_cap"}, std::string("static_kinetic")) == "per_contact_cap"
+        sim.type_a_rolling = run.choice("type_a_rolling", {"static_kinetic", "per_contact_cap"}, std::string("per_contact_cap")) == "per_contact_cap"
                                  ? Simulation::TypeARolling::per_contact_cap
                                  : Simulation::TypeARolling::static_kinetic;
         // memory locality only (Simulation::spatial_sort: on unless turned off; results differ from

@@ -108,8 +108,8 @@ void Simulation::save_state(BinaryWriter& w) const {
     w.write(gravity.y);
     w.write(gravity.z);
     w.write(static_cast<std::uint64_t>(dirty_));
-    // checkpoint version 10: the type A rolling rule. Not in the hashed input when left at its
-    // default, and the default changed (static_kinetic; earlier versions: per_contact_cap)
+    // checkpoint version 10: the type A rolling rule (not in the hashed input when left at its
+    // default, so a change of the default must not let a restart change the rule)
     w.write(static_cast<std::uint64_t>(type_a_rolling));
     w.end_section();
     w.begin_section("particles");

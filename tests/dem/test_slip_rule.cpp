@@ -172,14 +172,13 @@ BedEnd run_bed(dem::SlipRule rule, int steps, dem::Simulation::TypeARolling roll
 // The bed starts at rest, every sphere touching its neighbours. Gravity alone can only settle it.
 // With spring_capped it stays a bed: every contact kept, its floor carrying its weight (1 %), and
 // speeds far below √(2 g Δz) ≈ 0.02 m/s of a fall by one layer (Δz = R√2). With the default
-// spring_carries_cap and type A by the per-contact cap of earlier versions (run.type_a_rolling =
-// "per_contact_cap") the same bed heats up within 40 000 steps (2.8 ms) — speeds of cm/s (0.022),
+// spring_carries_cap and type A by the per-contact cap (run.type_a_rolling = "per_contact_cap",
+// the default) the same bed heats up within 40 000 steps (2.8 ms) — speeds of cm/s (0.022),
 // 512 → 223 contacts, spheres lifted off — which is energy the slip rule makes (without
 // tangential damping, or with either rule's ξ never lengthened, the bed stays at rest). What it
 // feeds on is the per-contact cap's spin below the rolling threshold (its creep and chatter,
-// Simulation::TypeARolling): with the default static_kinetic rule the bed stays at rest with
-// either slip rule (measured: all 512 contacts kept, speeds 2.6e-14 m/s), so this expectation
-// changed with that default and the heating case now names the old rule.
+// Simulation::TypeARolling): with the static_kinetic rule the bed stays at rest with either slip
+// rule (measured: all 512 contacts kept, speeds 2.6e-14 m/s). Both rules are named here.
 TEST(SlipRule, StaticDampedAdhesiveBedHeatsOnlyWithTheCarriedSpringAndThePerContactCap) {
     constexpr int kSteps = 40000;
     const BedEnd capped = run_bed(dem::SlipRule::spring_capped, kSteps);

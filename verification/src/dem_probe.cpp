@@ -198,7 +198,7 @@ RollingOutcome dem_rolling(const RollingCase& c) {
     const double es = contact::effective_modulus(b.a.youngs_modulus_pa, b.a.poisson_ratio, b.b.youngs_modulus_pa, b.b.poisson_ratio);
     const double d0 = std::isnan(c.initial_overlap_m) ? std::pow(3.0 * m * gn / (4.0 * es * std::sqrt(r)), 2.0 / 3.0)  // static Hertz overlap
                                                       : c.initial_overlap_m;
-    if (c.per_contact_cap) sim->type_a_rolling = dem::Simulation::TypeARolling::per_contact_cap;
+    sim->type_a_rolling = c.per_contact_cap ? dem::Simulation::TypeARolling::per_contact_cap : dem::Simulation::TypeARolling::static_kinetic;
     // a long domain along x: the sphere may travel u·t
     const double travel = std::abs(c.u0_m_s) * c.t_end_s + 0.5 * c.g_m_s2 * c.t_end_s * c.t_end_s + 10 * r;
     sim->domain.lo = {-travel - 10 * r, -10 * r, -10 * r};

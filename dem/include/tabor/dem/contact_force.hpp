@@ -313,7 +313,7 @@ inline Vec3 tangential_slot(const PairCoefficients& c, const ContactInput& q, Co
 // ---- rolling slot: type A (constant torque) or type C (elastic–plastic spring–dashpot) ---------
 
 /// Type A: τ = −μ_r N R ω̂ on each body with its own spin. Deferred (ContactInput::defer_type_a,
-/// the default rule static_kinetic): only the sizes μ_r N R are returned, for the per-body rule
+/// the rule static_kinetic): only the sizes μ_r N R are returned, for the per-body rule
 /// contact::type_a_rolling_torque. Otherwise (per_contact_cap) each contact's torque is capped
 /// here at I|ω|/Δt so that it cannot reverse the spin within one step; below |ω| = μ_r N R Δt/I
 /// that is a viscous torque I ω/Δt, under which a body creeps at ω ≈ T Δt/I (contact_laws.hpp).
