@@ -432,8 +432,8 @@ private:
         if (run.has("timestep_s")) sim.dt = run.positive("timestep_s");
         sim.timestep_fraction = run.in_range("timestep_fraction_of_rayleigh", 0.0, true, 1.0, false, 0.2);
         sim.skin_m = run.non_negative("neighbour_skin_m", 0.0);
-        // type A rolling resistance: static/kinetic friction of each body's spin, or the per-contact
-        // cap of earlier versions (Simulation::TypeARolling; docs/contact_physics.md)
+        // type A rolling resistance: the per-contact cap (default) or static/kinetic friction of each
+        // body's spin (Simulation::TypeARolling; docs/contact_physics.md)
         sim.type_a_rolling = run.choice("type_a_rolling", {"static_kinetic", "per_contact_cap"}, std::string("per_contact_cap")) == "per_contact_cap"
                                  ? Simulation::TypeARolling::per_contact_cap
                                  : Simulation::TypeARolling::static_kinetic;

@@ -360,7 +360,7 @@ CaseResult rolling_type_a_case(bool) {
 /// sphere does not roll: ω = 0 and the centre moves by the tangential spring's elastic deflection
 /// F/k_t = m g_t/(8 G* a0) ≈ 1.35 nm. Checked at every fraction: the displacement within 1 % of
 /// F/k_t, and the final spin on the scale (F/k_t)/(R t_end), the spin that would roll the contact by
-/// the elastic deflection within the run (1 %: 3e-4 rad/s). The per-contact cap of earlier versions
+/// the elastic deflection within the run (1 %: 3e-4 rad/s). The per-contact cap (the default rule)
 /// creeps at ω ≈ m g_t R Δt/I instead (reported in extra, not checked: a documented artefact).
 CaseResult rolling_type_a_below_threshold_case(bool quick) {
     CaseResult r;
