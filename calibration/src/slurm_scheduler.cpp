@@ -94,7 +94,13 @@ std::vector<RunRecord> execute_on_slurm(const std::vector<RunRequest>& requests,
                     reported.insert(r->key);
                     if (progress) progress(reported.size(), todo.size(), cache.get(r->key));
                 }
-            const std::string queued = capture("squeue -h -j " + job + " -o %i");
+            // (a job purged from the controller is "Invalid job id": gone as well)
+            std::string queued;
+            try {
+                queued = capture("squeue -h -j " + job + " -o %i");
+            } catch (const std::runtime_error& e) {
+                if (std::string(e.what()).find("Invalid job id") == std::string::npos) throw;
+            }
             if (queued.find_first_not_of(" \n") == std::string::npos) break;
             std::this_thread::sleep_for(std::chrono::seconds(2));
         }
