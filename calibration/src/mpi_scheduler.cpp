@@ -5,37 +5,18 @@
 
 #include <mpi.h>
 
-#include <chrono>
 #include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
 
 #include <fmt/format.h>
-#include <sys/resource.h>
 
 namespace tabor::calibration {
 
 namespace {
 
 constexpr int kRun = 1, kStop = 2, kDone = 3;
-
-nlohmann::json request_json(const RunRequest& r) {
-    return {{"preset", r.preset}, {"file", r.file.string()}, {"overrides", r.overrides}, {"parameters", r.parameters},
-            {"seed", r.seed},     {"threads", r.threads},    {"key", r.key}};
-}
-
-RunRequest request_from(const nlohmann::json& j) {
-    RunRequest r;
-    r.preset = j.at("preset").get<std::string>();
-    r.file = j.at("file").get<std::string>();
-    r.overrides = j.at("overrides").get<std::vector<std::string>>();
-    r.parameters = j.at("parameters").get<std::map<std::string, double>>();
-    r.seed = j.at("seed").get<std::uint64_t>();
-    r.threads = j.at("threads").get<int>();
-    r.key = j.at("key").get<std::string>();
-    return r;
-}
 
 void send_text(const std::string& s, int to, int tag) { MPI_Send(s.data(), static_cast<int>(s.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD); }
 
@@ -46,12 +27,6 @@ std::string receive_text(int from, int tag, MPI_Status& st) {
     std::string s(static_cast<std::size_t>(n), '\0');
     MPI_Recv(s.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     return s;
-}
-
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 }  // namespace
@@ -81,7 +56,7 @@ std::vector<RunRecord> execute_on_ranks(const std::vector<RunRequest>& requests,
     }
     std::size_t next = 0, done = 0;
     int busy = 0;
-    for (int rank = 1; rank < size && next < todo.size(); ++rank, ++busy) send_text(request_json(requests[todo[next++]]).dump(), rank, kRun);
+    for (int rank = 1; rank < size && next < todo.size(); ++rank, ++busy) send_text(request_to_json(requests[todo[next++]]).dump(), rank, kRun);
     while (busy > 0) {
         MPI_Status st;
         const std::string key = receive_text(MPI_ANY_SOURCE, kDone, st);
@@ -99,22 +74,11 @@ std::vector<RunRecord> execute_on_ranks(const std::vector<RunRequest>& requests,
         ++done;
         if (progress) progress(done, todo.size(), rec);
         if (next < todo.size()) {
-            send_text(request_json(requests[todo[next++]]).dump(), st.MPI_SOURCE, kRun);
+            send_text(request_to_json(requests[todo[next++]]).dump(), st.MPI_SOURCE, kRun);
             ++busy;
         }
     }
-    std::vector<RunRecord> out;
-    for (const RunRequest& r : requests) {
-        if (cache.has(r.key)) out.push_back(cache.get(r.key));
-        else {
-            RunRecord rec;
-            rec.key = r.key;
-            rec.status = "failed";
-            rec.reason = "no record";
-            out.push_back(rec);
-        }
-    }
-    return out;
+    return collect_records(requests, cache, "no record");
 }
 
 void serve_runs(const RunCache& cache, const RunFunction& run) {
@@ -125,19 +89,8 @@ void serve_runs(const RunCache& cache, const RunFunction& run) {
             MPI_Recv(nullptr, 0, MPI_CHAR, 0, kStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
             return;
         }
-        const RunRequest r = request_from(nlohmann::json::parse(receive_text(0, kRun, st)));
-        const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = cpu_seconds();
-        RunRecord rec;
-        try {
-            rec = run(r, cache.work_dir(r.key));
-        } catch (const std::exception& e) {
-            rec.status = "failed";
-            rec.reason = e.what();
-        }
-        rec.key = r.key;
-        rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        rec.cpu_time_s = cpu_seconds() - c0;
+        const RunRequest r = request_from_json(nlohmann::json::parse(receive_text(0, kRun, st)));
+        const RunRecord rec = run_recorded(r, cache, run);
         if (rec.status != "interrupted") cache.put(r, rec);
         send_text(r.key, 0, kDone);
     }

@@ -49,6 +49,23 @@ RunRecord RunRecord::from_json(const nlohmann::json& j) {
     return r;
 }
 
+nlohmann::json request_to_json(const RunRequest& r) {
+    return {{"preset", r.preset}, {"file", r.file.string()}, {"overrides", r.overrides}, {"parameters", r.parameters},
+            {"seed", r.seed},     {"threads", r.threads},    {"key", r.key}};
+}
+
+RunRequest request_from_json(const nlohmann::json& j) {
+    RunRequest r;
+    r.preset = j.at("preset").get<std::string>();
+    r.file = j.at("file").get<std::string>();
+    r.overrides = j.at("overrides").get<std::vector<std::string>>();
+    r.parameters = j.at("parameters").get<std::map<std::string, double>>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.threads = j.at("threads").get<int>();
+    r.key = j.at("key").get<std::string>();
+    return r;
+}
+
 std::string resolve_key(const RunRequest& r) {
     const std::unique_ptr<dem::Scenario> sc = scenarios::load(r.file.string(), r.overrides);
     const std::string text = sc->effective_config + "\ntabor " + TABOR_VERSION + "\n";
@@ -102,6 +119,44 @@ void RunCache::clean_work() const {
     std::filesystem::remove_all(dir_ / "work", ec);
 }
 
+RunRecord run_recorded(const RunRequest& r, const RunCache& cache, const RunFunction& run) {
+    const auto cpu = [] {
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu();
+    RunRecord rec;
+    try {
+        rec = run(r, cache.work_dir(r.key));
+    } catch (const std::exception& e) {
+        rec.status = "failed";
+        rec.reason = e.what();
+    }
+    rec.key = r.key;
+    rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rec.cpu_time_s = cpu() - c0;
+    return rec;
+}
+
+std::vector<RunRecord> collect_records(const std::vector<RunRequest>& requests, const RunCache& cache, const std::string& missing_reason) {
+    std::vector<RunRecord> out;
+    out.reserve(requests.size());
+    for (const RunRequest& r : requests) {
+        if (cache.has(r.key)) {
+            out.push_back(cache.get(r.key));
+            continue;
+        }
+        RunRecord rec;
+        rec.key = r.key;
+        rec.status = "failed";
+        rec.reason = missing_reason;
+        out.push_back(rec);
+    }
+    return out;
+}
+
 namespace {
 
 constexpr int kInterruptedExit = 4;  ///< a child's exit status: its run was stopped from outside
@@ -118,19 +173,7 @@ extern "C" void on_stop_signal(int) { g_stop.store(true); }
     const std::string log = work.string() + ".log";
     if (std::FILE* f = std::freopen(log.c_str(), "w", stderr)) (void)f;
     if (std::FILE* f = std::freopen(log.c_str(), "a", stdout)) (void)f;
-    const auto t0 = std::chrono::steady_clock::now();
-    RunRecord rec;
-    try {
-        rec = run(r, work);
-    } catch (const std::exception& e) {
-        rec.status = "failed";
-        rec.reason = e.what();
-    }
-    rec.key = r.key;
-    rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    rec.cpu_time_s = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    const RunRecord rec = run_recorded(r, cache, run);
     int rc = 0;
     if (rec.status == "interrupted") {
         rc = kInterruptedExit;
@@ -220,19 +263,7 @@ std::vector<RunRecord> execute(const std::vector<RunRequest>& requests, const Ru
     if (g_stop.load())
         throw InterruptedError(fmt::format("interrupted: {} runs of this wave are recorded in {}; run the same command again to resume",
                                            done, cache.dir().string()));
-    std::vector<RunRecord> out;
-    out.reserve(requests.size());
-    for (const RunRequest& r : requests) {
-        if (cache.has(r.key)) out.push_back(cache.get(r.key));
-        else {
-            RunRecord rec;
-            rec.key = r.key;
-            rec.status = "failed";
-            rec.reason = "stopped from outside before it finished";
-            out.push_back(rec);
-        }
-    }
-    return out;
+    return collect_records(requests, cache, "stopped from outside before it finished");
 }
 
 }  // namespace tabor::calibration

@@ -1,8 +1,6 @@
 // Runs as a SLURM job array (slurm_scheduler.hpp).
 #include "tabor/calibration/slurm_scheduler.hpp"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -42,17 +40,6 @@ std::string capture(const std::string& cmd) {
     return out;
 }
 
-nlohmann::json request_json(const RunRequest& r) {
-    return {{"preset", r.preset}, {"file", r.file.string()}, {"overrides", r.overrides}, {"parameters", r.parameters},
-            {"seed", r.seed},     {"threads", r.threads},    {"key", r.key}};
-}
-
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
 }  // namespace
 
 std::vector<RunRecord> execute_on_slurm(const std::vector<RunRequest>& requests, const RunCache& cache, const std::filesystem::path& program,
@@ -70,7 +57,7 @@ std::vector<RunRecord> execute_on_slurm(const std::vector<RunRequest>& requests,
         std::string keys;
         int threads = 1;
         for (const RunRequest* r : todo) {
-            list.push_back(request_json(*r));
+            list.push_back(request_to_json(*r));
             keys += r->key;
             threads = std::max(threads, r->threads);
         }
@@ -105,18 +92,9 @@ std::vector<RunRecord> execute_on_slurm(const std::vector<RunRequest>& requests,
             std::this_thread::sleep_for(std::chrono::seconds(2));
         }
     }
-    std::vector<RunRecord> out;
-    for (const RunRequest& r : requests) {
-        if (cache.has(r.key)) {
-            out.push_back(cache.get(r.key));
-            continue;
-        }
-        RunRecord rec;  // a task that left no record (its node failed, or it was cancelled): not cached
-        rec.key = r.key;
-        rec.status = "failed";
-        rec.reason = fmt::format("its SLURM array task left no record (logs in {})", (cache.dir() / "slurm").string());
-        out.push_back(rec);
-    }
+    // a task that left no record (its node failed, or it was cancelled): not cached
+    std::vector<RunRecord> out =
+        collect_records(requests, cache, fmt::format("its SLURM array task left no record (logs in {})", (cache.dir() / "slurm").string()));
     for (const RunRequest* r : todo) {
         ++stats.ran;
         if (cache.has(r->key)) {
@@ -133,28 +111,9 @@ int run_slurm_task(const std::filesystem::path& requests_file, std::size_t index
     const nlohmann::json list = nlohmann::json::parse(in);
     if (!list.is_array() || index >= list.size())
         throw std::invalid_argument(fmt::format("{}: no request {} (the file holds {})", requests_file.string(), index, list.size()));
-    const nlohmann::json& j = list[index];
-    RunRequest r;
-    r.preset = j.at("preset").get<std::string>();
-    r.file = j.at("file").get<std::string>();
-    r.overrides = j.at("overrides").get<std::vector<std::string>>();
-    r.parameters = j.at("parameters").get<std::map<std::string, double>>();
-    r.seed = j.at("seed").get<std::uint64_t>();
-    r.threads = j.at("threads").get<int>();
-    r.key = j.at("key").get<std::string>();
+    const RunRequest r = request_from_json(list[index]);
     const RunCache cache(cache_dir);
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = cpu_seconds();
-    RunRecord rec;
-    try {
-        rec = run(r, cache.work_dir(r.key));
-    } catch (const std::exception& e) {
-        rec.status = "failed";
-        rec.reason = e.what();
-    }
-    rec.key = r.key;
-    rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rec.cpu_time_s = cpu_seconds() - c0;
+    const RunRecord rec = run_recorded(r, cache, run);
     if (rec.status == "interrupted") return 3;
     cache.put(r, rec);
     return 0;

@@ -289,7 +289,7 @@ TEST(Calibrate, DemParameterRecoveryKeepsTheTrueRollingFrictionNonImplausible) {
 // --scheduler mpi: the same campaign on 3 MPI ranks (rank 0 coordinates, 2 run) and on 2 local
 // processes gives the same calibration.json (timings aside). Real DEM runs of the tiny bed.
 TEST(Calibrate, MpiRanksGiveTheSameResultAsLocalJobs) {
-    if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin)";
+    ASSERT_EQ(std::system("command -v mpirun > /dev/null 2>&1"), 0) << "mpirun missing (scripts/install_deps.sh installs openmpi-bin)";
     const fs::path out = temp_dir("mpi");
     const std::string campaign = tabor::test::fixture_path("calibration/dem_recovery.toml").string() + " --set design.initial_points=4 --quiet";
     const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --allow-run-as-root --oversubscribe -np 3 " +

@@ -37,6 +37,10 @@ struct RunRecord {
     static RunRecord from_json(const nlohmann::json& j);
 };
 
+/// A request as JSON (how the MPI and SLURM schedulers hand it to another process) and back.
+nlohmann::json request_to_json(const RunRequest& r);
+RunRequest request_from_json(const nlohmann::json& j);
+
 /// The cache key of a request: FNV-1a 64 of the input as resolved by the scenario reader (after
 /// every override, as TOML text) and the Tabor version. Validates the input: throws ConfigError.
 std::string resolve_key(const RunRequest& r);
@@ -65,6 +69,14 @@ public:
 private:
     std::filesystem::path dir_;
 };
+
+/// Run one request with `run` in this process: its exceptions become a failed record; the record's
+/// key, wall time and CPU time (of this process, during the run) are set.
+RunRecord run_recorded(const RunRequest& r, const RunCache& cache, const RunFunction& run);
+
+/// The records of `requests` from the cache, in order; a request without one gets a failed record
+/// with `missing_reason` (not cached).
+std::vector<RunRecord> collect_records(const std::vector<RunRequest>& requests, const RunCache& cache, const std::string& missing_reason);
 
 /// The campaign was stopped by SIGINT/SIGTERM (the runs done are cached; rerunning resumes).
 class InterruptedError : public std::runtime_error {
