@@ -12,7 +12,7 @@ target_include_directories(tabor_verification PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(tabor_verification PRIVATE ${TABOR_WARNINGS})
-target_link_libraries(tabor_verification PUBLIC tabor::dem SUNDIALS::cvode)
+target_link_libraries(tabor_verification PUBLIC tabor::dem tabor::scenarios SUNDIALS::cvode)  # scenarios: the bulk time-step case
 if(TARGET tabor_fem)
   target_link_libraries(tabor_verification PUBLIC tabor_fem)  # the FEM cases (cases_fem.cpp; TABOR_HAVE_FEM)
 endif()

@@ -256,16 +256,6 @@ void write_snapshot(const std::filesystem::path& out, const Simulation& sim, Run
     }
 }
 
-nlohmann::json toml_to_json(const std::string& toml_text) {
-    try {
-        const toml::table t = toml::parse(toml_text);
-        std::ostringstream os;
-        os << toml::json_formatter{t};
-        return nlohmann::json::parse(os.str());
-    } catch (const std::exception&) {
-        return toml_text;
-    }
-}
 
 std::string format_duration(double s) {
     if (!std::isfinite(s)) return "?";
@@ -275,6 +265,17 @@ std::string format_duration(double s) {
 }
 
 }  // namespace
+
+nlohmann::json config_as_json(const std::string& toml_text) {
+    try {
+        const toml::table t = toml::parse(toml_text);
+        std::ostringstream os;
+        os << toml::json_formatter{t};
+        return nlohmann::json::parse(os.str());
+    } catch (const std::exception&) {
+        return toml_text;
+    }
+}
 
 void request_stop() { g_stop.store(true); }
 
@@ -579,7 +580,7 @@ private:
         j["status"] = "finished";
         j["scenario"] = sc_.name;
         j["input_file"] = sc_.file;
-        j["inputs"] = toml_to_json(sc_.effective_config);
+        j["inputs"] = config_as_json(sc_.effective_config);
         j["restarted_from"] = opt_.restart_file;
         j["threads"] = threads_;
         j["seed"] = sc_.seed;

@@ -434,7 +434,7 @@ private:
         sim.skin_m = run.non_negative("neighbour_skin_m", 0.0);
         // type A rolling resistance: the per-contact cap (default) or static/kinetic friction of each
         // body's spin (Simulation::TypeARolling; docs/contact_physics.md)
-        sim.type_a_rolling = run.choice("type_a_rolling", {"static_kinetic", "per_contact_cap"}, std::string("per_contact_cap")) == "per_contact_cap"
+        sim.type_a_rolling = run.choice("type_a_rolling", {"static_kinetic", "per_contact_cap"}, std::string("static_kinetic")) == "per_contact_cap"
                                  ? Simulation::TypeARolling::per_contact_cap
                                  : Simulation::TypeARolling::static_kinetic;
         // memory locality only (Simulation::spatial_sort: on unless turned off; results differ from

@@ -33,8 +33,8 @@ dem::HistoryStop read_plateau_rise(const TableReader& t, const std::string& geom
     PlateauRiseRule rule;
     rule.rise_rel = t.positive("rise_rel", 0.2);
     rule.min_plateau_m = t.positive("min_plateau_m");
-    rule.band_rel = t.positive("band_rel", 0.10);
-    rule.max_relative_slope = t.positive("max_relative_slope", 0.30);
+    rule.band_rel = t.positive("band_rel", rule.band_rel);
+    rule.max_relative_change = t.positive("max_relative_change", rule.max_relative_change);
     const std::int64_t w = t.integer("median_window", 0);
     if (w < 0 || w > 100001) t.fail("median_window", "an integer in [0, 100001] (0: automatic)", std::to_string(w));
     rule.median_window = static_cast<int>(w);
@@ -56,12 +56,18 @@ std::unique_ptr<dem::Scenario> load(const std::string& path, const std::vector<s
 bool force_rose_after_plateau(const PlateauRiseRule& rule, const std::vector<double>& travel_m, const std::vector<double>& force_n) {
     const std::size_t n = travel_m.size();
     if (n < 10 || force_n.size() != n) return false;
-    const double range = travel_m.back() - travel_m.front();
-    if (!(range > 0.0) || range < rule.min_plateau_m) return false;
     UniaxialOptions o;
     o.median_window = rule.median_window;
+    // measure_uniaxial's loaded travel starts at the first row whose smoothed force is compressive
+    int win = o.median_window > 0 ? o.median_window : std::max<int>(5, static_cast<int>(n / 20));
+    const std::vector<double> smoothed = moving_median(force_n, win);
+    std::size_t first_loaded = 0;
+    while (first_loaded < n && !(smoothed[first_loaded] > 0.0)) ++first_loaded;
+    if (first_loaded == n) return false;
+    const double range = travel_m.back() - travel_m[first_loaded];
+    if (!(range > 0.0) || range < rule.min_plateau_m) return false;
     o.band_rel = rule.band_rel;
-    o.max_relative_slope = rule.max_relative_slope;
+    o.max_relative_change = rule.max_relative_change;
     o.min_length_fraction = std::min(1.0, rule.min_plateau_m / range);
     const UniaxialReadout r = measure_uniaxial(travel_m, force_n, 1.0, o);
     if (!r.plateau_found || r.plateau_end_cause != "rise") return false;

@@ -57,7 +57,7 @@ public:
         o_.median_window = static_cast<int>(t.integer("median_window", 0));
         o_.band_rel = t.positive("band_rel", o_.band_rel);
         o_.min_length_fraction = t.in_range("min_length_fraction", 0.0, true, 1.0, false, o_.min_length_fraction);
-        o_.max_relative_slope = t.positive("max_relative_slope", o_.max_relative_slope);
+        o_.max_relative_change = t.positive("max_relative_change", o_.max_relative_change);
         o_.peak_margin_rel = t.positive("peak_margin_rel", o_.peak_margin_rel);
         figures_ = t.boolean("figures", true);
         t.finish();

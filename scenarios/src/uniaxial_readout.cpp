@@ -51,6 +51,13 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
     if (win % 2 == 0) ++win;
     out.median_window = win;
     const std::vector<double> Fs = moving_median(F, win);
+    // The loaded travel: from the first row whose smoothed force is compressive (the lid's approach
+    // through air is not part of the test, and would make a plateau's required length depend on
+    // how far above the bed the stage started; the median ignores a lone touch at the start).
+    std::size_t first_loaded = 0;
+    while (first_loaded < n && !(Fs[first_loaded] > 0.0)) ++first_loaded;
+    const double X_loaded = first_loaded < n ? x[n - 1] - x[first_loaded] : 0.0;
+    if (!(X_loaded > 0.0)) { out.reason = "no plateau: the lid carried no compressive force over a non-zero travel"; return out; }
 
     // Prefix sums of the raw data in scaled variables (u = (x - x0)/X, f = F / Fscale).
     double Fscale = 0.0;
@@ -65,15 +72,20 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
         Suf[k + 1] = Suf[k] + u * f;
         Sff[k + 1] = Sff[k] + f * f;
     }
-    // Relative slope |dF/dx| * X / mean(F) on [i, j] = |df/du| / mean(f).
-    auto rel_slope = [&](std::size_t i, std::size_t j) {
+    // Relative change of the least-squares line across [i, j]: |dF/dx| (x_j - x_i) / mean(F)
+    // = |df/du| (u_j - u_i) / mean(f).
+    auto rel_change = [&](std::size_t i, std::size_t j) {
         const double m = static_cast<double>(j - i + 1);
         const double su = Su[j + 1] - Su[i], suu = Suu[j + 1] - Suu[i];
         const double sf = Sf[j + 1] - Sf[i], suf = Suf[j + 1] - Suf[i];
         const double den = m * suu - su * su;
         const double mean = sf / m;
         if (!(den > 0.0) || !(mean > 0.0)) return 1e300;
-        return std::abs((m * suf - su * sf) / den) / mean;
+        return std::abs((m * suf - su * sf) / den) / mean * (x[j] - x[i]) / X;
+    };
+    auto max_change = [&](std::size_t i, std::size_t j) {
+        const std::size_t mid = i + (j - i) / 2;
+        return std::max({rel_change(i, j), rel_change(i, mid), rel_change(mid, j)});
     };
 
     // Two pointers with monotone deques: for each j the smallest i with max <= (1+band) min.
@@ -82,8 +94,8 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
     bool found = false;
     std::size_t bi = 0, bj = 0;
     double best_len = -1.0;
-    double longest_band = 0.0, longest_band_slope = 0.0;  // diagnostics for the reason
-    const double min_len = opt.min_length_fraction * X;
+    double longest_band = 0.0, longest_band_change = 0.0;  // diagnostics for the reason
+    const double min_len = opt.min_length_fraction * X_loaded;
     for (std::size_t j = 0; j < n; ++j) {
         if (!(Fs[j] > 0.0)) { qmax.clear(); qmin.clear(); i = j + 1; continue; }
         while (!qmax.empty() && Fs[qmax.back()] <= Fs[j]) qmax.pop_back();
@@ -99,10 +111,9 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
         if (j == i) continue;
         // Whole interval and both halves: a rounded peak (rising half, falling half) is no
         // plateau even when its mean slope is small.
-        const std::size_t mid = i + (j - i) / 2;
-        const double rs = std::max({rel_slope(i, j), rel_slope(i, mid), rel_slope(mid, j)});
-        if (len > longest_band) { longest_band = len; longest_band_slope = rs; }
-        if (len >= min_len && rs <= opt.max_relative_slope && len > best_len) {
+        const double rc = max_change(i, j);
+        if (len > longest_band) { longest_band = len; longest_band_change = rc; }
+        if (len >= min_len && rc <= opt.max_relative_change && len > best_len) {
             found = true; best_len = len; bi = i; bj = j;
         }
     }
@@ -111,9 +122,9 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
     if (!found) {
         std::ostringstream os;
         os << "no plateau: no interval of length >= " << opt.min_length_fraction
-           << " of the displacement range with max/min <= " << 1.0 + opt.band_rel
-           << " and relative slope <= " << opt.max_relative_slope << " (longest band interval: "
-           << longest_band / X << " of the range, relative slope " << longest_band_slope << ")";
+           << " of the loaded travel with max/min <= " << 1.0 + opt.band_rel
+           << " and a relative change <= " << opt.max_relative_change << " (longest band interval: "
+           << longest_band / X_loaded << " of the loaded travel, relative change " << longest_band_change << ")";
         out.reason = os.str();
         std::size_t p = 0;
         for (std::size_t k = 1; k < n; ++k)
@@ -129,6 +140,20 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
         return out;
     }
 
+    // Trim the ends to the rows whose smoothed force lies within ±band/2 of the plateau's median:
+    // the band lets an interval begin on the tail of a post-peak decline (or end on the foot of
+    // the late rise) whose force is up to a band away from the level the plateau settles at.
+    {
+        std::vector<double> level(Fs.begin() + static_cast<std::ptrdiff_t>(bi), Fs.begin() + static_cast<std::ptrdiff_t>(bj) + 1);
+        std::nth_element(level.begin(), level.begin() + static_cast<std::ptrdiff_t>(level.size() / 2), level.end());
+        const double med = level[level.size() / 2];
+        const auto near_level = [&](std::size_t k) { return std::abs(Fs[k] - med) <= 0.5 * opt.band_rel * med; };
+        std::size_t ti = bi, tj = bj;
+        while (ti < tj && !near_level(ti)) ++ti;
+        while (tj > ti && !near_level(tj)) --tj;
+        if (x[tj] - x[ti] >= min_len) { bi = ti; bj = tj; }
+    }
+
     out.plateau_found = true;
     out.plateau_first_index = bi;
     out.plateau_last_index = bj;
@@ -142,10 +167,7 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
     for (std::size_t k = bi; k <= bj; ++k) ss += (F[k] - mean) * (F[k] - mean);
     out.plateau_force_mean_n = mean;
     out.plateau_force_std_n = m > 1 ? std::sqrt(ss / (m - 1)) : 0.0;
-    {
-        const std::size_t mid = bi + (bj - bi) / 2;
-        out.plateau_relative_slope = std::max({rel_slope(bi, bj), rel_slope(bi, mid), rel_slope(mid, bj)});
-    }
+    out.plateau_relative_change = max_change(bi, bj);
     out.unconfined_yield_strength_pa = mean / area_m2;
 
     double pmin = 1e300, pmax = -1e300;

@@ -265,16 +265,16 @@ TEST_F(ConfigErrors, SlipRule) {
     EXPECT_EQ(sc2->sim.table.pair_interaction(0, 0).slip_rule, SlipRule::spring_carries_cap);
 }
 
-// run.type_a_rolling: one of the two rules; the default is per_contact_cap (Simulation::TypeARolling)
+// run.type_a_rolling: one of the two rules; the default is static_kinetic (Simulation::TypeARolling)
 TEST_F(ConfigErrors, TypeARollingRule) {
     const std::string t = replace(kBase, "timestep_fraction_of_rayleigh = 0.4", "timestep_fraction_of_rayleigh = 0.4\ntype_a_rolling = \"sum_cap\"");
     expect_refused(t, "run.type_a_rolling", line_of(t, "type_a_rolling"), "one of: static_kinetic, per_contact_cap", "\"sum_cap\"");
-    auto sc = accepted(replace(kBase, "timestep_fraction_of_rayleigh = 0.4", "timestep_fraction_of_rayleigh = 0.4\ntype_a_rolling = \"static_kinetic\""));
+    auto sc = accepted(replace(kBase, "timestep_fraction_of_rayleigh = 0.4", "timestep_fraction_of_rayleigh = 0.4\ntype_a_rolling = \"per_contact_cap\""));
     ASSERT_TRUE(sc);
-    EXPECT_EQ(sc->sim.type_a_rolling, Simulation::TypeARolling::static_kinetic);
+    EXPECT_EQ(sc->sim.type_a_rolling, Simulation::TypeARolling::per_contact_cap);
     auto sc2 = accepted(kBase);
     ASSERT_TRUE(sc2);
-    EXPECT_EQ(sc2->sim.type_a_rolling, Simulation::TypeARolling::per_contact_cap);
+    EXPECT_EQ(sc2->sim.type_a_rolling, Simulation::TypeARolling::static_kinetic);
 }
 
 // speed_quantile: the fraction is required and in (0, 1]; a threshold as for max_speed

@@ -364,6 +364,32 @@ TEST(UniaxialReadout, BrittlePeakWithoutPlateau) {
     EXPECT_NEAR(*r.peak_displacement_m / kX, 0.4, 0.03);
 }
 
+// Stick-slip plateau: a bed whose spheres do not roll (type A static_kinetic) fails in slip
+// events; between them the lid force relaxes. Shape: linear rise to kP at u = 0.1, then on
+// [0.1, 0.6] eight teeth that each decay linearly from 1.15 kP to 0.85 kP and jump back (their
+// mean is kP by construction), then a late rise of slope 6 kP per range; 3 % noise. The plateau
+// mean must be kP within 3 % (the teeth are cut at the plateau's ends: up to half a tooth, ±15 %
+// over 1/16 of the plateau, biases the mean by < 1 %) and must span most of [0.1, 0.6].
+TEST(UniaxialReadout, StickSlipSawtoothPlateau) {
+    const auto shape = [](double u) {
+        if (u < 0.1) return kP * u / 0.1;
+        if (u < 0.6) {
+            const double phase = std::fmod((u - 0.1) / (0.5 / 8.0), 1.0);
+            return kP * (1.15 - 0.30 * phase);
+        }
+        return kP * (1.0 + 6.0 * (u - 0.6));
+    };
+    const auto c = make_curve(shape, 0.03, 4242);
+    const auto r = sc::measure_uniaxial(c.x, c.f, kArea);
+    ASSERT_TRUE(r.plateau_found) << r.reason;
+    std::printf("[stick-slip sawtooth ±15%%, 3%% noise, seed 4242] plateau %.4g N (err %.2f%%) from %.3f to %.3f (true 0.1-0.6), end %s\n",
+                r.plateau_force_mean_n, 100 * (r.plateau_force_mean_n / kP - 1), r.plateau_start_m / kX, r.plateau_end_m / kX,
+                r.plateau_end_cause.c_str());
+    EXPECT_NEAR(r.plateau_force_mean_n, kP, 0.03 * kP);
+    EXPECT_GT(r.plateau_end_m - r.plateau_start_m, 0.3 * kX);
+    EXPECT_EQ(r.plateau_end_cause, "rise");
+}
+
 TEST(UniaxialReadout, MovingMedianMatchesBruteForce) {
     std::mt19937_64 rng(5);
     std::uniform_int_distribution<int> D(0, 20);  // many ties

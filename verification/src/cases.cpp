@@ -646,6 +646,7 @@ CaseResult quasi_static_pull_off(bool quick) {
 
 std::vector<Case> plastic_cases();  // cases_plastic.cpp
 std::vector<Case> clump_cases();    // cases_clumps.cpp
+std::vector<Case> bulk_cases();     // cases_bulk.cpp
 std::vector<Case> coupling_cases(); // cases_coupling.cpp (the tabulated law from the FEM tables in data/fem_tables/)
 #ifdef TABOR_HAVE_FEM
 std::vector<Case> fem_cases();  // cases_fem.cpp (deal.II FEM reference)
@@ -698,6 +699,7 @@ const std::vector<Case>& all_cases() {
     for (Case& c : plastic_cases()) v.push_back(std::move(c));
     for (Case& k : clump_cases()) v.push_back(std::move(k));
     for (Case& k : coupling_cases()) v.push_back(std::move(k));
+    for (Case& k : bulk_cases()) v.push_back(std::move(k));
 #ifdef TABOR_HAVE_FEM
     for (Case& f : fem_cases()) v.push_back(std::move(f));
 #endif

@@ -87,7 +87,7 @@ int run_verification(const VerifyOptions& opt) {
     for (const Case* c : selected) {
         const auto t0 = std::chrono::steady_clock::now();
         fmt::print(stderr, "tabor verify: {} ...\n", c->name);
-        const CaseResult r = c->run(opt.quick);
+        const CaseResult r = c->run_in_dir ? c->run_in_dir(opt.quick, opt.out_dir) : c->run(opt.quick);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         int case_failed = 0;
         for (const Check& k : r.checks) {

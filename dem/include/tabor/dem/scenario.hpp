@@ -48,6 +48,10 @@ struct Scenario {
 std::unique_ptr<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
                                         const ScenarioPlugins& plugins = {});
 
+/// A scenario's effective input (Scenario::effective_config, TOML text) as JSON, as summary.json
+/// records it under `inputs`; text that does not parse is returned as a JSON string.
+nlohmann::json config_as_json(const std::string& toml_text);
+
 struct RunOptions {
     std::filesystem::path out_dir = "out";
     int threads = 0;                ///< 0: OpenMP default

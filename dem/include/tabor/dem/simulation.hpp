@@ -79,22 +79,19 @@ public:
     double skin_m = 0.0;             ///< Verlet skin; 0 → 0.2 × largest radius
     /// How the type A rolling torques −μ_r N_k R_i ω̂_i of a body's contacts are applied
     /// (run.type_a_rolling; kept in checkpoints):
-    ///  static_kinetic: as a static/kinetic friction of the body's spin. The force loop
+    ///  static_kinetic (default): as a static/kinetic friction of the body's spin. The force loop
     ///    sums the sizes S_i = Σ_k μ_r N_k R_i per particle in its deterministic order; after the
     ///    pair and wall forces, contact::type_a_rolling_torque(S_i, I, ω_{n+1/2}, Δt, T_other)
     ///    stops the spin within the step if S_i can (stick), else applies S_i along the stopping
     ///    torque (roll; −S_i ω̂ once I|ω|/Δt ≫ |T_other|). A clump is one body: S is summed over
     ///    all its members' contacts and the rule acts on the clump's lab angular momentum and
     ///    total torque (sum_clump_forces).
-    ///  per_contact_cap (default): each contact capped at I|ω|/Δt in the contact law. A numerical
-    ///    artefact: below the threshold
-    ///    its torque is the viscous I ω/Δt, so a body under a driving torque T < S does not stick
-    ///    but rolls on at ω ≈ T Δt/I, a creep proportional to the time step (tests/dem/test_rolling.cpp).
-    ///    It stays the default until static_kinetic is understood on the quick uniaxial preset at
-    ///    half its mass, where a particle leaves the domain during the unconfined stage
-    ///    (docs/contact_physics.md).
+    ///  per_contact_cap: each contact capped at I|ω|/Δt in the contact law, as EDEM does. A
+    ///    numerical artefact, kept for comparison: below the threshold its torque is the viscous
+    ///    I ω/Δt, so a body under a driving torque T < S does not stick but rolls on at
+    ///    ω ≈ T Δt/I, a creep proportional to the time step (tests/dem/test_rolling.cpp).
     enum class TypeARolling : std::uint8_t { static_kinetic, per_contact_cap };
-    TypeARolling type_a_rolling = TypeARolling::per_contact_cap;
+    TypeARolling type_a_rolling = TypeARolling::static_kinetic;
     /// Sort the particle arrays in space at every neighbour-list build: bodies (a free sphere, or a
     /// clump's contiguous members) in the Z-order (Morton) of cells one largest diameter wide,
     /// ties in their previous order. Neighbours then lie close in memory, which the force loop's

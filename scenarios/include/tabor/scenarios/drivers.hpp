@@ -21,14 +21,14 @@ std::unique_ptr<dem::Scenario> load(const std::string& path, const std::vector<s
 struct PlateauRiseRule {
     double rise_rel = 0.2;             ///< the smoothed force must exceed (1 + rise_rel) × plateau mean
     double min_plateau_m = 0.0;        ///< shortest plateau (lid travel, m) that counts
-    double band_rel = 0.10;            ///< plateau band (UniaxialOptions::band_rel)
-    double max_relative_slope = 0.30;  ///< UniaxialOptions::max_relative_slope
+    double band_rel = 0.20;            ///< plateau band (UniaxialOptions::band_rel)
+    double max_relative_change = 0.10; ///< UniaxialOptions::max_relative_change
     int median_window = 0;             ///< UniaxialOptions::median_window (0: automatic)
 };
 
 /// The rule on a stage's history so far: travel_m = lid travel along the stop's direction since
 /// the stage start, force_n = −F·direction at the same rows. Holds when measure_uniaxial (options
-/// from the rule, min_length_fraction = min_plateau_m / travel range) finds a plateau whose end
+/// from the rule, min_length_fraction = min_plateau_m / loaded travel) finds a plateau whose end
 /// cause is "rise" and the last smoothed force is ≥ (1 + rise_rel) × the plateau mean. Fewer than
 /// 10 rows: false. A pure function of the rows, so a restarted run decides identically.
 bool force_rose_after_plateau(const PlateauRiseRule& rule, const std::vector<double>& travel_m, const std::vector<double>& force_n);

@@ -128,13 +128,18 @@ struct UniaxialOptions {
     /// Moving-median window (points, made odd); <= 0 means max(5, n/20) rounded up to odd.
     int median_window = 0;
     /// Band: a plateau is an interval where the smoothed force satisfies max <= (1 + band) * min.
-    double band_rel = 0.10;
-    /// Minimum plateau length as a fraction of the displacement range x_max - x_min.
+    /// 0.20 admits the stick-slip sawtooth of a bed whose spheres do not roll (type A
+    /// static_kinetic), whose teeth span about +-15 % of the plateau force.
+    double band_rel = 0.20;
+    /// Minimum plateau length as a fraction of the loaded travel (from the first row with a
+    /// compressive force to the last row).
     double min_length_fraction = 0.10;
-    /// Maximum relative slope |dF/dx| * (x_max - x_min) / F_mean of the least-squares line
-    /// through the raw data over the plateau and over each of its two halves (a linear rise
-    /// from zero has >= 1; the halves reject a rounded peak).
-    double max_relative_slope = 0.30;
+    /// Maximum relative change |dF/dx| (x_j - x_i) / F_mean of the least-squares line through the
+    /// raw data across the plateau [x_i, x_j] and across each of its two halves. A band interval
+    /// of a rise F ~ x^p ends at least (1 + band)^(1/p) apart, so the line changes there by about
+    /// the band (0.18 for a linear rise at band 0.2): half the band rejects rises; the halves
+    /// reject a rounded peak; a flat noisy plateau changes by its noise over its length only.
+    double max_relative_change = 0.10;
     /// A peak is reported if the smoothed force before the plateau exceeds the plateau mean by
     /// more than this fraction (without a plateau: the global maximum of the smoothed force, if
     /// it is followed by a drop to max / (1 + this)).
@@ -151,7 +156,7 @@ struct UniaxialReadout {
     double plateau_start_m = 0.0;        ///< displacement at the plateau start / end
     double plateau_end_m = 0.0;
     std::size_t plateau_first_index = 0, plateau_last_index = 0;  ///< inclusive
-    double plateau_relative_slope = 0.0; ///< max over the plateau and its halves (step 3)
+    double plateau_relative_change = 0.0; ///< max over the plateau and its halves (step 3)
     /// What ends the plateau: "rise" (late rise), "drop" or "end_of_data"; empty without plateau.
     std::string plateau_end_cause;
     std::optional<double> peak_force_n;        ///< smoothed peak, if one exists
@@ -170,11 +175,14 @@ struct UniaxialReadout {
 ///     (truncated at the ends): Fs.
 ///  2. Candidates: for every end index j, the longest interval [i(j), j] on which
 ///     max(Fs) <= (1 + band_rel) * min(Fs) and min(Fs) > 0 (two pointers, monotone deques).
-///  3. Keep candidates with x_j - x_i >= min_length_fraction * x_range and relative slope
-///     |s| * x_range / mean(F) <= max_relative_slope, s the least-squares slope of the raw F
-///     on [i, j], and the same on [i, m] and [m, j], m = i + (j - i)/2; the plateau is the
-///     longest kept one (ties: the first).
-///  4. Plateau mean and standard deviation of the raw force on [i, j]; end cause from Fs[j+1].
+///  3. Keep candidates with x_j - x_i >= min_length_fraction * (loaded travel: x_{n-1} minus x
+///     at the first row with Fs > 0) and relative change |s| (x_j - x_i) / mean(F) <=
+///     max_relative_change, s the least-squares slope of the raw F on [i, j], and the same on
+///     [i, m] and [m, j] with their own lengths, m = i + (j - i)/2; the plateau is the longest
+///     kept one (ties: the first).
+///  4. Trim both ends to the first/last rows whose Fs lies within ±band/2 of the median of Fs on
+///     [i, j] (kept only if still >= the minimum length). Plateau mean and standard deviation of
+///     the raw force on [i, j]; end cause from the first later Fs outside [min, max] of the plateau.
 ///  5. Peak: max of Fs before the plateau start, reported if > (1 + peak_margin_rel) * mean.
 ///     Without a plateau: the global maximum of Fs, if followed later by Fs <= max/(1 + margin).
 ///     The median flattens a sharp peak: a triangular peak 0.15 of the range wide reads ~4 % low

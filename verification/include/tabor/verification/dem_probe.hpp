@@ -88,7 +88,7 @@ struct RollingCase {
     /// the sphere's initial overlap with the plane; NaN: the static Hertz overlap under the normal
     /// component of g (an adhesive law needs its own equilibrium, e.g. JKR's a0²/(3R) at zero load)
     double initial_overlap_m = std::numeric_limits<double>::quiet_NaN();
-    bool per_contact_cap = false;  ///< type A by the per-contact cap, the default (Simulation::TypeARolling)
+    bool per_contact_cap = false;  ///< type A by the per-contact cap instead of the default static_kinetic (Simulation::TypeARolling)
 };
 struct RollingOutcome {
     double u_end_m_s = 0.0, omega_end_rad_s = 0.0;

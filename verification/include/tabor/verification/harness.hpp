@@ -47,6 +47,9 @@ struct Case {
     std::string description;
     bool in_quick = true;   ///< part of `tabor verify --quick`
     std::function<CaseResult(bool quick)> run;
+    /// Instead of `run`, for a case that keeps work between invocations (a run cache) under the
+    /// output directory of `tabor verify`.
+    std::function<CaseResult(bool quick, const std::filesystem::path& out_dir)> run_in_dir = nullptr;
 };
 
 /// All registered cases, in report order.

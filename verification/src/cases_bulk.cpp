@@ -1,0 +1,162 @@
+// Tabor verification — convergence of the bulk readouts in the time step: the quick heap and
+// uniaxial presets at 0.4, 0.2, 0.1 and 0.05 of the Rayleigh step over several seeds, each
+// fraction compared with the next finer one. The reference of each check is the same preset at
+// half the time step; the tolerance is the seed scatter (2 standard errors of the difference of
+// the two means), so a check fails where halving the step moves a readout by more than the
+// scatter of the seeds can explain. Runs are cached under the verify output directory (one
+// folder per preset, fraction and seed), so an interrupted study resumes and a rerun re-renders.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "tabor/verification/harness.hpp"
+#include "tabor/scenarios/drivers.hpp"
+#include "tabor/scenarios/run.hpp"
+
+namespace tabor::verification {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Readout {
+    const char* key;    ///< summary key
+    const char* label;  ///< for the report
+};
+
+struct BulkPreset {
+    const char* name;  ///< examples/<name>/quick.toml
+    std::vector<Readout> readouts;
+};
+
+const std::vector<BulkPreset>& bulk_presets() {
+    static const std::vector<BulkPreset> p = {
+        {"heap", {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"uniaxial",
+         {{"unconfined_yield_strength_pa", "unconfined yield strength (Pa)"},
+          {"porosity_at_consolidation", "porosity at 988 Pa"},
+          {"peak_strength_pa", "peak strength (Pa)"}}},
+    };
+    return p;
+}
+
+constexpr double kFractions[] = {0.4, 0.2, 0.1, 0.05};
+constexpr unsigned kSeeds = 3;
+
+/// The summary of one run: from the cache when its folder holds a summary of the same effective
+/// input and Tabor version, else run now (one thread; the summary is written last, atomically,
+/// by the runner, so a folder without it is an unfinished run and is run again).
+nlohmann::json run_or_cached(const std::string& preset, double fraction, unsigned seed, const fs::path& dir) {
+    const std::string file = std::string(TABOR_SOURCE_DIR) + "/examples/" + preset + "/quick.toml";
+    const std::vector<std::string> overrides = {fmt::format("run.timestep_fraction_of_rayleigh={}", fraction), fmt::format("run.seed={}", seed),
+                                                "output.vtk=false", "scenario.figures=false"};
+    const std::unique_ptr<dem::Scenario> sc = scenarios::load(file, overrides);
+    const nlohmann::json inputs = dem::config_as_json(sc->effective_config);
+    const fs::path summary = dir / "summary.json";
+    if (fs::exists(summary)) {
+        std::ifstream in(summary);
+        nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+        if (!j.is_discarded() && j.value("tabor_version", "") == TABOR_VERSION && j.contains("inputs") && j["inputs"] == inputs) return j;
+    }
+    dem::RunOptions opt;
+    opt.out_dir = dir;
+    opt.threads = 1;
+    opt.quiet = true;
+    opt.progress = false;
+    fmt::print(stderr, "  bulk_timestep_convergence: {} at {} of the Rayleigh step, seed {}\n", preset, fraction, seed);
+    const scenarios::RunOutcome o = scenarios::run(file, overrides, opt);
+    if (!o.finished()) return nlohmann::json{{"failed", o.result.message}};
+    return o.result.summary;
+}
+
+struct Stats {
+    int n = 0, runs = 0;
+    double mean = NAN, sd = NAN;
+};
+
+Stats stats_of(const std::vector<nlohmann::json>& summaries, const char* key) {
+    Stats s;
+    std::vector<double> v;
+    for (const auto& j : summaries) {
+        ++s.runs;
+        if (j.contains("heap_ok") && !j["heap_ok"].get<bool>()) continue;
+        if (j.contains(key) && j[key].is_number() && std::isfinite(j[key].get<double>())) v.push_back(j[key].get<double>());
+    }
+    s.n = static_cast<int>(v.size());
+    if (v.empty()) return s;
+    double m = 0.0;
+    for (double x : v) m += x;
+    m /= s.n;
+    double ss = 0.0;
+    for (double x : v) ss += (x - m) * (x - m);
+    s.mean = m;
+    s.sd = s.n > 1 ? std::sqrt(ss / (s.n - 1)) : NAN;
+    return s;
+}
+
+}  // namespace
+
+CaseResult bulk_timestep_convergence_case(const fs::path& out_dir) {
+    CaseResult res;
+    const std::string name = "bulk_timestep_convergence";
+    const fs::path root = out_dir / name;
+    nlohmann::json table = nlohmann::json::array();
+    nlohmann::json converged = nlohmann::json::object();
+    for (const BulkPreset& p : bulk_presets()) {
+        std::vector<std::vector<nlohmann::json>> by_fraction;
+        for (double f : kFractions) {
+            std::vector<nlohmann::json> runs;
+            for (unsigned s = 1; s <= kSeeds; ++s)
+                runs.push_back(run_or_cached(p.name, f, s, root / p.name / fmt::format("f{}", f) / fmt::format("seed_{}", s)));
+            by_fraction.push_back(std::move(runs));
+        }
+        for (const Readout& r : p.readouts) {
+            Curve cv{name, fmt::format("{}_{}", p.name, r.key), "fraction of the Rayleigh step", r.label, {"mean", "mean - sd", "mean + sd"}, {}, {{}, {}, {}}, true, false};
+            std::vector<Stats> st;
+            for (std::size_t k = 0; k < std::size(kFractions); ++k) {
+                st.push_back(stats_of(by_fraction[k], r.key));
+                cv.x.push_back(kFractions[k]);
+                cv.y[0].push_back(st.back().mean);
+                cv.y[1].push_back(st.back().mean - st.back().sd);
+                cv.y[2].push_back(st.back().mean + st.back().sd);
+                nlohmann::json values = nlohmann::json::array();
+                for (const auto& j : by_fraction[k]) values.push_back(j.contains(r.key) ? j[r.key] : nlohmann::json(nullptr));
+                table.push_back({{"preset", p.name}, {"readout", r.key}, {"fraction", kFractions[k]}, {"mean", st.back().mean},
+                                 {"sd", st.back().sd}, {"with_readout", st.back().n}, {"runs", st.back().runs}, {"values", values}});
+            }
+            res.curves.push_back(std::move(cv));
+            // Each fraction against the next finer one; the coarsest fraction from which every
+            // finer pair agrees is the converged one for this readout.
+            double finest_agreeing = NAN;
+            bool all_finer_agree = true;
+            for (std::size_t k = std::size(kFractions) - 1; k-- > 0;) {
+                const Stats& a = st[k];
+                const Stats& b = st[k + 1];
+                const double se = std::sqrt((a.n > 1 ? a.sd * a.sd / a.n : NAN) + (b.n > 1 ? b.sd * b.sd / b.n : NAN));
+                const std::string q = fmt::format("{}.{} at {} vs {}", p.name, r.key, kFractions[k], kFractions[k + 1]);
+                const std::string src = fmt::format("the same preset at {} of the Rayleigh step, {} seeds; scale: standard error of the difference of the means", kFractions[k + 1], kSeeds);
+                res.checks.push_back(make_check_on_scale(name, q, a.mean, b.mean, se, 2.0, src, kFractions[k],
+                                                         fmt::format("with readout: {}/{} and {}/{} runs", a.n, a.runs, b.n, b.runs)));
+                all_finer_agree = all_finer_agree && res.checks.back().passed;
+                if (all_finer_agree) finest_agreeing = kFractions[k];
+            }
+            converged[fmt::format("{}.{}", p.name, r.key)] = std::isfinite(finest_agreeing) ? nlohmann::json(finest_agreeing) : nlohmann::json(nullptr);
+        }
+    }
+    res.extra["table"] = table;
+    res.extra["largest_converged_fraction"] = converged;
+    res.extra["rule"] = "a readout is converged at fraction f when it agrees with f/2, and every finer pair agrees too, within 2 standard errors of the difference of the seed means";
+    return res;
+}
+
+std::vector<Case> bulk_cases() {
+    Case c{"bulk_timestep_convergence",
+           "Quick heap and uniaxial readouts at 0.4, 0.2, 0.1, 0.05 of the Rayleigh step, 3 seeds each: each fraction against half of it, within the seed scatter",
+           false, nullptr, [](bool, const fs::path& out) { return bulk_timestep_convergence_case(out); }};
+    return {c};
+}
+
+}  // namespace tabor::verification
