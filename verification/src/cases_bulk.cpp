@@ -28,14 +28,22 @@ struct Readout {
 };
 
 struct BulkPreset {
-    const char* name;  ///< examples/<name>/quick.toml
+    const char* name;                    ///< the series' name (its cache folder)
+    const char* file;                    ///< examples/<file>/quick.toml
+    std::vector<std::string> overrides;  ///< beyond the time step, the seed and no output files
+    std::vector<double> fractions;       ///< of the Rayleigh step, coarse to fine
     std::vector<Readout> readouts;
 };
 
+/// The presets as shipped, at 0.4 … 0.05 of the Rayleigh step; and the heap at a tenth of its
+/// particle–particle rolling friction (0.01), where it builds a cone rather than the steep heaps
+/// and columns of μ_r = 0.1 under the static/kinetic type A rule, at 0.4 … 0.1 (0.05 costs
+/// 15 min a run on one core).
 const std::vector<BulkPreset>& bulk_presets() {
     static const std::vector<BulkPreset> p = {
-        {"heap", {{"angle_of_repose_deg", "angle of repose (deg)"}}},
-        {"uniaxial",
+        {"heap", "heap", {}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"heap_mur0.01", "heap", {"interactions.0.rolling_friction=0.01"}, {0.4, 0.2, 0.1}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"uniaxial", "uniaxial", {}, {0.4, 0.2, 0.1, 0.05},
          {{"unconfined_yield_strength_pa", "unconfined yield strength (Pa)"},
           {"porosity_at_consolidation", "porosity at 988 Pa"},
           {"peak_strength_pa", "peak strength (Pa)"}}},
@@ -43,16 +51,16 @@ const std::vector<BulkPreset>& bulk_presets() {
     return p;
 }
 
-constexpr double kFractions[] = {0.4, 0.2, 0.1, 0.05};
 constexpr unsigned kSeeds = 3;
 
 /// The summary of one run: from the cache when its folder holds a summary of the same effective
 /// input and Tabor version, else run now (one thread; the summary is written last, atomically,
 /// by the runner, so a folder without it is an unfinished run and is run again).
-nlohmann::json run_or_cached(const std::string& preset, double fraction, unsigned seed, const fs::path& dir) {
-    const std::string file = std::string(TABOR_SOURCE_DIR) + "/examples/" + preset + "/quick.toml";
-    const std::vector<std::string> overrides = {fmt::format("run.timestep_fraction_of_rayleigh={}", fraction), fmt::format("run.seed={}", seed),
-                                                "output.vtk=false", "scenario.figures=false"};
+nlohmann::json run_or_cached(const BulkPreset& preset, double fraction, unsigned seed, const fs::path& dir) {
+    const std::string file = std::string(TABOR_SOURCE_DIR) + "/examples/" + preset.file + "/quick.toml";
+    std::vector<std::string> overrides = {fmt::format("run.timestep_fraction_of_rayleigh={}", fraction), fmt::format("run.seed={}", seed),
+                                          "output.vtk=false", "scenario.figures=false"};
+    overrides.insert(overrides.end(), preset.overrides.begin(), preset.overrides.end());
     const std::unique_ptr<dem::Scenario> sc = scenarios::load(file, overrides);
     const nlohmann::json inputs = dem::config_as_json(sc->effective_config);
     const fs::path summary = dir / "summary.json";
@@ -66,9 +74,12 @@ nlohmann::json run_or_cached(const std::string& preset, double fraction, unsigne
     opt.threads = 1;
     opt.quiet = true;
     opt.progress = false;
-    fmt::print(stderr, "  bulk_timestep_convergence: {} at {} of the Rayleigh step, seed {}\n", preset, fraction, seed);
+    fmt::print(stderr, "  bulk_timestep_convergence: {} at {} of the Rayleigh step, seed {}\n", preset.name, fraction, seed);
     const scenarios::RunOutcome o = scenarios::run(file, overrides, opt);
-    if (!o.finished()) return nlohmann::json{{"failed", o.result.message}};
+    if (!o.finished()) {
+        fmt::print(stderr, "  bulk_timestep_convergence: {} at {}, seed {}: the run did not finish: {}\n", preset.name, fraction, seed, o.result.message);
+        return nlohmann::json{{"failed", o.result.message}};
+    }
     return o.result.summary;
 }
 
@@ -107,24 +118,25 @@ CaseResult bulk_timestep_convergence_case(const fs::path& out_dir) {
     nlohmann::json converged = nlohmann::json::object();
     for (const BulkPreset& p : bulk_presets()) {
         std::vector<std::vector<nlohmann::json>> by_fraction;
-        for (double f : kFractions) {
+        const std::vector<double>& fractions = p.fractions;
+        for (double f : fractions) {
             std::vector<nlohmann::json> runs;
             for (unsigned s = 1; s <= kSeeds; ++s)
-                runs.push_back(run_or_cached(p.name, f, s, root / p.name / fmt::format("f{}", f) / fmt::format("seed_{}", s)));
+                runs.push_back(run_or_cached(p, f, s, root / p.name / fmt::format("f{}", f) / fmt::format("seed_{}", s)));
             by_fraction.push_back(std::move(runs));
         }
         for (const Readout& r : p.readouts) {
             Curve cv{name, fmt::format("{}_{}", p.name, r.key), "fraction of the Rayleigh step", r.label, {"mean", "mean - sd", "mean + sd"}, {}, {{}, {}, {}}, true, false};
             std::vector<Stats> st;
-            for (std::size_t k = 0; k < std::size(kFractions); ++k) {
+            for (std::size_t k = 0; k < fractions.size(); ++k) {
                 st.push_back(stats_of(by_fraction[k], r.key));
-                cv.x.push_back(kFractions[k]);
+                cv.x.push_back(fractions[k]);
                 cv.y[0].push_back(st.back().mean);
                 cv.y[1].push_back(st.back().mean - st.back().sd);
                 cv.y[2].push_back(st.back().mean + st.back().sd);
                 nlohmann::json values = nlohmann::json::array();
                 for (const auto& j : by_fraction[k]) values.push_back(j.contains(r.key) ? j[r.key] : nlohmann::json(nullptr));
-                table.push_back({{"preset", p.name}, {"readout", r.key}, {"fraction", kFractions[k]}, {"mean", st.back().mean},
+                table.push_back({{"preset", p.name}, {"readout", r.key}, {"fraction", fractions[k]}, {"mean", st.back().mean},
                                  {"sd", st.back().sd}, {"with_readout", st.back().n}, {"runs", st.back().runs}, {"values", values}});
             }
             res.curves.push_back(std::move(cv));
@@ -132,16 +144,16 @@ CaseResult bulk_timestep_convergence_case(const fs::path& out_dir) {
             // finer pair agrees is the converged one for this readout.
             double finest_agreeing = NAN;
             bool all_finer_agree = true;
-            for (std::size_t k = std::size(kFractions) - 1; k-- > 0;) {
+            for (std::size_t k = fractions.size() - 1; k-- > 0;) {
                 const Stats& a = st[k];
                 const Stats& b = st[k + 1];
                 const double se = std::sqrt((a.n > 1 ? a.sd * a.sd / a.n : NAN) + (b.n > 1 ? b.sd * b.sd / b.n : NAN));
-                const std::string q = fmt::format("{}.{} at {} vs {}", p.name, r.key, kFractions[k], kFractions[k + 1]);
-                const std::string src = fmt::format("the same preset at {} of the Rayleigh step, {} seeds; scale: standard error of the difference of the means", kFractions[k + 1], kSeeds);
-                res.checks.push_back(make_check_on_scale(name, q, a.mean, b.mean, se, 2.0, src, kFractions[k],
+                const std::string q = fmt::format("{}.{} at {} vs {}", p.name, r.key, fractions[k], fractions[k + 1]);
+                const std::string src = fmt::format("the same preset at {} of the Rayleigh step, {} seeds; scale: standard error of the difference of the means", fractions[k + 1], kSeeds);
+                res.checks.push_back(make_check_on_scale(name, q, a.mean, b.mean, se, 2.0, src, fractions[k],
                                                          fmt::format("with readout: {}/{} and {}/{} runs", a.n, a.runs, b.n, b.runs)));
                 all_finer_agree = all_finer_agree && res.checks.back().passed;
-                if (all_finer_agree) finest_agreeing = kFractions[k];
+                if (all_finer_agree) finest_agreeing = fractions[k];
             }
             converged[fmt::format("{}.{}", p.name, r.key)] = std::isfinite(finest_agreeing) ? nlohmann::json(finest_agreeing) : nlohmann::json(nullptr);
         }
