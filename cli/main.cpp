@@ -531,6 +531,9 @@ int main(int argc, char** argv) {
         } catch (const std::invalid_argument& e) {
             fmt::print(stderr, "tabor verify: {}\n", e.what());
             return 2;
+        } catch (const tabor::verification::VerifyInterrupted& e) {
+            fmt::print(stderr, "tabor verify: {}\n", e.what());
+            return 3;
         }
     }
 #endif

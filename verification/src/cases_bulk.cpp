@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "tabor/core/binary_io.hpp"
 #include "tabor/verification/harness.hpp"
 #include "tabor/scenarios/drivers.hpp"
 #include "tabor/scenarios/run.hpp"
@@ -35,18 +36,18 @@ struct BulkPreset {
     std::vector<Readout> readouts;
 };
 
-/// The presets as shipped, at 0.4 … 0.05 of the Rayleigh step; and the heap at a tenth of its
-/// particle–particle rolling friction (0.01), where it builds a cone rather than the steep heaps
-/// and columns of μ_r = 0.1 under the static/kinetic type A rule, at 0.4 … 0.1 (0.05 costs
-/// 15 min a run on one core).
+/// The readouts a calibration campaign uses (examples/calibration/pa6_quick.toml; the peak
+/// strength is not one: the unconfined curves of the static/kinetic rule rarely have a peak).
+/// The uniaxial preset as shipped at 0.4 … 0.05 of the Rayleigh step; the heap as shipped, and at
+/// a tenth of its particle–particle rolling friction (0.01, where it builds a low cone rather than
+/// the steep heaps and columns of μ_r = 0.1 under the static/kinetic type A rule), at 0.4 … 0.1:
+/// a heap run at 0.05 costs about an hour on one core of the 2-core reference machine.
 const std::vector<BulkPreset>& bulk_presets() {
     static const std::vector<BulkPreset> p = {
-        {"heap", "heap", {}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"heap", "heap", {}, {0.4, 0.2, 0.1}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
         {"heap_mur0.01", "heap", {"interactions.0.rolling_friction=0.01"}, {0.4, 0.2, 0.1}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
         {"uniaxial", "uniaxial", {}, {0.4, 0.2, 0.1, 0.05},
-         {{"unconfined_yield_strength_pa", "unconfined yield strength (Pa)"},
-          {"porosity_at_consolidation", "porosity at 988 Pa"},
-          {"peak_strength_pa", "peak strength (Pa)"}}},
+         {{"unconfined_yield_strength_pa", "unconfined yield strength (Pa)"}, {"porosity_at_consolidation", "porosity at 988 Pa"}}},
     };
     return p;
 }
@@ -74,8 +75,23 @@ nlohmann::json run_or_cached(const BulkPreset& preset, double fraction, unsigned
     opt.threads = 1;
     opt.quiet = true;
     opt.progress = false;
-    fmt::print(stderr, "  bulk_timestep_convergence: {} at {} of the Rayleigh step, seed {}\n", preset.name, fraction, seed);
-    const scenarios::RunOutcome o = scenarios::run(file, overrides, opt);
+    // An interrupted run (Ctrl-C writes a checkpoint) continues from its checkpoint; one the
+    // runner refuses (written by another input) is run again from the start.
+    const fs::path checkpoint = dir / "checkpoint.tabor";
+    if (fs::exists(checkpoint) && !fs::exists(summary)) opt.restart_file = checkpoint.string();
+    fmt::print(stderr, "  bulk_timestep_convergence: {} at {} of the Rayleigh step, seed {}{}\n", preset.name, fraction, seed,
+               opt.restart_file.empty() ? "" : " (continued from its checkpoint)");
+    scenarios::RunOutcome o;
+    try {
+        o = scenarios::run(file, overrides, opt);
+    } catch (const CheckpointError& e) {
+        fmt::print(stderr, "  bulk_timestep_convergence: checkpoint refused ({}); running from the start\n", e.what());
+        opt.restart_file.clear();
+        o = scenarios::run(file, overrides, opt);
+    }
+    if (o.result.status == dem::RunStatus::interrupted)
+        throw VerifyInterrupted(fmt::format("bulk_timestep_convergence: interrupted in {} at {}, seed {}; run it again to continue from the checkpoint {}",
+                                            preset.name, fraction, seed, checkpoint.string()));
     if (!o.finished()) {
         fmt::print(stderr, "  bulk_timestep_convergence: {} at {}, seed {}: the run did not finish: {}\n", preset.name, fraction, seed, o.result.message);
         return nlohmann::json{{"failed", o.result.message}};
@@ -166,7 +182,7 @@ CaseResult bulk_timestep_convergence_case(const fs::path& out_dir) {
 
 std::vector<Case> bulk_cases() {
     Case c{"bulk_timestep_convergence",
-           "Quick heap and uniaxial readouts at 0.4, 0.2, 0.1, 0.05 of the Rayleigh step, 3 seeds each: each fraction against half of it, within the seed scatter",
+           "Quick heap (0.4-0.1) and uniaxial (0.4-0.05 of the Rayleigh step) readouts, 3 seeds each: each fraction against half of it, within the seed scatter",
            false, nullptr, [](bool, const fs::path& out) { return bulk_timestep_convergence_case(out); }};
     return {c};
 }

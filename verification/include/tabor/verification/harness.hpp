@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,12 @@ Check make_check(const std::string& case_name, const std::string& quantity, doub
 /// itself: rel_error = |v − ref| / scale (e.g. μ(1+e)v_n for a rebound velocity that may be ~0).
 Check make_check_on_scale(const std::string& case_name, const std::string& quantity, double value, double reference, double scale,
                           double tolerance, const std::string& source, double timestep_fraction, const std::string& note);
+
+/// A case stopped by SIGINT/SIGTERM with its work kept (e.g. a run's checkpoint): `tabor verify`
+/// exits 3, and running it again continues.
+struct VerifyInterrupted : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 struct VerifyOptions {
     std::vector<std::string> cases;  ///< empty: all (or the quick set)
