@@ -1,6 +1,7 @@
 #include "tabor/core/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -23,13 +24,51 @@ std::string describe_node(const toml::node& n) {
     return os.str();
 }
 
+bool is_valid_utf8(std::string_view s) {
+    std::size_t i = 0;
+    while (i < s.size()) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        std::size_t len = 0;
+        std::uint32_t cp = 0;
+        if (c < 0x80) { ++i; continue; }
+        if ((c & 0xE0) == 0xC0) { len = 2; cp = c & 0x1Fu; }
+        else if ((c & 0xF0) == 0xE0) { len = 3; cp = c & 0x0Fu; }
+        else if ((c & 0xF8) == 0xF0) { len = 4; cp = c & 0x07u; }
+        else return false;
+        if (i + len > s.size()) return false;
+        for (std::size_t k = 1; k < len; ++k) {
+            const auto b = static_cast<unsigned char>(s[i + k]);
+            if ((b & 0xC0) != 0x80) return false;
+            cp = (cp << 6) | (b & 0x3Fu);
+        }
+        // overlong forms, UTF-16 surrogates and code points above U+10FFFF are not UTF-8
+        if ((len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) || (len == 4 && cp < 0x10000) || cp > 0x10FFFF ||
+            (cp >= 0xD800 && cp <= 0xDFFF))
+            return false;
+        i += len;
+    }
+    return true;
+}
+
 namespace {
 
-bool is_index(const std::string& s) {
-    if (s.empty()) return false;
-    for (char c : s)
-        if (c < '0' || c > '9') return false;
-    return true;
+/// The value of a number node as a double. toml++'s value<double>() refuses an integer that a
+/// double cannot hold exactly (above 2^53), so an integer is converted here, to the nearest double.
+double number_value(const toml::node& n) {
+    if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+    return n.as_floating_point()->get();
+}
+
+/// An array index: decimal digits only, and small enough for std::size_t (a longer digit string
+/// is no index into any array and must not overflow the conversion).
+std::optional<std::size_t> parse_index(const std::string& s) {
+    if (s.empty() || s.size() > 18) return std::nullopt;
+    std::size_t v = 0;
+    for (char c : s) {
+        if (c < '0' || c > '9') return std::nullopt;
+        v = v * 10 + static_cast<std::size_t>(c - '0');
+    }
+    return v;
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -44,6 +83,9 @@ std::vector<std::string> split(const std::string& s, char sep) {
 }
 
 void apply_override(toml::table& root, const std::string& file, const std::string& text) {
+    // TOML text is UTF-8, and every string of the input ends up in summary.json
+    if (!is_valid_utf8(text))
+        throw ConfigError(file, 0, text.substr(0, text.find('=')), "an override in valid UTF-8", "bytes that are not UTF-8");
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0)
         throw ConfigError(file, 0, text, "an override of the form key.path=value", "'" + text + "'");
@@ -79,8 +121,9 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
             }
             cur = next;
         } else if (auto* a = cur->as_array()) {
-            if (!is_index(part) || std::stoul(part) >= a->size()) throw bad_index(part, *a);
-            cur = a->get(std::stoul(part));
+            const auto index = parse_index(part);
+            if (!index || *index >= a->size()) throw bad_index(part, *a);
+            cur = a->get(*index);
         } else {
             throw not_a_container(k, *cur);
         }
@@ -89,8 +132,9 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
     if (auto* t = cur->as_table()) {
         t->insert_or_assign(last, *v);
     } else if (auto* a = cur->as_array()) {
-        if (!is_index(last) || std::stoul(last) >= a->size()) throw bad_index(last, *a);
-        a->replace(a->cbegin() + static_cast<long>(std::stoul(last)), *v);
+        const auto index = parse_index(last);
+        if (!index || *index >= a->size()) throw bad_index(last, *a);
+        a->replace(a->cbegin() + static_cast<long>(*index), *v);
     } else {
         throw not_a_container(parts.size() - 1, *cur);
     }
@@ -99,6 +143,13 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
 }  // namespace
 
 toml::table parse_config_file(const std::string& path, const std::vector<std::string>& overrides) {
+    // an input file is text of a human's size; a device (/dev/zero) or FIFO would be read without end
+    constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{64} << 20;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw ConfigError(fmt::format("{}: cannot read the file: {}", path, ec ? ec.message() : "not a regular file"));
+    if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxInputBytes)
+        throw ConfigError(fmt::format("{}: cannot read the file: {} bytes, more than an input file may have ({})", path, bytes, kMaxInputBytes));
     toml::table root;
     try {
         root = toml::parse_file(path);
@@ -149,7 +200,7 @@ double TableReader::number(const std::string& key) const {
     const toml::node* n = get(key);
     if (!n) fail(key, "a number (required key)", "nothing");
     if (!n->is_number()) fail(key, "a number", describe_node(*n));
-    const double v = n->value<double>().value();
+    const double v = number_value(*n);
     if (!std::isfinite(v)) fail(key, "a finite number", describe_node(*n));
     return v;
 }
@@ -217,7 +268,7 @@ Vec3 TableReader::vec3(const std::string& key) const {
     for (int k = 0; k < 3; ++k) {
         const toml::node* e = a->get(static_cast<std::size_t>(k));
         if (!e->is_number()) fail(key, "an array of 3 numbers", fmt::format("element {} is {}", k, describe_node(*e)));
-        v[k] = e->value<double>().value();
+        v[k] = number_value(*e);
         if (!std::isfinite(v[k])) fail(key, "finite numbers", describe_node(*e));
     }
     return v;
@@ -245,7 +296,8 @@ std::vector<double> TableReader::numbers(const std::string& key) const {
     for (std::size_t k = 0; k < a->size(); ++k) {
         const toml::node* e = a->get(k);
         if (!e->is_number()) fail(key, "an array of numbers", fmt::format("element {} is {}", k, describe_node(*e)));
-        out.push_back(e->value<double>().value());
+        out.push_back(number_value(*e));
+        if (!std::isfinite(out.back())) fail(key, "an array of finite numbers", fmt::format("element {} is {}", k, describe_node(*e)));
     }
     return out;
 }

@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -22,6 +23,9 @@ public:
     std::string file, key, expected, got;
     int line = 0;
 };
+
+/// True when `s` is well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).
+bool is_valid_utf8(std::string_view s);
 
 /// Parse a TOML file (throws ConfigError with the parser's line on a syntax error) and apply
 /// `--set key.path=value` overrides. A value is parsed as TOML (numbers, strings in quotes,
