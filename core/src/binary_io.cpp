@@ -177,13 +177,37 @@ std::string BinaryReader::read_string() {
 
 BinaryReader BinaryReader::load(const std::filesystem::path& path, std::string_view expected_format,
                                 std::uint64_t expected_version) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw CheckpointError("checkpoint " + path.string() + ": cannot open for reading");
-    std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw CheckpointError("checkpoint " + path.string() + ": read error");
-    std::vector<std::byte> image(raw.size());
-    if (!raw.empty()) std::memcpy(image.data(), raw.data(), raw.size());
-    return from_image(std::move(image), path.string(), expected_format, expected_version);
+    // a device (/dev/zero), FIFO or directory would be read without end: only regular files, and
+    // only as many bytes as the file had when it was opened
+    const std::string name = path.string();
+    const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw CheckpointError("checkpoint " + name + ": cannot open for reading: " + errno_text());
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        ::close(fd);
+        throw CheckpointError("checkpoint " + name + ": not a regular file");
+    }
+    if (static_cast<std::uint64_t>(st.st_size) > kMaxFileBytes) {
+        ::close(fd);
+        throw CheckpointError("checkpoint " + name + ": " + std::to_string(st.st_size) + " bytes, more than a checkpoint may have (" +
+                              std::to_string(kMaxFileBytes) + ")");
+    }
+    std::vector<std::byte> image(static_cast<std::size_t>(st.st_size));
+    std::size_t got = 0;
+    while (got < image.size()) {
+        const ssize_t n = ::read(fd, image.data() + got, image.size() - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const std::string e = errno_text();
+            ::close(fd);
+            throw CheckpointError("checkpoint " + name + ": read error: " + e);
+        }
+        if (n == 0) break;
+        got += static_cast<std::size_t>(n);
+    }
+    ::close(fd);
+    image.resize(got);
+    return from_image(std::move(image), name, expected_format, expected_version);
 }
 
 BinaryReader BinaryReader::from_image(std::vector<std::byte> image, std::string name,

@@ -69,8 +69,13 @@ Interaction read_interaction(BinaryReader& r) {
     in.sliding_friction = r.read<double>();
     in.rolling_friction = r.read<double>();
     in.work_of_adhesion_j_m2 = r.read<double>();
-    in.normal = static_cast<NormalModel>(r.read<std::uint64_t>());
-    in.rolling = static_cast<RollingModel>(r.read<std::uint64_t>());
+    const std::uint64_t normal = r.read<std::uint64_t>(), rolling = r.read<std::uint64_t>();
+    if (normal > static_cast<std::uint64_t>(NormalModel::tabulated))
+        throw CheckpointError(fmt::format("checkpoint: unknown normal model {}", normal));
+    if (rolling > static_cast<std::uint64_t>(RollingModel::type_c))
+        throw CheckpointError(fmt::format("checkpoint: unknown rolling model {}", rolling));
+    in.normal = static_cast<NormalModel>(normal);
+    in.rolling = static_cast<RollingModel>(rolling);
     in.rolling_damping_ratio = r.read<double>();
     in.yield_pressure_pa = r.read<double>();
     in.eepa.k1 = r.read<double>();
@@ -86,13 +91,20 @@ Interaction read_interaction(BinaryReader& r) {
         const double mu = r.read<double>();
         auto ax = r.read_vector<double>(), af = r.read_vector<double>(), aa = r.read_vector<double>();
         auto cx = r.read_vector<double>(), cf = r.read_vector<double>(), ca = r.read_vector<double>();
-        auto law = std::make_shared<contact::TabulatedLaw>(mu, ax, af, aa, cx, cf, ca);
+        std::shared_ptr<contact::TabulatedLaw> law;
+        try {
+            law = std::make_shared<contact::TabulatedLaw>(mu, ax, af, aa, cx, cf, ca);
+        } catch (const std::exception& e) {
+            throw CheckpointError(std::string("checkpoint: invalid tabulated law: ") + e.what());
+        }
         law->source_file = in.tabulated_law_file;
         in.tabulated = std::move(law);
     }
     const std::uint64_t slip = r.read<std::uint64_t>();
-    if (slip > static_cast<std::uint64_t>(SlipRule::spring_capped)) throw std::runtime_error("checkpoint: unknown slip rule " + std::to_string(slip));
+    if (slip > static_cast<std::uint64_t>(SlipRule::spring_capped)) throw CheckpointError("checkpoint: unknown slip rule " + std::to_string(slip));
     in.slip_rule = static_cast<SlipRule>(slip);
+    if ((in.normal == NormalModel::tabulated) != static_cast<bool>(in.tabulated))
+        throw CheckpointError("checkpoint: an interaction's tabulated law and its normal model disagree");
     return in;
 }
 }  // namespace
@@ -111,6 +123,7 @@ void Simulation::save_state(BinaryWriter& w) const {
     // checkpoint version 10: the type A rolling rule (not in the hashed input when left at its
     // default, so a change of the default must not let a restart change the rule)
     w.write(static_cast<std::uint64_t>(type_a_rolling));
+    w.write(static_cast<std::uint64_t>(spatial_sorts_));  // checkpoint version 11: a restarted run counts every sort
     w.end_section();
     w.begin_section("particles");
     const Particles& p = particles;
@@ -159,6 +172,64 @@ void Simulation::save_state(BinaryWriter& w) const {
     w.end_section();
 }
 
+/// A checksum only says the file is as written; a crafted or buggy file can still hold any
+/// numbers. Every size, index and enum the engine later trusts is checked here against the input
+/// (species, geometries) and against the other arrays, so that a bad checkpoint is refused with a
+/// message instead of being read out of bounds.
+void Simulation::validate_loaded_state() {
+    const Particles& p = particles;
+    const std::size_t np = p.id.size();
+    auto bad = [](const std::string& what) { throw CheckpointError("checkpoint: " + what); };
+    if (np >= std::numeric_limits<std::int32_t>::max()) bad("too many particles");
+    for (std::size_t size : {p.species.size(), p.radius_m.size(), p.mass_kg.size(), p.inertia_kg_m2.size(), p.inv_mass.size(),
+                             p.inv_inertia.size(), p.x.size(), p.v.size(), p.omega.size(), p.force.size(), p.torque.size(),
+                             p.clump.size(), p.body_offset.size(), p.asleep.size(), p.calm_steps.size()})
+        if (size != np) bad(fmt::format("inconsistent array sizes ({} particle ids, an array of {})", np, size));
+    if (!(std::isfinite(time) && time >= 0.0) || !(std::isfinite(dt) && dt > 0.0) || !(std::isfinite(skin_m) && skin_m >= 0.0) ||
+        !std::isfinite(gravity.x) || !std::isfinite(gravity.y) || !std::isfinite(gravity.z))
+        bad("invalid clock (time, time step, skin or gravity)");
+    // ids: unique and below the id counter; the counter is bounded because the neighbour list
+    // keeps an index per id (in a run, particles are never removed, so it equals the count)
+    if (next_id > np + (std::uint64_t{1} << 20)) bad(fmt::format("id counter {} for {} particles", next_id, np));
+    std::vector<char> seen(static_cast<std::size_t>(next_id), 0);
+    for (std::size_t i = 0; i < np; ++i) {
+        if (p.id[i] >= next_id || seen[p.id[i]]) bad(fmt::format("particle {}: id {} repeated or not below the id counter", i, p.id[i]));
+        seen[p.id[i]] = 1;
+        if (p.species[i] < 0 || static_cast<std::size_t>(p.species[i]) >= species.size())
+            bad(fmt::format("particle {}: species index {}, the input has {} species", i, p.species[i], species.size()));
+        const bool finite = std::isfinite(p.radius_m[i]) && std::isfinite(p.mass_kg[i]) && std::isfinite(p.inertia_kg_m2[i]) &&
+                            std::isfinite(p.inv_mass[i]) && std::isfinite(p.inv_inertia[i]);
+        if (!finite || !(p.radius_m[i] > 0.0) || p.mass_kg[i] < 0.0 || p.inertia_kg_m2[i] < 0.0)
+            bad(fmt::format("particle {}: invalid radius, mass or inertia", i));
+        for (const Vec3* v : {&p.x[i], &p.v[i], &p.omega[i], &p.force[i], &p.torque[i], &p.body_offset[i]})
+            if (!std::isfinite(v->x) || !std::isfinite(v->y) || !std::isfinite(v->z)) bad(fmt::format("particle {}: a non-finite vector", i));
+        if (p.clump[i] < -1 || (p.clump[i] >= 0 && static_cast<std::size_t>(p.clump[i]) >= clumps.size()))
+            bad(fmt::format("particle {}: clump index {}, {} clumps", i, p.clump[i], clumps.size()));
+        if (p.asleep[i] > 1) bad(fmt::format("particle {}: sleep flag {}", i, p.asleep[i]));
+    }
+    for (const Clump& c : clumps)
+        if (c.count == 0 || static_cast<std::size_t>(c.first) + c.count > np || c.species < 0 ||
+            static_cast<std::size_t>(c.species) >= species.size())
+            bad("a clump's members or species lie outside the particle arrays or the input");
+    const NeighborList& n = neighbors;
+    const std::size_t npairs = n.pi.size();
+    if (n.pj.size() != npairs || n.id_i.size() != npairs || n.id_j.size() != npairs || n.history.size() != npairs)
+        bad("inconsistent neighbour-list pair arrays");
+    const std::size_t nref = n.ids_ref.size();
+    if (nref > np || n.x_ref.size() != nref || n.offsets.size() != nref + 1) bad("inconsistent neighbour-list reference arrays");
+    for (std::size_t k = 0; k < npairs; ++k)
+        if (n.pi[k] >= nref || n.pj[k] >= nref) bad(fmt::format("neighbour pair {}: particle index {} or {} of {}", k, n.pi[k], n.pj[k], nref));
+    if (n.offsets.front() != 0 || n.offsets.back() != n.entries.size()) bad("neighbour-list offsets do not span its entries");
+    for (std::size_t k = 0; k + 1 < n.offsets.size(); ++k)
+        if (n.offsets[k] > n.offsets[k + 1]) bad("neighbour-list offsets decrease");
+    for (std::int32_t e : n.entries)
+        if (e == 0 || e == std::numeric_limits<std::int32_t>::min() || static_cast<std::size_t>(e < 0 ? -e : e) > npairs)
+            bad(fmt::format("neighbour-list entry {} of {} pairs", e, npairs));
+    for (const WallContact& c : wall_contacts)
+        if (c.geometry < 0 || static_cast<std::size_t>(c.geometry) >= geometries.size())
+            bad(fmt::format("wall contact with geometry index {}, the input has {} geometries", c.geometry, geometries.size()));
+}
+
 void Simulation::load_state(BinaryReader& r) {
     inner_history_live_ = false;  // the histories come from the checkpoint's list
     drift_checked_step_ = kNoStep;
@@ -177,6 +248,7 @@ void Simulation::load_state(BinaryReader& r) {
     if (rule > static_cast<std::uint64_t>(TypeARolling::per_contact_cap))
         throw CheckpointError(fmt::format("checkpoint: unknown type A rolling rule {}", rule));
     type_a_rolling = static_cast<TypeARolling>(rule);
+    spatial_sorts_ = static_cast<std::size_t>(r.read<std::uint64_t>());
     r.end_section();
     r.expect_section("particles");
     Particles& p = particles;
@@ -199,7 +271,13 @@ void Simulation::load_state(BinaryReader& r) {
     const std::uint64_t ng = r.read<std::uint64_t>();
     if (ng != geometries.size())
         throw CheckpointError(fmt::format("checkpoint has {} geometries, the scenario {}", ng, geometries.size()));
-    for (auto& g : geometries) g->restore_state(r.read_vector<double>());
+    for (auto& g : geometries) {
+        try {
+            g->restore_state(r.read_vector<double>());
+        } catch (const std::invalid_argument& e) {
+            throw CheckpointError(std::string("checkpoint: ") + e.what());
+        }
+    }
     r.end_section();
     r.expect_section("table");
     for (std::size_t a = 0; a < table.species_count(); ++a) {
@@ -225,14 +303,7 @@ void Simulation::load_state(BinaryReader& r) {
     p.asleep = r.read_vector<std::uint8_t>();
     p.calm_steps = r.read_vector<std::uint32_t>();
     r.end_section();
-    const std::size_t np = particles.size();
-    if (p.species.size() != np || p.x.size() != np || p.torque.size() != np || n.offsets.size() != n.ids_ref.size() + 1 ||
-        p.clump.size() != np || p.body_offset.size() != np || p.asleep.size() != np || p.calm_steps.size() != np)
-        throw CheckpointError("checkpoint: inconsistent array sizes");
-    asleep_count_ = static_cast<std::size_t>(std::count(p.asleep.begin(), p.asleep.end(), std::uint8_t{1}));
-    for (const Clump& c : clumps)
-        if (c.count == 0 || static_cast<std::size_t>(c.first) + c.count > np)
-            throw CheckpointError("checkpoint: a clump's members lie outside the particle arrays");
+    validate_loaded_state();
     initialize(false);
     dirty_ = dirty;
 }

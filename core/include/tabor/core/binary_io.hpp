@@ -91,7 +91,10 @@ private:
 /// Reads a checkpoint written by BinaryWriter. All checks throw CheckpointError.
 class BinaryReader {
 public:
-    /// Reads path and verifies, in this order: magic ("...: not a Tabor checkpoint"), format
+    /// The largest checkpoint file load() reads (16 GiB); larger files are refused before reading.
+    static constexpr std::uint64_t kMaxFileBytes = std::uint64_t{16} << 30;
+    /// Reads path (a regular file of at most kMaxFileBytes; a device, FIFO or directory is
+    /// refused before anything is read) and verifies, in this order: magic ("...: not a Tabor checkpoint"), format
     /// name ("...: format 'x', expected 'y'"), version ("...: version 3, this build reads
     /// version 1"), length ("...: file truncated ..."), checksum ("...: checksum mismatch (file
     /// corrupt or truncated)"). Format and version are checked before the checksum so a file
@@ -139,6 +142,8 @@ public:
     /// Leaves the innermost section; throws if part of its body was not read.
     void end_section();
 
+    /// Bytes left in the innermost open section (or the payload): a bound on any count read next.
+    std::size_t remaining() const { return limit() - pos_; }
     /// True when the whole payload has been read (and no section is open).
     bool at_end() const { return pos_ == payload_end_ && sections_.empty(); }
 
@@ -156,7 +161,6 @@ private:
     std::string read_string();
     const std::byte* take(std::size_t n, const char* what);
     std::size_t limit() const { return sections_.empty() ? payload_end_ : sections_.back().end; }
-    std::size_t remaining() const { return limit() - pos_; }
     std::string where() const;
 
     std::vector<std::byte> data_;

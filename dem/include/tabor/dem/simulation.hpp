@@ -263,6 +263,7 @@ public:
     void load_state(BinaryReader& r);
 
 private:
+    void validate_loaded_state();
     void ensure_neighbors();
     void sort_spatially();
     void locate_old_wall_contacts();
