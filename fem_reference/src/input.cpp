@@ -65,6 +65,12 @@ FemRun load_fem_input(const std::string& file, const std::vector<std::string>& o
         c.finish();
     }
     const double R = p.contact.effective_radius_m, E = p.contact.effective_modulus_pa;
+    // The FEM reference resolves a micro-contact: sizes from 1 nm to 1 m, moduli from 1 kPa to
+    // 10 TPa (beyond either end, the scaled equations leave double precision).
+    if (!(R >= 1e-9 && R <= 1.0))
+        throw ConfigError(file, root.line_of("contact"), "contact", "an effective radius R* in [1e-9, 1] m", fmt::format("{:g} m", R));
+    if (!(E >= 1e3 && E <= 1e13))
+        throw ConfigError(file, root.line_of("contact"), "contact", "an effective modulus E* in [1e3, 1e13] Pa", fmt::format("{:g} Pa", E));
     {
         const TableReader s = root.table("surface");
         const std::string law = s.choice("law", {"lennard_jones", "repulsive"});
@@ -75,9 +81,15 @@ FemRun load_fem_input(const std::string& file, const std::vector<std::string>& o
             const std::string wk = s.one_of({"work_of_adhesion_j_m2", "edem_interfacial_energy_j_m2"});
             p.work_of_adhesion_j_m2 = wk == "work_of_adhesion_j_m2" ? s.positive(wk)
                                                                     : contact::work_of_adhesion_from_edem_interfacial_energy(s.positive(wk));
+            if (!(p.work_of_adhesion_j_m2 <= 100.0)) s.fail(wk, "a work of adhesion of at most 100 J/m^2 (surfaces have < 10)", fmt::format("{:g} J/m^2", p.work_of_adhesion_j_m2));
             const std::string zk = s.one_of({"equilibrium_distance_m", "tabor_parameter"});
             p.equilibrium_distance_m = zk == "equilibrium_distance_m" ? s.positive(zk)
                                                                       : equilibrium_distance_for_tabor(R, E, p.work_of_adhesion_j_m2, s.positive(zk));
+            // from the DMT side (0.01) to deep JKR (100): the mesh is sized by μ², so beyond these
+            // ends the contact edge cannot be resolved by any mesh that fits in memory
+            const double mu = tabor_parameter(R, E, p.work_of_adhesion_j_m2, p.equilibrium_distance_m);
+            if (!(mu >= 0.01 && mu <= 100.0))
+                s.fail(zk, "a Tabor parameter in [0.01, 100]", fmt::format("mu = {:g}", mu));
         }
         s.finish();
     }
@@ -97,10 +109,15 @@ FemRun load_fem_input(const std::string& file, const std::vector<std::string>& o
             if (k == base + "_maugis") return v * maugis_delta_scale(w, E, R);
             return v * z0;
         };
-        p.path.delta_start_m = delta("delta_start", std::nullopt);
-        p.path.delta_max_m = delta("delta_max", std::nullopt);
+        // an approach of more than the radius is no contact of spheres
+        auto within_radius = [&](const char* base, double v) {
+            if (!(std::fabs(v) <= R)) t.fail(std::string(base) + "_*", "an approach within +-R* (the effective radius)", fmt::format("{:g} m", v));
+            return v;
+        };
+        p.path.delta_start_m = within_radius("delta_start", delta("delta_start", std::nullopt));
+        p.path.delta_max_m = within_radius("delta_max", delta("delta_max", std::nullopt));
         if (!(p.path.delta_max_m > p.path.delta_start_m)) t.fail("delta_max_*", "an approach larger than delta_start", fmt::format("{:g} m <= {:g} m", p.path.delta_max_m, p.path.delta_start_m));
-        p.path.delta_end_m = delta("delta_end", p.path.delta_max_m);
+        p.path.delta_end_m = within_radius("delta_end", delta("delta_end", p.path.delta_max_m));
         if (p.path.delta_end_m > p.path.delta_max_m) t.fail("delta_end_*", "an approach <= delta_max", fmt::format("{:g} m", p.path.delta_end_m));
         const auto steps = t.integer("steps_per_branch", 100);
         if (steps < 2 || steps > 100000) t.fail("steps_per_branch", "an integer in [2, 100000]", std::to_string(steps));

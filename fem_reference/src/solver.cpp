@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+
+#include <fmt/format.h>
 #include <numbers>
 #include <stdexcept>
 
@@ -576,6 +578,23 @@ Setup make_setup(const FemProblem& p) {
     // adaptive: start coarser; the edge window is refined along the path (solve_fem)
     if (p.mesh.adaptive) m.band_cell *= p.mesh.adaptive_start_factor;
     m.far = p.mesh.far_field_factor * m.zone;
+    // The mesh this asks for must be one a direct solver can factor in memory: a band at least one
+    // cell wide and inside the zone, and no more than kMaxBandCells cells across the band (the
+    // presets use a few hundred to a few thousand; 1e5 is far beyond any converged curve).
+    constexpr double kMaxBandCells = 1e5;
+    auto bad_mesh = [&](const std::string& what) {
+        throw std::invalid_argument(fmt::format("fem: {} (band radius {:.3e} m, band cell {:.3e} m, zone radius {:.3e} m)", what, m.band,
+                                                m.band_cell, m.zone));
+    };
+    if (!(std::isfinite(m.band) && std::isfinite(m.band_cell) && std::isfinite(m.zone) && std::isfinite(m.far) && m.band_cell > 0))
+        bad_mesh("the mesh sizes are not finite positive lengths");
+    if (m.band < m.band_cell) bad_mesh("mesh.band_radius_m must be at least one band cell");
+    if (m.zone < m.band) bad_mesh("mesh.zone_radius_m must be at least the band radius");
+    if (m.band / m.band_cell > kMaxBandCells)
+        bad_mesh(fmt::format("the band would be {:.3g} cells wide, more than {:g}: lower refinement_offset, or use inputs "
+                             "(Tabor parameter, work of adhesion, approach) of a contact the mesh can resolve",
+                             m.band / m.band_cell, kMaxBandCells));
+    if (m.zone > 1e6 * m.band || m.band > 1e3 * R) bad_mesh("the zone or the band is out of proportion with the contact");
     // to scaled units
     Scaled& s = st.s;
     s.ell = ell;
