@@ -32,7 +32,7 @@ namespace tabor::dem {
 namespace {
 
 constexpr const char* kCheckpointFormat = "tabor-dem-checkpoint";
-constexpr std::uint64_t kCheckpointVersion = 10;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning); 6: the tabulated law in the interaction table; 7: stiffness_check section; 8: sleep section, ContactState.sleep_active (was padding); 9: Interaction.slip_rule; 10: Simulation::type_a_rolling (clock section)
+constexpr std::uint64_t kCheckpointVersion = 11;  ///< 2: plastic laws' parameters; 3: ContactState gained the JKR Newton start and δ_c; 4: clumps section; 5: ContactState.remembered (Thornton–Ning); 6: the tabulated law in the interaction table; 7: stiffness_check section; 8: sleep section, ContactState.sleep_active (was padding); 9: Interaction.slip_rule; 10: Simulation::type_a_rolling (clock section); 11: the spatial-sort count (clock section)
 // Contact histories are written byte for byte: a change of their layout must bump the version.
 static_assert(sizeof(ContactState) == 88, "ContactState changed: bump kCheckpointVersion and update this size");
 
@@ -158,32 +158,49 @@ void read_checkpoint(const std::filesystem::path& path, Scenario& sc, RunnerStat
                                           "same file and the same --set options",
                                           path.string(), name));
     r.expect_section("runner");
+    // every count and index is checked against the input before it is used (or allocated)
+    auto bad = [&](const std::string& what) { throw CheckpointError("checkpoint " + path.string() + ": " + what); };
     st.stage = r.read<std::uint64_t>();
     st.stage_started = r.read<std::uint64_t>() != 0;
     st.stage_start_time = r.read<double>();
     st.stage_start_step = r.read<std::uint64_t>();
+    if (st.stage > sc.stages.size() || (st.stage_started && st.stage == sc.stages.size()))
+        bad(fmt::format("stage {} (started: {}), the input has {} stages", st.stage, st.stage_started, sc.stages.size()));
+    if (!std::isfinite(st.stage_start_time)) bad("non-finite stage start time");
     const std::uint64_t nrec = r.read<std::uint64_t>();
+    if (nrec != st.stage) bad(fmt::format("{} stage records for stage {}", nrec, st.stage));
     st.records.resize(nrec);
     for (StageRecord& rec : st.records) {
         rec.name = r.read<std::string>(); rec.end_reason = r.read<std::string>(); rec.start_time_s = r.read<double>();
         rec.end_time_s = r.read<double>(); rec.start_step = r.read<std::uint64_t>(); rec.end_step = r.read<std::uint64_t>();
+        if (rec.end_step < rec.start_step) bad("a stage record ends before it starts");
     }
     const std::uint64_t ncol = r.read<std::uint64_t>();
     const auto flat = r.read_vector<double>();
+    const std::size_t columns = timeseries_columns(sc.sim).size();
+    if ((ncol != columns && !(ncol == 0 && flat.empty())) || (ncol && flat.size() % ncol != 0))
+        bad(fmt::format("time series of {} values in rows of {}, the input gives rows of {}", flat.size(), ncol, columns));
     st.rows.clear();
     for (std::size_t k = 0; ncol && k < flat.size(); k += ncol) st.rows.emplace_back(flat.begin() + static_cast<long>(k), flat.begin() + static_cast<long>(k + ncol));
+    if (st.stage_started && st.rows.empty()) bad("a started stage without time-series rows");
     const std::uint64_t nv = r.read<std::uint64_t>();
+    if (nv > r.remaining() / 16) bad(fmt::format("{} snapshot entries run past the end of the section", nv));
     st.vtk_entries.resize(nv);
     for (auto& e : st.vtk_entries) { e.time = r.read<double>(); e.file = r.read<std::string>(); }
     st.vtk_index = r.read<std::uint64_t>();
+    if (st.vtk_index < nv) bad(fmt::format("snapshot index {} below its {} entries", st.vtk_index, nv));
     std::istringstream rng(r.read<std::string>());
     rng >> st.rng;
+    if (!rng) bad("unreadable random-number state");
     r.end_section();
     r.expect_section("factories");
     if (r.read<std::uint64_t>() != sc.factories.size()) throw CheckpointError("checkpoint " + path.string() + ": factory count differs");
     for (Factory& f : sc.factories) {
         f.created = r.read<std::uint64_t>(); f.created_mass_kg = r.read<double>(); f.owed = r.read<double>();
         f.pending_diameter_m = r.read<double>(); f.done = r.read<std::uint64_t>() != 0;
+        if (!(std::isfinite(f.created_mass_kg) && f.created_mass_kg >= 0.0) || !(std::isfinite(f.owed) && f.owed >= 0.0) ||
+            !(std::isfinite(f.pending_diameter_m) && f.pending_diameter_m >= 0.0))
+            bad(fmt::format("factory '{}': invalid state", f.name));
     }
     r.end_section();
     r.expect_section("simulation");
@@ -336,25 +353,32 @@ public:
         if (opt_.strict) sim_.stiffness_check.abort_above = Simulation::kStiffnessWarnAbove;
         stiffness_warned_ = sim_.stiffness_check.max_omega_dt > Simulation::kStiffnessWarnAbove;
 
-        while (st_.stage < sc_.stages.size()) {
-            const Stage& S = sc_.stages[st_.stage];
-            if (!st_.stage_started) start_stage(S);
-            open_outputs();
-            std::string reason;
-            while (reason.empty()) {
-                if (!advance(S)) return result_;
-                const double elapsed = sim_.time - st_.stage_start_time;
-                const bool row_added = sim_.step % ts_every_ == 0;
-                if (row_added) add_row();
-                if (vtk_every_ && sim_.step % vtk_every_ == 0) write_snapshot(out_, sim_, st_);
-                reason = stop_reason(S, elapsed, row_added);
-                if (!reason.empty()) end_stage(S, reason);
-                if (ckp_every_ && sim_.step % ckp_every_ == 0) checkpoint(ckp_);
-                if (paused()) return result_;
-                progress(S, elapsed);
+        try {
+            while (st_.stage < sc_.stages.size()) {
+                const Stage& S = sc_.stages[st_.stage];
+                if (!st_.stage_started) start_stage(S);
+                open_outputs();
+                std::string reason;
+                while (reason.empty()) {
+                    if (!advance(S)) return result_;
+                    const double elapsed = sim_.time - st_.stage_start_time;
+                    const bool row_added = sim_.step % ts_every_ == 0;
+                    if (row_added) add_row();
+                    if (vtk_every_ && sim_.step % vtk_every_ == 0) write_snapshot(out_, sim_, st_);
+                    reason = stop_reason(S, elapsed, row_added);
+                    if (!reason.empty()) end_stage(S, reason);
+                    if (ckp_every_ && sim_.step % ckp_every_ == 0) checkpoint(ckp_);
+                    if (paused()) return result_;
+                    progress(S, elapsed);
+                }
             }
+            return finish();
+        } catch (const std::exception& e) {
+            // Nothing on disk yet: the input could not be run at all (bad input, exit 2, nothing
+            // written). Once OUT was touched, it is a failure of the run (exit 1) with a diagnosis.
+            if (!touched_disk_) throw;
+            return fail_after_start(e.what());
         }
-        return finish();
     }
 
 private:
@@ -373,24 +397,44 @@ private:
 
     void open_outputs() {
         if (out_ready_) return;
+        touched_disk_ = true;
         std::filesystem::create_directories(out_);
+        // temporary files of a process killed while writing them (NAME.tmp.PID) are garbage
+        remove_stale_temporaries(out_);
+        remove_stale_temporaries(out_ / "vtk");
         // (re)write the time series up to now, then append
         std::string text = csv_header(sim_);
         for (const auto& r : st_.rows) text += csv_line(r);
         write_text_file_atomic(out_ / "timeseries.csv", text);
-        csv_.open(out_ / "timeseries.csv", std::ios::app);
+        csv_.open(out_ / "timeseries.csv");
         if (st_.vtk_entries.size()) PvdSeries(out_ / "particles.pvd", st_.vtk_entries).write();
         out_ready_ = true;
     }
 
     void add_row() {
         st_.rows.push_back(timeseries_row(sim_, st_.stage));
-        if (out_ready_) csv_ << csv_line(st_.rows.back());
+        if (out_ready_) csv_.append(csv_line(st_.rows.back()));
+    }
+
+    /// A failure after the outputs were started (a write error, a full disk, a later stage that
+    /// cannot be set up): exit code 1 with its reason in OUT/diagnosis.txt. What was written
+    /// stays consistent: each file is complete (atomic renames; the series has whole rows only),
+    /// and the last checkpoint is the last good one.
+    RunResult fail_after_start(const std::string& what) {
+        const std::string stage = st_.stage < sc_.stages.size() ? fmt::format(" in stage '{}'", sc_.stages[st_.stage].name) : std::string();
+        result_.status = RunStatus::failed;
+        result_.message = fmt::format("{}{} at t = {:.9g} s (step {}): {}", sc_.file, stage, sim_.time, sim_.step, what);
+        try {
+            write_text_file_atomic(out_ / "diagnosis.txt", result_.message + "\n");
+        } catch (const std::exception& e) {
+            result_.message += fmt::format(" (diagnosis.txt could not be written either: {})", e.what());
+        }
+        csv_.close();
+        return result_;
     }
 
     void checkpoint(const std::filesystem::path& path) {
         open_outputs();
-        csv_.flush();
         write_checkpoint(path, sc_, st_);
         result_.checkpoint = path;
     }
@@ -417,7 +461,13 @@ private:
         if (!S.interactions.empty()) sim_.invalidate_contact_law_caches();
         for (int fi : S.factories) {
             Factory& f = sc_.factories[static_cast<std::size_t>(fi)];
-            if (!f.dynamic && !f.done) run_static_factory(sim_, f, st_.rng);
+            if (f.dynamic || f.done) continue;
+            try {
+                run_static_factory(sim_, f, st_.rng);
+            } catch (const std::runtime_error& e) {
+                // the fill the input asks for cannot be made: name the input and the factory
+                throw ConfigError(fmt::format("{}: factories[{}] ('{}'), started by stage '{}': {}", sc_.file, fi, f.name, S.name, e.what()));
+            }
         }
         sim_.invalidate_neighbors();
         sim_.compute_forces();
@@ -426,7 +476,7 @@ private:
         st_.stage_start_step = sim_.step;
         open_outputs();
         add_row();
-        if (vtk_every_ || st_.vtk_entries.empty()) write_snapshot(out_, sim_, st_);
+        if (sc_.output.vtk && (vtk_every_ || st_.vtk_entries.empty())) write_snapshot(out_, sim_, st_);
         if (!opt_.quiet)
             eprint("tabor: stage {}/{} '{}' started at t = {:.6g} s with {} particles\n", st_.stage + 1, sc_.stages.size(), S.name, sim_.time,
                    sim_.particles.size());
@@ -442,9 +492,9 @@ private:
         particle_steps_ += static_cast<double>(sim_.particles.size());
         if (auto diag = sim_.advance()) {
             add_row();
-            csv_.flush();
-            write_snapshot(out_, sim_, st_);
+            if (sc_.output.vtk) write_snapshot(out_, sim_, st_);
             write_checkpoint(out_ / "failed_state.tabor", sc_, st_);
+            result_.failed_state = out_ / "failed_state.tabor";
             write_text_file_atomic(out_ / "diagnosis.txt", diag->message + "\n");
             result_.status = RunStatus::failed;
             result_.message = diag->message;
@@ -543,7 +593,9 @@ private:
     /// The end of the last stage: final snapshot, series, checkpoint, the readout and summary.json.
     RunResult finish() {
         const double wall = wall_elapsed();
-        if (!vtk_every_ || sim_.step % vtk_every_ != 0) write_snapshot(out_, sim_, st_);
+        // the final state, unless it is the last snapshot already (a restart from a finished run)
+        const bool have_final = !st_.vtk_entries.empty() && st_.vtk_entries.back().time == sim_.time;
+        if (sc_.output.vtk && !have_final && (!vtk_every_ || sim_.step % vtk_every_ != 0)) write_snapshot(out_, sim_, st_);
         checkpoint(ckp_);
         csv_.close();
         nlohmann::json j = summary(wall);
@@ -564,7 +616,7 @@ private:
         j["files"] = {{"timeseries", "timeseries.csv"}, {"paraview", "particles.pvd"}, {"paraview_geometry", "geometry.pvd"}, {"checkpoint", "checkpoint.tabor"}};
         if (std::any_of(sim_.species.begin(), sim_.species.end(), [](const Species& s) { return s.shape.is_clump(); }))
             j["files"]["paraview_clumps"] = "clumps.pvd";
-        write_text_file_atomic(out_ / "summary.json", j.dump(2) + "\n");
+        write_text_file_atomic(out_ / "summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
         result_.summary = std::move(j);
         result_.status = RunStatus::finished;
         result_.message = fmt::format("finished: {} stages, {} steps, t = {:.6g} s, {:.3g} particle-steps/s, wall {:.1f} s", st_.records.size(),
@@ -658,8 +710,8 @@ private:
     RunResult result_;
     nlohmann::json verification_;
     std::uint64_t ts_every_ = 1000, vtk_every_ = 0, ckp_every_ = 0;
-    bool out_ready_ = false;
-    std::ofstream csv_;
+    bool out_ready_ = false, touched_disk_ = false;
+    AppendFile csv_;
     std::chrono::steady_clock::time_point wall0_;
     double last_progress_ = 0.0;
     double particle_steps_ = 0.0;
@@ -682,10 +734,12 @@ RunResult run_scenario(Scenario& sc, const RunOptions& opt) {
     // A reader of stderr that goes away (a closed pipe) must not kill the run: the write fails
     // with EPIPE instead, and eprint drops the message (stderr_log.hpp).
     auto old_pipe = std::signal(SIGPIPE, SIG_IGN);
+    // A file-size limit (ulimit -f) must fail the write (EFBIG), like a full disk, not kill the run.
+    auto old_xfsz = std::signal(SIGXFSZ, SIG_IGN);
     struct Restore {
-        decltype(old_int) a, b, c;
-        ~Restore() { std::signal(SIGINT, a); std::signal(SIGTERM, b); std::signal(SIGPIPE, c); }
-    } restore{old_int, old_term, old_pipe};
+        decltype(old_int) a, b, c, d;
+        ~Restore() { std::signal(SIGINT, a); std::signal(SIGTERM, b); std::signal(SIGPIPE, c); std::signal(SIGXFSZ, d); }
+    } restore{old_int, old_term, old_pipe, old_xfsz};
     return Runner(sc, opt, threads).run();
 }
 

@@ -424,6 +424,10 @@ private:
     void read_run() {
         const TableReader run = root.table("run");
         sc->name = run.string("name", std::filesystem::path(path).stem().string());
+        // the name is the default output folder out/<name>: one plain path component
+        if (sc->name.empty() || sc->name == "." || sc->name == ".." || sc->name.find('/') != std::string::npos ||
+            sc->name.find('\0') != std::string::npos)
+            run.fail("name", "a non-empty name without '/' that is not '.' or '..' (it names the folder out/<name>)", "\"" + sc->name + "\"");
         const std::int64_t seed = run.integer("seed", 1);
         if (seed < 0) run.fail("seed", "an integer >= 0", std::to_string(seed));
         sc->seed = static_cast<std::uint64_t>(seed);

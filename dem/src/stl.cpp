@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -179,6 +180,16 @@ std::vector<Triangle> parse_ascii(const std::string& path, const std::string& da
 }  // namespace
 
 std::vector<Triangle> read_stl(const std::string& path) {
+    // a device (/dev/zero), FIFO or directory would be read without end, and a wall mesh of more
+    // than kMaxStlBytes (10 million binary triangles) is no wall a DEM run can afford
+    constexpr std::uintmax_t kMaxStlBytes = std::uintmax_t{512} << 20;
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::is_regular_file(status)) fail(path, ec ? "cannot open for reading" : "not a regular file");
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (ec) fail(path, "cannot read its size");
+    if (bytes > kMaxStlBytes)
+        fail(path, std::to_string(bytes) + " bytes, more than a wall mesh may have (" + std::to_string(kMaxStlBytes) + ")");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(path, "cannot open for reading");
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -48,7 +48,7 @@ EnsembleOutcome run_ensemble(const std::string& path, const std::vector<std::str
     j["overrides"] = overrides;
     j["runs"] = runs;
     j["verification"] = summaries.front().value("verification", nlohmann::json::object());
-    write_text_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
+    write_text_file_atomic(opt.out_dir / "summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     e.summary = std::move(j);
     return e;
 }

@@ -64,6 +64,7 @@ struct RunResult {
     RunStatus status = RunStatus::finished;
     std::string message;
     std::filesystem::path checkpoint;  ///< last checkpoint written, if any
+    std::filesystem::path failed_state;  ///< the failed state (OUT/failed_state.tabor), when the state became invalid
     nlohmann::json summary;            ///< what OUT/summary.json holds (finished runs; null otherwise)
     nlohmann::json readout;            ///< the keys the scenario driver added to the summary (an object, maybe empty)
 };
