@@ -10,6 +10,7 @@
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
 // --max-steps), continue with --restart.
+#include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -17,11 +18,13 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "program.hpp"
 #include "report_scripts.hpp"
 #include "tabor/core/binary_io.hpp"
 #include "tabor/core/config.hpp"
@@ -66,7 +69,19 @@ void draw_figures(const tabor::scenarios::RunOutcome& o) {
     if (!o.finished() || o.figures.empty()) return;
     nlohmann::json summary = o.result.summary;
     for (const FigureRequest& f : o.figures) summary[f.summary_key] = render_figure(f, o.out_dir);
-    write_text_file_atomic(o.out_dir / "summary.json", summary.dump(2) + "\n");
+    write_text_file_atomic(o.out_dir / "summary.json", summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+/// draw_figures, after the run: a failure to record the figures in summary.json (a full disk) is
+/// a failure after work started (exit 1), said on stderr. False on failure.
+bool draw_figures_or_say(const tabor::scenarios::RunOutcome& o) {
+    try {
+        draw_figures(o);
+        return true;
+    } catch (const std::exception& e) {
+        eprint("tabor: run finished, but its figures could not be recorded in {}: {}\n", (o.out_dir / "summary.json").string(), e.what());
+        return false;
+    }
 }
 
 /// The exit code of a run (0 finished, 1 failed, 3 stopped), with its message on stderr.
@@ -77,8 +92,10 @@ int report_outcome(const tabor::scenarios::RunOutcome& o) {
             eprint("tabor: {}\ntabor: results in {}\n", r.message, o.out_dir.string());
             return 0;
         case RunStatus::failed:
-            eprint("tabor: run failed: {}\ntabor: state written to {}/failed_state.tabor; last good checkpoint (if any) {}\n", r.message,
-                   o.out_dir.string(), (o.out_dir / "checkpoint.tabor").string());
+            eprint("tabor: run failed: {}\n", r.message);
+            if (!r.failed_state.empty()) eprint("tabor: state written to {}\n", r.failed_state.string());
+            eprint("tabor: diagnosis in {}; last good checkpoint (if any) {}\n", (o.out_dir / "diagnosis.txt").string(),
+                   (o.out_dir / "checkpoint.tabor").string());
             return 1;
         case RunStatus::interrupted:
         case RunStatus::step_limit:
@@ -118,7 +135,7 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
             o.seed = sc->seed;
             o.figures = sc->driver->figures();
             o.result = run_scenario(*sc, opt);
-            draw_figures(o);
+            if (!draw_figures_or_say(o)) return 1;
             return report_outcome(o);
         }
         // --seeds K: the same input with seeds s0, s0+1, …, each in OUT/seed_<s>/
@@ -126,7 +143,9 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
         for (int k = 0; k < seeds; ++k) list.push_back(sc->seed + static_cast<std::uint64_t>(k));
         sc.reset();
         const ts::EnsembleOutcome e = ts::run_ensemble(file, sets, list, opt);
-        for (const ts::RunOutcome& o : e.runs) draw_figures(o);
+        bool figures_ok = true;
+        for (const ts::RunOutcome& o : e.runs) figures_ok = draw_figures_or_say(o) && figures_ok;
+        if (!figures_ok) return 1;
         if (!e.finished()) {
             const ts::RunOutcome& last = e.runs.back();
             const int rc = report_outcome(last);
@@ -155,15 +174,23 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
 struct ContactOptions {
     std::string law = "hertz";
     double youngs_modulus_pa = 3.4e9, poisson_ratio = 0.35;
-    double youngs_modulus2_pa = std::numeric_limits<double>::quiet_NaN(), poisson_ratio2 = std::numeric_limits<double>::quiet_NaN();
-    double radius_m = 27.5e-6, radius2_m = std::numeric_limits<double>::quiet_NaN();
-    double work_of_adhesion = -1.0, edem_interfacial_energy = -1.0;
+    std::optional<double> youngs_modulus2_pa, poisson_ratio2;
+    double radius_m = 27.5e-6;
+    std::optional<double> radius2_m;
+    std::optional<double> work_of_adhesion, edem_interfacial_energy;
     std::vector<double> range;
     std::string format = "csv";
     bool wall = false;
 };
 
+/// The most points --overlap-range may ask for (the JSON form holds every row in memory).
+constexpr double kMaxContactPoints = 1e6;
+
 int cmd_contact(const ContactOptions& o) {
+    auto refuse = [](const std::string& what) {
+        fmt::print(stderr, "tabor contact: bad input: {}\n", what);
+        return 2;
+    };
     Interaction in;
     try {
         in.normal = parse_normal_model(o.law);
@@ -184,22 +211,31 @@ int cmd_contact(const ContactOptions& o) {
                            "plastic_thornton_ning_loop / plastic_eepa_loop)\n", o.law);
         return 2;
     }
-    if (o.work_of_adhesion >= 0 && o.edem_interfacial_energy >= 0) {
+    if (o.work_of_adhesion && o.edem_interfacial_energy) {
         fmt::print(stderr, "tabor contact: give either --work-of-adhesion or --edem-interfacial-energy (Γ = w/2), not both\n");
         return 2;
     }
-    in.work_of_adhesion_j_m2 = o.work_of_adhesion >= 0 ? o.work_of_adhesion
-                               : o.edem_interfacial_energy >= 0 ? tabor::contact::work_of_adhesion_from_edem_interfacial_energy(o.edem_interfacial_energy)
-                                                                : 0.0;
+    // every number finite and in its range: a NaN or an infinity would print nan/null curves
+    auto finite = [](double v) { return std::isfinite(v); };
+    if (o.work_of_adhesion && !(finite(*o.work_of_adhesion) && *o.work_of_adhesion >= 0))
+        return refuse(fmt::format("--work-of-adhesion: expected a finite number >= 0 (J/m^2), got {}", *o.work_of_adhesion));
+    if (o.edem_interfacial_energy && !(finite(*o.edem_interfacial_energy) && *o.edem_interfacial_energy >= 0))
+        return refuse(fmt::format("--edem-interfacial-energy: expected a finite number >= 0 (J/m^2), got {}", *o.edem_interfacial_energy));
+    if (o.wall && (o.radius2_m || o.youngs_modulus2_pa || o.poisson_ratio2))
+        return refuse("--wall: body 2 is a rigid flat wall, so --radius-2, --youngs-modulus-2 and --poisson-ratio-2 cannot be given with it");
+    in.work_of_adhesion_j_m2 = o.work_of_adhesion ? *o.work_of_adhesion
+                               : o.edem_interfacial_energy ? tabor::contact::work_of_adhesion_from_edem_interfacial_energy(*o.edem_interfacial_energy)
+                                                           : 0.0;
     in.restitution = 1.0;
     in.sliding_friction = 0.0;
     in.rolling_friction = 0.0;
-    const double e2 = std::isnan(o.youngs_modulus2_pa) ? o.youngs_modulus_pa : o.youngs_modulus2_pa;
-    const double nu2 = std::isnan(o.poisson_ratio2) ? o.poisson_ratio : o.poisson_ratio2;
-    const double r2 = o.wall ? std::numeric_limits<double>::infinity() : (std::isnan(o.radius2_m) ? o.radius_m : o.radius2_m);
-    if (!(o.youngs_modulus_pa > 0 && e2 > 0) || !(o.poisson_ratio > -1 && o.poisson_ratio < 0.5 && nu2 > -1 && nu2 < 0.5) ||
-        !(o.radius_m > 0 && r2 > 0)) {
-        fmt::print(stderr, "tabor contact: need E > 0, -1 < nu < 0.5 and R > 0\n");
+    const double e2 = o.youngs_modulus2_pa.value_or(o.youngs_modulus_pa);
+    const double nu2 = o.poisson_ratio2.value_or(o.poisson_ratio);
+    const double r2 = o.wall ? std::numeric_limits<double>::infinity() : o.radius2_m.value_or(o.radius_m);
+    if (!(finite(o.youngs_modulus_pa) && finite(e2) && o.youngs_modulus_pa > 0 && e2 > 0) ||
+        !(o.poisson_ratio > -1 && o.poisson_ratio < 0.5 && nu2 > -1 && nu2 < 0.5) ||
+        !(finite(o.radius_m) && o.radius_m > 0 && (o.wall || (finite(r2) && r2 > 0)))) {
+        fmt::print(stderr, "tabor contact: need finite E > 0, -1 < nu < 0.5 and finite R > 0\n");
         return 2;
     }
     Material m1{"1", o.youngs_modulus_pa, o.poisson_ratio, 1.0}, m2{"2", o.wall ? std::numeric_limits<double>::infinity() : e2, nu2, 1.0};
@@ -210,12 +246,14 @@ int cmd_contact(const ContactOptions& o) {
     c.e_star_pa = tabor::contact::effective_modulus(o.youngs_modulus_pa, o.poisson_ratio, o.wall ? std::numeric_limits<double>::infinity() : e2, nu2);
     c.g_star_pa = tabor::contact::effective_shear_modulus(o.youngs_modulus_pa, o.poisson_ratio, o.wall ? std::numeric_limits<double>::infinity() : e2, nu2);
     const double rs = tabor::contact::effective_radius(o.radius_m, r2);
-    const double lo = o.range[0], hi = o.range[1];
-    const int n = static_cast<int>(o.range[2]);
-    if (n < 2 || !(hi > lo)) {
-        fmt::print(stderr, "tabor contact: --overlap-range LO HI N needs HI > LO and N >= 2\n");
-        return 2;
-    }
+    const double lo = o.range[0], hi = o.range[1], n_given = o.range[2];
+    if (!(n_given >= 2 && n_given <= kMaxContactPoints && n_given == std::floor(n_given)))
+        return refuse(fmt::format("--overlap-range LO HI N: N must be an integer from 2 to {:.0f}, got {}", kMaxContactPoints, n_given));
+    const int n = static_cast<int>(n_given);
+    // an overlap beyond the smaller radius is no contact of two bodies of these sizes
+    const double reach = std::min(o.radius_m, r2);
+    if (!(finite(lo) && finite(hi) && hi > lo && std::fabs(lo) <= reach && std::fabs(hi) <= reach))
+        return refuse(fmt::format("--overlap-range LO HI N: needs finite LO < HI within ±{:g} m (the smaller radius), got {} {}", reach, lo, hi));
     const bool hysteretic = in.normal == NormalModel::jkr_hysteretic;
     nlohmann::json rows = nlohmann::json::array();
     if (o.format == "csv") fmt::print("overlap_m,force_n,contact_radius_m{}\n", hysteretic ? ",retract_force_n,retract_contact_radius_m" : "");
@@ -232,6 +270,12 @@ int cmd_contact(const ContactOptions& o) {
         retract.touching = 1;  // an established contact being pulled apart
         const ContactResult a = evaluate_contact(c, q, approach, 1.0);
         const ContactResult b = evaluate_contact(c, q, retract, 1.0);
+        if (!std::isfinite(a.normal_force_n) || !std::isfinite(a.contact_radius_m) || !std::isfinite(b.normal_force_n) ||
+            !std::isfinite(b.contact_radius_m)) {
+            fmt::print(stderr, "tabor contact: the law gives a non-finite force or contact radius at overlap {:g} m; these inputs are "
+                               "outside what double precision can represent for it\n", d);
+            return 1;
+        }
         if (o.format == "csv") {
             if (hysteretic) fmt::print("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", d, a.normal_force_n, a.contact_radius_m, b.normal_force_n, b.contact_radius_m);
             else fmt::print("{:.17g},{:.17g},{:.17g}\n", d, a.normal_force_n, a.contact_radius_m);
@@ -280,6 +324,11 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
     } catch (const std::invalid_argument& e) {
         eprint("tabor: bad input: {}: {}\n", file, e.what());
         return 2;
+    } catch (const std::exception& e) {
+        // deal.II's own exceptions (a singular matrix in UMFPACK, ...): the path could not be
+        // completed; nothing was written
+        eprint("tabor fem: the FEM solve failed, nothing written: {}\n", e.what());
+        return 1;
     }
     try {
         tf::write_fem_outputs(run, r, dir);
@@ -395,7 +444,10 @@ int cmd_report(const std::string& dir) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int tabor::cli::tabor_main(int argc, char** argv) {
+    // A file-size limit (ulimit -f) fails a write with EFBIG, which every command handles like a
+    // full disk; its default action would kill the process instead.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"Tabor: trustworthy DEM for cohesive powders (Hertz–Mindlin, JKR, DMT; staged protocols).\n"
                  "Exit codes: 0 ok, 1 run failed (see OUT/diagnosis.txt), 2 bad input (nothing written), "
                  "3 stopped early with a checkpoint."};
@@ -413,16 +465,17 @@ int main(int argc, char** argv) {
     run->add_option("--set", sets, "override a key: --set stages.0.max_duration_s=0.01 (TOML value syntax; repeatable)");
     run->add_option("--out", out, "output directory (default out/<run.name>)");
     run->add_option("--threads", threads, "OpenMP threads (default: all cores); same seed and thread count give bitwise-identical results")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 4096));
     run->add_option("--restart", restart, "continue from a checkpoint written by the same input")->check(CLI::ExistingFile);
-    run->add_option("--max-steps", max_steps, "stop after N steps of this invocation, with a checkpoint (exit code 3)");
+    std::string max_steps_text;
+    run->add_option("--max-steps", max_steps_text, "stop after N steps of this invocation (an integer >= 1), with a checkpoint (exit code 3)");
     run->add_flag("--quiet", quiet, "no progress lines on stderr");
     bool strict = false;
     int seeds = 1;
     run->add_flag("--strict", strict, "refuse to run (exit 2) outside the time-step range in which the contact laws are verified");
     run->add_option("--seeds", seeds, "repeat with K seeds (run.seed, run.seed+1, ...) into OUT/seed_<s>/ and write mean ± std of "
                                       "every observable to OUT/summary.json")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1, 100000));
 
     ContactOptions co;
     auto* contact = app.add_subcommand("contact", "Print a contact law's force–overlap curve (and contact radius) as CSV or JSON. "
@@ -465,7 +518,7 @@ int main(int argc, char** argv) {
     calibrate->add_option("file", cal_file, "campaign file (TOML); see docs/calibration.md")->required()->check(CLI::ExistingFile);
     calibrate->add_option("--set", cal_sets, "override a key of the campaign file (TOML value syntax; repeatable)");
     calibrate->add_option("--out", cal_out, "output directory (default out/<campaign.name>)");
-    calibrate->add_option("--jobs", cal_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::PositiveNumber);
+    calibrate->add_option("--jobs", cal_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::Range(1, 4096));
     calibrate->add_option("--scheduler", cal_scheduler, "where runs go: local (processes on this machine, --jobs at a time) or mpi "
                                                         "(the ranks of mpirun -np N tabor calibrate ...: rank 0 coordinates) or slurm (each wave a job array "
                                                         "through sbatch; extra sbatch options in $TABOR_SBATCH_OPTIONS)")
@@ -498,6 +551,17 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
+    }
+    if (*run && !max_steps_text.empty()) {
+        // digits only: CLI11 would wrap "-1" and saturate values above 2^64 - 1 into "no limit"
+        const char* b = max_steps_text.data();
+        const char* e = b + max_steps_text.size();
+        const auto [end, ec] = std::from_chars(b, e, max_steps);
+        if (max_steps_text.find_first_not_of("0123456789") != std::string::npos || ec != std::errc{} || end != e || max_steps == 0) {
+            eprint("tabor: bad input: --max-steps: expected an integer from 1 to {}, got '{}'\n", std::numeric_limits<std::uint64_t>::max(),
+                   max_steps_text);
+            return 2;
+        }
     }
     if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet, strict, seeds);
     if (*contact) return cmd_contact(co);
