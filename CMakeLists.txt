@@ -18,7 +18,21 @@ option(TABOR_WITH_SUNDIALS "Build the SUNDIALS CVODE single-contact references (
 option(TABOR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TABOR_BUILD_BENCH "Build the benchmarks (bench/)" ON)
 
+option(TABOR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-overflow included)" OFF)
+option(TABOR_BUILD_FUZZERS "Build the libFuzzer targets (fuzz/; clang only; implies TABOR_SANITIZE)" OFF)
+
 include(GNUInstallDirs)
+
+# --- sanitizers (docs/robustness.md): every library and program of this build. Any report aborts
+# (no recovery), so a test or a fuzzer sees it as a crash. ---------------------------------------
+if(TABOR_SANITIZE OR TABOR_BUILD_FUZZERS)
+  set(TABOR_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${TABOR_SANITIZER_FLAGS})
+  add_link_options(${TABOR_SANITIZER_FLAGS})
+endif()
+if(TABOR_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # --- dependencies: one find_package each, with the Debian package that provides it ------------
 macro(tabor_require pkg debian)
@@ -89,6 +103,9 @@ if(TABOR_BUILD_TESTS)
 endif()
 if(TABOR_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(TABOR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # --- the report renderers: `tabor` finds them at run time in share/tabor/reports beside its own

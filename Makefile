@@ -2,13 +2,15 @@
 #   make demo   install missing Debian packages, build (Release), run the main job on the PA6 data
 #   make test   same set-up, then every test through ctest
 #   make bench  the speed benchmarks (not tests)
+#   make sanitize-test  the fast tests and the mutation test under ASan + UBSan (CI runs it after make test)
+#   make fuzz   the libFuzzer targets for FUZZ_SECONDS each (docs/robustness.md)
 BUILD     ?= build
 JOBS      ?= $(shell nproc)
 CMAKE_ARGS ?=
 TABOR      = $(BUILD)/cli/tabor
 DEMO_OUT  ?= out/demo
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test sanitize-test fuzz bench clean
 
 all: build
 
@@ -31,6 +33,23 @@ demo: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 1500
 
+# sanitize-test: a second build (build-asan: g++ with -fsanitize=address,undefined,float-cast-overflow,
+# no recovery; without the FEM reference and the benchmarks) and the tests
+# of core, laws, dem and cli (the CLI contract, hostile input, the mutation test) under it. A
+# sanitizer report aborts the test that triggers it.
+ASAN_BUILD ?= build-asan
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:abort_on_error=1
+sanitize-test: deps
+	@[ -f $(ASAN_BUILD)/CMakeCache.txt ] || cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DTABOR_SANITIZE=ON \
+	    -DTABOR_WITH_FEM=OFF -DTABOR_BUILD_BENCH=OFF
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) --timeout 1500 -L '^(core|laws|dem|cli)$$'
+
+# fuzz: build-fuzz (clang) and each libFuzzer target for FUZZ_SECONDS
+FUZZ_SECONDS ?= 60
+fuzz:
+	scripts/fuzz.sh $(FUZZ_SECONDS)
+
 # bench: Tabor at N = 2 000 and 20 000 on 1 and 2 threads, unsorted and with the spatial sort (the
 # default of tabor run); the cost per particle-step against N
 # (the N = 2 000 bed tiled up to 7 x 7 = 98 000 particles); then LAMMPS and LIGGGHTS on the same
@@ -47,4 +66,4 @@ bench: build
 	    --cache $(BUILD)/bench_cache --workdir $(BUILD)/bench_peers
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) build-fuzz

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages that Tabor's build, tests and reports need, if any is missing.
 # Idempotent: does nothing when all are present. As non-root it prints the exact apt-get line.
-# Usage: scripts/install_deps.sh [core|bench|fem]...   (default: core)
+# Usage: scripts/install_deps.sh [core|bench|fem|fuzz]...   (default: core)
 set -euo pipefail
 
 core=(cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev
@@ -10,6 +10,7 @@ core=(cmake make g++ libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-
       python3 python3-matplotlib python3-numpy python3-scipy)
 bench=(lammps liggghts)
 fem=(libdeal.ii-dev)   # also in core: `make test` builds and tests the FEM reference
+fuzz=(clang libclang-rt-dev)   # libFuzzer targets (fuzz/, scripts/fuzz.sh); the sanitizer job uses g++
 
 want=()
 [ $# -eq 0 ] && set -- core
@@ -18,7 +19,8 @@ for group in "$@"; do
     core)  want+=("${core[@]}") ;;
     bench) want+=("${bench[@]}") ;;
     fem)   want+=("${fem[@]}") ;;
-    *) echo "install_deps.sh: unknown group '$group' (expected core, bench or fem)" >&2; exit 2 ;;
+    fuzz)  want+=("${fuzz[@]}") ;;
+    *) echo "install_deps.sh: unknown group '$group' (expected core, bench, fem or fuzz)" >&2; exit 2 ;;
   esac
 done
 
