@@ -310,15 +310,29 @@ void write_fem_outputs(const FemRun& run, const FemResult& r, const std::filesys
                              pt.surface_energy_j, pt.branch > 0 ? "loading" : "unloading", pt.newton_iterations, pt.after_jump ? 1 : 0);
         if (!f) throw std::runtime_error("cannot write " + csv_tmp.string());
     }
+    // The DEM table needs an approach branch that starts at or below the jump-out: a contact that
+    // jumps out must land on it (TabulatedLaw). A path that starts closer (jkr_limit.toml: it
+    // traces the pull-off, not a table) gives no table, and its summary says why.
+    const FemProblem& p = run.problem;
+    const bool load_unload = p.law == SurfaceLaw::lennard_jones && r.completed && p.path.delta_end_m < p.path.delta_max_m;
+    const double contact_branch_start = std::isfinite(r.jump_out_delta_m) ? r.jump_out_delta_m : p.path.delta_end_m;
+    const bool table = load_unload && p.path.delta_start_m <= contact_branch_start;
+    nlohmann::json summary = fem_summary_json(run, r);
+    if (load_unload)
+        summary["tabulated_law"] =
+            table ? nlohmann::json{{"written", true}, {"file", "tabulated_law.csv"}}
+                  : nlohmann::json{{"written", false},
+                                   {"reason", fmt::format("the approach branch starts at delta = {:.6g} m, above the jump-out at {:.6g} m: a "
+                                                          "contact that jumps out would have no force; start the path below the jump-out "
+                                                          "for a DEM table", p.path.delta_start_m, contact_branch_start)}};
     {
         std::ofstream f(js_tmp);
-        f << fem_summary_json(run, r).dump(2) << "\n";
+        f << summary.dump(2) << "\n";
         if (!f) throw std::runtime_error("cannot write " + js_tmp.string());
     }
     std::filesystem::rename(csv_tmp, csv);
     std::filesystem::rename(js_tmp, js);
-    const FemProblem& p = run.problem;
-    if (p.law == SurfaceLaw::lennard_jones && r.completed && p.path.delta_end_m < p.path.delta_max_m) {
+    if (table) {
         const contact::TabulatedLaw law = tabulated_law_from_fem(p, r, "tabor fem " + run.file + " (run " + run.name + ")");
         contact::write_tabulated_law(out_dir / "tabulated_law.csv", law);
         const contact::MaugisScales sc = contact::maugis_scales(
