@@ -1,0 +1,90 @@
+// Every shipped example runs to exit code 0, in a reduced form: a user who is pointed to an
+// example must not see it fail. The reduction keeps the example's tables, laws and stages and
+// cuts its cost: DEM scenarios run each stage for a few microseconds with their fills cut to a few
+// tens of particles and no VTK or figures; FEM presets run a coarse path (6 nominal steps per
+// branch on a mesh 4x coarser). What is reduced is read from the example itself, so a new example
+// is covered without editing this test.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "support/cli_run.hpp"
+
+namespace fs = std::filesystem;
+using Args = std::vector<std::string>;
+
+namespace {
+
+fs::path examples() { return fs::path(TABOR_SOURCE_DIR) / "examples"; }
+
+std::vector<fs::path> example_files(const std::string& folder) {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::recursive_directory_iterator(examples() / folder))
+        if (e.path().extension() == ".toml") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+/// The reduced form of a DEM scenario: every stage 4 µs (particle counts, masses and fractions
+/// of static fills cut to about 30 particles), no VTK, no figures.
+Args reduced_scenario(const fs::path& file) {
+    const toml::table t = toml::parse_file(file.string());
+    Args a = {"--threads", "1", "--set", "output.vtk=false"};
+    if (t.contains("scenario")) a.insert(a.end(), {"--set", "scenario.figures=false"});
+    if (const auto* stages = t["stages"].as_array())
+        for (std::size_t k = 0; k < stages->size(); ++k) a.insert(a.end(), {"--set", fmt::format("stages.{}.max_duration_s=4e-6", k)});
+    if (const auto* factories = t["factories"].as_array())
+        for (std::size_t k = 0; k < factories->size(); ++k) {
+            const toml::table& f = *factories->get(k)->as_table();
+            if (f["kind"].value_or(std::string()) != "static") continue;
+            if (f.contains("count")) a.insert(a.end(), {"--set", fmt::format("factories.{}.count={}", k, std::min<std::int64_t>(30, f["count"].value_or(30)))});
+            if (f.contains("mass_kg")) a.insert(a.end(), {"--set", fmt::format("factories.{}.mass_kg={:g}", k, 3e-9)});
+            if (f.contains("solid_fraction")) a.insert(a.end(), {"--set", fmt::format("factories.{}.solid_fraction=0.005", k)});
+        }
+    return a;
+}
+
+void expect_runs(const Args& args, const std::string& what) {
+    tabor::test::TaborLimits l;
+    l.seconds = 300;
+    const tabor::test::CommandResult r = tabor::test::run_tabor(args, l);
+    EXPECT_EQ(r.signal, 0) << what << ": " << r.output;
+    EXPECT_EQ(r.exit_code, 0) << what << ": " << r.output;
+}
+
+}  // namespace
+
+TEST(Examples, DemScenarios) {
+    const fs::path out = tabor::test::fresh_dir("examples_dem");
+    int n = 0;
+    for (const char* folder : {"demo", "heap", "uniaxial", "spreading"})
+        for (const fs::path& f : example_files(folder)) {
+            Args a = {"run", f.string(), "--quiet", "--out", (out / f.parent_path().filename() / f.stem()).string()};
+            const Args r = reduced_scenario(f);
+            a.insert(a.end(), r.begin(), r.end());
+            expect_runs(a, f.string());
+            ++n;
+        }
+    EXPECT_GE(n, 9) << "examples/ lost scenario files";
+}
+
+#ifdef TABOR_HAVE_FEM
+// Each FEM preset on a coarse path. jkr_limit.toml traces the pull-off from inside the jump-out,
+// so it gives no DEM table; its export then failed the whole run (exit 1 after the solve).
+TEST(Examples, FemPresets) {
+    const fs::path out = tabor::test::fresh_dir("examples_fem");
+    int n = 0;
+    for (const fs::path& f : example_files("fem")) {
+        expect_runs({"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "path.steps_per_branch=6", "--set",
+                     "mesh.refinement_offset=-2"},
+                    f.string());
+        ++n;
+    }
+    EXPECT_GE(n, 8) << "examples/fem lost presets";
+}
+#endif
