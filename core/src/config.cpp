@@ -146,8 +146,8 @@ toml::table parse_config_file(const std::string& path, const std::vector<std::st
     // an input file is text of a human's size; a device (/dev/zero) or FIFO would be read without end
     constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{64} << 20;
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw ConfigError(fmt::format("{}: cannot read the file: {}", path, ec ? ec.message() : "not a regular file"));
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw ConfigError(fmt::format("{}: cannot read the file: not a regular file", path));
     if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxInputBytes)
         throw ConfigError(fmt::format("{}: cannot read the file: {} bytes, more than an input file may have ({})", path, bytes, kMaxInputBytes));
     toml::table root;

@@ -184,8 +184,8 @@ std::vector<Triangle> read_stl(const std::string& path) {
     // than kMaxStlBytes (10 million binary triangles) is no wall a DEM run can afford
     constexpr std::uintmax_t kMaxStlBytes = std::uintmax_t{512} << 20;
     std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::is_regular_file(status)) fail(path, ec ? "cannot open for reading" : "not a regular file");
+    if (!std::filesystem::exists(path, ec)) fail(path, "cannot open for reading");
+    if (!std::filesystem::is_regular_file(path, ec)) fail(path, "not a regular file");
     const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
     if (ec) fail(path, "cannot read its size");
     if (bytes > kMaxStlBytes)

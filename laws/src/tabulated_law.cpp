@@ -158,9 +158,9 @@ TabulatedLaw read_tabulated_law(const std::filesystem::path& file) {
     const std::string fn = file.string();
     // a device or FIFO (/dev/zero) would be read without end; a table is a few hundred kB
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec))
+    if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec))
         throw TableError(fmt::format("{}: not a regular file (expected a CSV written by `tabor fem`, tabulated_law.csv)", fn));
-    if (std::filesystem::file_size(file, ec) > (std::uintmax_t{64} << 20))
+    if (const auto bytes = std::filesystem::file_size(file, ec); !ec && bytes > (std::uintmax_t{64} << 20))
         throw TableError(fmt::format("{}: more than 64 MiB, no tabulated law written by `tabor fem` is that large", fn));
     std::ifstream in(file);
     if (!in) throw TableError(fmt::format("{}: cannot open the tabulated law file (expected a CSV written by `tabor fem`, tabulated_law.csv)", fn));
