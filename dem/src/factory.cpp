@@ -144,7 +144,11 @@ public:
     }
 
 private:
-    long key_coord(double d) const { return static_cast<long>(std::floor(d / cell_)); }
+    long key_coord(double d) const {
+        // clamped before the cast: a coordinate of a huge domain must not overflow long
+        const double c = std::floor(d / cell_);
+        return c > 1e15 ? 1000000000000000L : c < -1e15 ? -1000000000000000L : static_cast<long>(c);
+    }
     std::size_t dense_index(long a, long b, long c) const {
         return static_cast<std::size_t>((c * dims_[1] + b) * dims_[0] + a);
     }

@@ -21,8 +21,10 @@ struct Grid {
 };
 
 int clamp_cell(double x, double lo, double h, int n) {
-    int c = static_cast<int>(std::floor((x - lo) / h));
-    return std::min(std::max(c, 0), n - 1);
+    // clamped as a double first: a position far outside the grid (or NaN) must not overflow int
+    const double c = std::floor((x - lo) / h);
+    if (!(c > 0.0)) return 0;
+    return c >= static_cast<double>(n - 1) ? n - 1 : static_cast<int>(c);
 }
 }  // namespace
 
@@ -41,8 +43,9 @@ void NeighborList::build(const Particles& p, const Domain& d, double range_m, do
     constexpr int max_cells = 1 << 22;
     for (int k = 0; k < 3; ++k) {
         const double len = d.length(k);
-        int nc = std::max(1, static_cast<int>(std::floor(len / std::max(cutoff, 1e-300))));
-        nc = std::min(nc, 1 << 10);
+        // at most 1024 cells per axis, decided before the cast (len / cutoff can exceed any int)
+        const double cells = std::floor(len / std::max(cutoff, 1e-300));
+        const int nc = cells >= 1024.0 ? 1024 : std::max(1, static_cast<int>(cells));
         g.n[k] = nc;
         g.cell[k] = len / nc;
     }
