@@ -304,6 +304,7 @@ void Simulation::load_state(BinaryReader& r) {
     p.calm_steps = r.read_vector<std::uint32_t>();
     r.end_section();
     validate_loaded_state();
+    asleep_count_ = static_cast<std::size_t>(std::count(p.asleep.begin(), p.asleep.end(), std::uint8_t{1}));
     initialize(false);
     dirty_ = dirty;
 }
