@@ -483,13 +483,15 @@ int tabor::cli::tabor_main(int argc, char** argv) {
     contact->add_option("--law", co.law, "hertz | jkr_edem_v1 | jkr_hysteretic | dmt")->required();
     contact->add_option("--youngs-modulus", co.youngs_modulus_pa, "Young's modulus of body 1 (Pa; default PA6 3.4e9)");
     contact->add_option("--poisson-ratio", co.poisson_ratio, "Poisson ratio of body 1 (default 0.35)");
-    contact->add_option("--youngs-modulus-2", co.youngs_modulus2_pa, "Young's modulus of body 2 (Pa; default = body 1)");
-    contact->add_option("--poisson-ratio-2", co.poisson_ratio2, "Poisson ratio of body 2 (default = body 1)");
+    // the optional numbers are read into plain doubles; whether each was given is its option's count
+    double e2_value = 0, nu2_value = 0, r2_value = 0, w_value = 0, gamma_value = 0;
+    auto* e2_opt = contact->add_option("--youngs-modulus-2", e2_value, "Young's modulus of body 2 (Pa; default = body 1)");
+    auto* nu2_opt = contact->add_option("--poisson-ratio-2", nu2_value, "Poisson ratio of body 2 (default = body 1)");
     contact->add_option("--radius", co.radius_m, "radius of body 1 (m; default 27.5e-6)");
-    contact->add_option("--radius-2", co.radius2_m, "radius of body 2 (m; default = body 1)");
+    auto* r2_opt = contact->add_option("--radius-2", r2_value, "radius of body 2 (m; default = body 1)");
     contact->add_flag("--wall", co.wall, "body 2 is a rigid flat wall");
-    contact->add_option("--work-of-adhesion", co.work_of_adhesion, "w (J/m^2), Johnson's notation: JKR pull-off 1.5 pi w R*");
-    contact->add_option("--edem-interfacial-energy", co.edem_interfacial_energy, "EDEM's Gamma = w/2 (J/m^2): pull-off 3 pi Gamma R*");
+    auto* w_opt = contact->add_option("--work-of-adhesion", w_value, "w (J/m^2), Johnson's notation: JKR pull-off 1.5 pi w R*");
+    auto* gamma_opt = contact->add_option("--edem-interfacial-energy", gamma_value, "EDEM's Gamma = w/2 (J/m^2): pull-off 3 pi Gamma R*");
     contact->add_option("--overlap-range", co.range, "LO HI N: N overlaps from LO to HI (m)")->expected(3)->required();
     contact->add_option("--format", co.format, "csv (default) or json")->check(CLI::IsMember({"csv", "json"}));
 
@@ -564,7 +566,14 @@ int tabor::cli::tabor_main(int argc, char** argv) {
         }
     }
     if (*run) return cmd_run(file, sets, out, threads, restart, max_steps, quiet, strict, seeds);
-    if (*contact) return cmd_contact(co);
+    if (*contact) {
+        if (e2_opt->count()) co.youngs_modulus2_pa = e2_value;
+        if (nu2_opt->count()) co.poisson_ratio2 = nu2_value;
+        if (r2_opt->count()) co.radius2_m = r2_value;
+        if (w_opt->count()) co.work_of_adhesion = w_value;
+        if (gamma_opt->count()) co.edem_interfacial_energy = gamma_value;
+        return cmd_contact(co);
+    }
     if (*report) return cmd_report(report_dir);
     if (*task) {
         try {
