@@ -226,7 +226,7 @@ TEST(HostileInput, ContactOptions) {
         EXPECT_EQ(r.exit_code, 2) << line << ": " << r.output;
         EXPECT_EQ(r.output.find("overlap_m"), std::string::npos) << line << ": no curve for refused input: " << r.output;
     }
-    const CommandResult ok = run_tabor(with({"--work-of-adhesion", "0", "--wall", "--format", "json"}, true));
+    const CommandResult ok = run_tabor(with({"--work-of-adhesion", "4e-3", "--wall", "--format", "json"}, true));
     EXPECT_EQ(ok.exit_code, 0) << ok.output;
     EXPECT_EQ(ok.output.find("null"), std::string::npos) << ok.output;
 }
