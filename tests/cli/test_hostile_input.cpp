@@ -189,7 +189,7 @@ TEST(HostileInput, DeviceFilesAreRefused) {
 
 // run.name names the default output folder out/<name>: "/abs/x", "../x" and "" pointed elsewhere.
 TEST(HostileInput, RunNameIsOnePathComponent) {
-    for (const std::string name : std::vector<std::string>{"/abs/x", "../x", "", ".", "a/b"}) {
+    for (const std::string& name : std::vector<std::string>{"/abs/x", "../x", "", ".", "a/b"}) {
         // no --out: the default folder out/<name> is the one at stake
         const CommandResult r = run_tabor({"run", base(), "--quiet", "--set", "run.name=\"" + name + "\""});
         EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output;

@@ -180,7 +180,9 @@ void run_mutants(const Base& b, std::uint64_t seed) {
         ASSERT_EQ(o.signal, 0) << "signal " << o.signal << ": " << what;
         ASSERT_TRUE(o.exit_code >= 0 && o.exit_code <= 3) << "exit " << o.exit_code << ": " << what;
         ++counts[o.exit_code];
-        if (o.exit_code == 2) EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << "exit 2 but files written: " << what;
+        if (o.exit_code == 2) {
+            EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << "exit 2 but files written: " << what;
+        }
         if (o.exit_code == 0 && fs::exists(out / "summary.json")) {
             std::ifstream f(out / "summary.json");
             const auto j = nlohmann::json::parse(f, nullptr, false);
