@@ -58,17 +58,9 @@ bool force_rose_after_plateau(const PlateauRiseRule& rule, const std::vector<dou
     if (n < 10 || force_n.size() != n) return false;
     UniaxialOptions o;
     o.median_window = rule.median_window;
-    // measure_uniaxial's loaded travel starts at the first row whose smoothed force is compressive
-    int win = o.median_window > 0 ? o.median_window : std::max<int>(5, static_cast<int>(n / 20));
-    const std::vector<double> smoothed = moving_median(force_n, win);
-    std::size_t first_loaded = 0;
-    while (first_loaded < n && !(smoothed[first_loaded] > 0.0)) ++first_loaded;
-    if (first_loaded == n) return false;
-    const double range = travel_m.back() - travel_m[first_loaded];
-    if (!(range > 0.0) || range < rule.min_plateau_m) return false;
     o.band_rel = rule.band_rel;
     o.max_relative_change = rule.max_relative_change;
-    o.min_length_fraction = std::min(1.0, rule.min_plateau_m / range);
+    o.min_length_m = rule.min_plateau_m;
     const UniaxialReadout r = measure_uniaxial(travel_m, force_n, 1.0, o);
     if (!r.plateau_found || r.plateau_end_cause != "rise") return false;
     const std::vector<double> fs = moving_median(force_n, r.median_window);

@@ -95,7 +95,7 @@ UniaxialReadout measure_uniaxial(const std::vector<double>& x, const std::vector
     std::size_t bi = 0, bj = 0;
     double best_len = -1.0;
     double longest_band = 0.0, longest_band_change = 0.0;  // diagnostics for the reason
-    const double min_len = opt.min_length_fraction * X_loaded;
+    const double min_len = opt.min_length_m > 0.0 ? opt.min_length_m : opt.min_length_fraction * X_loaded;
     for (std::size_t j = 0; j < n; ++j) {
         if (!(Fs[j] > 0.0)) { qmax.clear(); qmin.clear(); i = j + 1; continue; }
         while (!qmax.empty() && Fs[qmax.back()] <= Fs[j]) qmax.pop_back();

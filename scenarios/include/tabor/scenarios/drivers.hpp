@@ -28,7 +28,7 @@ struct PlateauRiseRule {
 
 /// The rule on a stage's history so far: travel_m = lid travel along the stop's direction since
 /// the stage start, force_n = −F·direction at the same rows. Holds when measure_uniaxial (options
-/// from the rule, min_length_fraction = min_plateau_m / loaded travel) finds a plateau whose end
+/// from the rule, min_length_m = min_plateau_m) finds a plateau whose end
 /// cause is "rise" and the last smoothed force is ≥ (1 + rise_rel) × the plateau mean. Fewer than
 /// 10 rows: false. A pure function of the rows, so a restarted run decides identically.
 bool force_rose_after_plateau(const PlateauRiseRule& rule, const std::vector<double>& travel_m, const std::vector<double>& force_n);

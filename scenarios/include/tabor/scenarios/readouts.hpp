@@ -134,6 +134,9 @@ struct UniaxialOptions {
     /// Minimum plateau length as a fraction of the loaded travel (from the first row with a
     /// compressive force to the last row).
     double min_length_fraction = 0.10;
+    /// If > 0, the minimum plateau length in metres of travel instead (a stop rule's
+    /// min_plateau_m); a loaded travel shorter than it has no plateau.
+    double min_length_m = 0.0;
     /// Maximum relative change |dF/dx| (x_j - x_i) / F_mean of the least-squares line through the
     /// raw data across the plateau [x_i, x_j] and across each of its two halves. A band interval
     /// of a rise F ~ x^p ends at least (1 + band)^(1/p) apart, so the line changes there by about
