@@ -94,8 +94,9 @@ int report_outcome(const tabor::scenarios::RunOutcome& o) {
         case RunStatus::failed:
             eprint("tabor: run failed: {}\n", r.message);
             if (!r.failed_state.empty()) eprint("tabor: state written to {}\n", r.failed_state.string());
-            eprint("tabor: diagnosis in {}; last good checkpoint (if any) {}\n", (o.out_dir / "diagnosis.txt").string(),
-                   (o.out_dir / "checkpoint.tabor").string());
+            if (std::filesystem::exists(o.out_dir / "diagnosis.txt"))
+                eprint("tabor: diagnosis in {}; last good checkpoint (if any) {}\n", (o.out_dir / "diagnosis.txt").string(),
+                       (o.out_dir / "checkpoint.tabor").string());
             return 1;
         case RunStatus::interrupted:
         case RunStatus::step_limit:

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -54,7 +55,10 @@ struct RunnerState {
 
 std::uint64_t every_steps(double interval_s, double dt, std::uint64_t fallback) {
     if (interval_s <= 0.0) return fallback;
-    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval_s / dt)));
+    // An interval longer than any run (e.g. 1e300 s) means "never": llround is undefined past 2^63.
+    const double n = std::round(interval_s / dt);
+    if (!(n < 9.2e18)) return std::numeric_limits<std::uint64_t>::max();
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(n));
 }
 
 std::vector<std::string> timeseries_columns(const Simulation& sim) {

@@ -35,7 +35,20 @@ EnsembleOutcome run_ensemble(const std::string& path, const std::vector<std::str
         dem::RunOptions o = opt;
         o.out_dir = opt.out_dir / fmt::format("seed_{}", seeds[k]);
         eprint("tabor: seed {} ({} of {}) -> {}\n", seeds[k], k + 1, seeds.size(), o.out_dir.string());
-        e.runs.push_back(run(path, sk, o));
+        try {
+            e.runs.push_back(run(path, sk, o));
+        } catch (const std::exception& ex) {
+            // The first seed's bad input is refused before anything is written (the caller's exit 2).
+            // A later seed's (e.g. a factory that cannot place its count with this seed) comes after
+            // the earlier seeds' outputs: a failed run, which keeps them, not "bad input".
+            if (k == 0) throw;
+            RunOutcome failed;
+            failed.out_dir = o.out_dir;
+            failed.seed = seeds[k];
+            failed.result.status = dem::RunStatus::failed;
+            failed.result.message = fmt::format("seed {}: {}", seeds[k], ex.what());
+            e.runs.push_back(std::move(failed));
+        }
         if (!e.runs.back().finished()) return e;
         summaries.push_back(e.runs.back().result.summary);
         scenario_name = summaries.back().value("scenario", "");

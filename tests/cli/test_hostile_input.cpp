@@ -135,6 +135,32 @@ TEST(HostileInput, FirstStageFactoryJamIsBadInput) {
     expect_bad_input(run_base(out / "a", {"--set", "factories.0.count=100000", "--set", "factories.0.max_attempts=20"}), out / "a", "factories[0]");
 }
 
+// With --seeds K, a factory jam in a later seed came after the earlier seeds' outputs but was
+// reported as bad input (exit 2, "nothing written"). It is a failed run: exit 1, the first seed's
+// run kept whole, no ensemble summary.
+TEST(HostileInput, LaterSeedFactoryJamIsARunFailure) {
+    const fs::path out = fresh_dir("hostile_jam_seed");
+    const CommandResult r =
+        run_tabor({"run", fixture_path("seed_dependent_fill.toml").string(), "--quiet", "--threads", "1", "--seeds", "2", "--out", out.string()});
+    EXPECT_EQ(r.signal, 0) << r.output;
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("seed 4"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("factories[0]"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(out / "seed_3" / "summary.json")) << r.output;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+// Output intervals far longer than any run (1e300 s: past 2^63 steps, where llround is undefined)
+// mean "never": the run finishes with the series' first and last rows and its final checkpoint.
+TEST(HostileInput, HugeOutputIntervals) {
+    const fs::path out = fresh_dir("hostile_huge_interval");
+    const CommandResult r = run_base(out, {"--set", "output.timeseries_interval_s=1e300", "--set", "output.checkpoint_interval_s=1e300",
+                                           "--set", "output.vtk_interval_s=1e300"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_whole_rows(out / "timeseries.csv");
+    EXPECT_TRUE(fs::exists(out / "checkpoint.tabor"));
+}
+
 // A full disk after the run started (here: a file-size limit, which fails writes with EFBIG as a
 // full disk fails them with ENOSPC): exit 1 with a diagnosis on stderr, every file left whole.
 // The appending stream of timeseries.csv was never checked and left a cut last line; the
