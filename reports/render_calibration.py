@@ -409,6 +409,9 @@ def write_html(d, J, F, params, obs, notes):
              f"{g('run_wall_time_s_this_invocation')} s, run CPU time {g('run_cpu_time_s_this_invocation')} s; the whole invocation "
              f"{esc(fmt(num(J.get('wall_time_s_this_invocation')), 5))} s. Cache <code>{esc(J.get('cache_dir', '?'))}</code>.</p>"
              if runs else "<p>calibration.json lists no runs.</p>")
+    about = [str(n) for n in lst(J.get("notes"))]
+    if about:
+        p.append("<h2>About this campaign</h2>" + "".join(f"<p>{esc(n)}</p>" for n in about))
     p.append("<h2>Parameters</h2>" + table(["#", "name", "min", "max", "scale"], [(i, q["name"], cell(q.get("min")), cell(q.get("max")),
                                                                                   q.get("scale", "?")) for i, q in enumerate(params)]))
     p.append(section_observables(obs))

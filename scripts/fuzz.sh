@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang, AddressSanitizer and UndefinedBehaviorSanitizer
 # into build-fuzz/, seeds their corpora from examples/ and tests/fixtures/, and runs each for
-# SECONDS (default 60) on one core at the lowest CPU priority. Findings (crash-*, leak-*,
+# SECONDS (default 60) on one core at the lowest CPU priority (FUZZ_NICE, default 19, sets another). Findings (crash-*, leak-*,
 # timeout-*, oom-*) are written into build-fuzz/findings/<target>/; a non-zero exit means one was
 # found. Usage: scripts/fuzz.sh [SECONDS] [TARGET]...   (docs/robustness.md)
 set -euo pipefail
@@ -10,7 +10,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(fuzz_scenario fuzz_fem_input fuzz_campaign fuzz_checkpoint)
-echo 19 > /proc/$$/autogroup 2>/dev/null || true
+echo "${FUZZ_NICE:-19}" > /proc/$$/autogroup 2>/dev/null || true
 scripts/install_deps.sh fuzz
 build=build-fuzz
 if [ ! -f $build/CMakeCache.txt ]; then

@@ -427,6 +427,7 @@ private:
         nlohmann::json result = nlohmann::json::object();
         result["tabor_version"] = TABOR_VERSION;
         result["campaign"] = c_.name;
+        result["notes"] = c_.notes;
         result["campaign_file"] = c_.file;
         nlohmann::json params = nlohmann::json::array();
         for (const Parameter& p : c_.parameters) params.push_back({{"name", p.name}, {"min", p.scale.lo}, {"max", p.scale.hi}, {"scale", p.scale.log ? "log" : "linear"}});

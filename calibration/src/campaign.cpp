@@ -115,6 +115,7 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
     {
         const TableReader t = root.table("campaign");
         c.name = t.string("name", std::filesystem::path(path).stem().string());
+        c.notes = t.strings("notes", {});
         t.finish();
     }
     std::set<std::string> preset_names;

@@ -229,6 +229,7 @@ TEST(Calibrate, ShippedPa6CampaignLoadsAndItsRunsResolve) {
     const tc::Campaign c = tc::load_campaign((fs::path(TABOR_SOURCE_DIR) / "examples/calibration/pa6_quick.toml").string());
     EXPECT_EQ(c.parameters.size(), 2u);
     EXPECT_EQ(c.observables.size(), 4u);
+    EXPECT_FALSE(c.notes.empty()) << "the report must say how the quick presets differ from the measured powder";
     for (const tc::Observable& o : c.observables) {
         const tc::Preset& p = c.preset(o.preset);
         tc::RunRequest r;

@@ -58,6 +58,9 @@ struct RunSettings {
 
 struct Campaign {
     std::string file, name;
+    /// What a reader of the report must know beside the numbers (e.g. how the presets differ from
+    /// the measured system); calibration.json and calibration.html carry them as written.
+    std::vector<std::string> notes;
     std::vector<Preset> presets;
     std::vector<Parameter> parameters;
     std::vector<Observable> observables;
