@@ -340,7 +340,7 @@ def verdict(J, params, obs):
     return "bad", s + (f" The minimum joint implausibility is {fmt(mi, 3)}, at {params_text(joint.get('argmin'), params)}."
                        if mi is not None else " No candidate has a finite joint implausibility.")
 
-def section_observables(obs):
+def section_observables(obs, params):
     out = ["<h2>Observables</h2>"]
     for o in obs:
         loo, scatter = dct(o.get("loo")), o.get("seed_scatter_sd")
@@ -351,10 +351,12 @@ def section_observables(obs):
                 ("design points with / without readout",
                  f"{fmt(o.get('design_points_with_readout'))} / {fmt(o.get('design_points_without_readout'))}"),
                 ("why no readout (runs)", reasons), ("non-implausible fraction", cell(o.get("non_implausible_fraction"))),
+                ("least implausibility, where", f"{cell(o.get('min_implausibility'), 3)} at {params_text(o.get('argmin'), params)}"
+                 if o.get("argmin") else cell(o.get("min_implausibility"), 3)),
                 ("no-readout fraction (ruled out)", cell(o.get("no_readout_fraction"))),
                 ("LOO coverage (±2σ)", cell(loo.get("coverage_2sigma"), 3)), ("LOO max |e|", cell(loo.get("max_abs_standardised"), 3)),
                 ("LOO rmse", cell(loo.get("rmse"))), ("LOO passed", loo.get("passed"))]
-        out.append(f"<h3>{esc(o['name'])}</h3>" + table(["quantity", "value"], rows, [False] * 11 + [loo.get("passed") is not True]))
+        out.append(f"<h3>{esc(o['name'])}</h3>" + table(["quantity", "value"], rows, [False] * 12 + [loo.get("passed") is not True]))
         if o.get("emulator") is not None:
             out.append(f"<details><summary>emulator</summary><pre>{esc(json.dumps(o['emulator'], indent=1))}</pre></details>")
     return "\n".join(out)
@@ -362,9 +364,13 @@ def section_observables(obs):
 def section_tables(J, params, obs):
     out, pairs, waves = [], [dct(q) for q in lst(J.get("pairs"))], [dct(w) for w in lst(J.get("waves"))]
     if pairs:
-        out.append("<h2>Pairs</h2>" + table(["observables", "non-implausible fraction for both"],
-                                            [(" & ".join(map(str, lst(q.get("observables")))), cell(q.get("non_implausible_fraction")))
-                                             for q in pairs], [num(q.get("non_implausible_fraction")) == 0 for q in pairs]))
+        out.append("<h2>Pairs</h2><p>The least, over the candidates, of the larger of the pair's two implausibilities (each in "
+                   "units of its combined standard deviation: measurement, discrepancy, emulator): above the cut-off, no "
+                   "parameter set matches both.</p>" +
+                   table(["observables", "non-implausible fraction for both", "least larger implausibility", "where"],
+                         [(" & ".join(map(str, lst(q.get("observables")))), cell(q.get("non_implausible_fraction")),
+                           cell(q.get("min_implausibility"), 3), params_text(q.get("argmin"), params) if q.get("argmin") else "")
+                          for q in pairs], [num(q.get("non_implausible_fraction")) == 0 for q in pairs]))
     out.append("<h2>Waves</h2>" + (table(["wave", "design points", "runs new", "runs cached", "joint non-implausible fraction",
                                           "emulators trusted"],
                                          [(w.get("wave"), w.get("design_points"), w.get("runs_new"), w.get("runs_cached"),
@@ -414,7 +420,7 @@ def write_html(d, J, F, params, obs, notes):
         p.append("<h2>About this campaign</h2>" + "".join(f"<p>{esc(n)}</p>" for n in about))
     p.append("<h2>Parameters</h2>" + table(["#", "name", "min", "max", "scale"], [(i, q["name"], cell(q.get("min")), cell(q.get("max")),
                                                                                   q.get("scale", "?")) for i, q in enumerate(params)]))
-    p.append(section_observables(obs))
+    p.append(section_observables(obs, params))
     p.append("<h2>Figures</h2>" + "".join(f"<p>{esc(n)}</p>" for n in notes))
     for title, rel, b64, cap in F.items:
         p.append(f"<figure><img src='data:image/png;base64,{b64}' alt='{esc(title)}'><figcaption><b>{esc(title)}.</b> "

@@ -391,6 +391,9 @@ private:
         e["loo"] = {{"standardised_errors", l.standardised_errors}, {"coverage_2sigma", l.coverage_2sigma}, {"rmse", l.rmse},
                     {"max_abs_standardised", l.max_abs_standardised}, {"passed", l.passed}};
         e["non_implausible_fraction"] = fraction(an.nroy[o].size());
+        const auto least = std::min_element(an.implaus[o].begin(), an.implaus[o].end());
+        e["min_implausibility"] = std::isfinite(*least) ? nlohmann::json(*least) : nlohmann::json(nullptr);
+        e["argmin"] = values_json(c_, candidates_[static_cast<std::size_t>(least - an.implaus[o].begin())]);
         e["no_readout_fraction"] = fraction(static_cast<std::size_t>(std::count(an.failed_region[o].begin(), an.failed_region[o].end(), 1)));
         e["non_implausible_samples"] = samples(an.nroy[o]);
         e["matched_curve"] = matched_curve(c_, an.emulators[o], ob.measurement);
@@ -438,13 +441,23 @@ private:
         nlohmann::json obs = nlohmann::json::array();
         for (std::size_t o = 0; o < nobs_; ++o) obs.push_back(observable_json(an, o));
         result["observables"] = obs;
-        // pairwise: the fraction of the candidates non-implausible for both
+        // pairwise: the fraction of the candidates non-implausible for both, and how far the pair
+        // is from a common match: the least over the candidates of the larger of the two
+        // implausibilities (in units of each one's combined standard deviation), and where
         nlohmann::json pairs = nlohmann::json::array();
         for (std::size_t a = 0; a < nobs_; ++a)
             for (std::size_t b = a + 1; b < nobs_; ++b) {
-                std::size_t both = 0;
-                for (std::size_t k = 0; k < candidates_.size(); ++k) both += an.implaus[a][k] <= kImplausibilityCutoff && an.implaus[b][k] <= kImplausibilityCutoff;
-                pairs.push_back({{"observables", {c_.observables[a].name, c_.observables[b].name}}, {"non_implausible_fraction", fraction(both)}});
+                std::size_t both = 0, at = 0;
+                double least = kInf;
+                for (std::size_t k = 0; k < candidates_.size(); ++k) {
+                    const double worse = std::max(an.implaus[a][k], an.implaus[b][k]);
+                    both += worse <= kImplausibilityCutoff;
+                    if (worse < least) least = worse, at = k;
+                }
+                pairs.push_back({{"observables", {c_.observables[a].name, c_.observables[b].name}},
+                                 {"non_implausible_fraction", fraction(both)},
+                                 {"min_implausibility", std::isfinite(least) ? nlohmann::json(least) : nlohmann::json(nullptr)},
+                                 {"argmin", values_json(c_, candidates_[at])}});
             }
         result["pairs"] = pairs;
         result["joint"] = joint_json(an);

@@ -127,6 +127,14 @@ TEST(Calibrate, ConflictingObservablesGiveAnEmptyJointSet) {
     EXPECT_EQ(j["pairs"][0]["non_implausible_fraction"].get<double>(), 0.0);
     // at the best point u0 + u1 ≈ 1.3: I_sum = 0.3/0.05 = 6 and the interval's I = 0.3/√v, larger
     EXPECT_GT(j["joint"]["min_implausibility"].get<double>(), 3.0);
+    // Each observable alone is matched somewhere (u0 + u1 spans [0, 2], which holds both 1 and
+    // [1.6, 2]): its least implausibility is near 0 (the interval's exactly 0, inside it).
+    EXPECT_LT(j["observables"][0]["min_implausibility"].get<double>(), 0.5);
+    EXPECT_EQ(j["observables"][1]["min_implausibility"].get<double>(), 0.0);
+    // With two observables and the rule `max`, the pair's least larger implausibility is the
+    // joint minimum, reached at the same candidate.
+    EXPECT_DOUBLE_EQ(j["pairs"][0]["min_implausibility"].get<double>(), j["joint"]["min_implausibility"].get<double>());
+    EXPECT_EQ(j["pairs"][0]["argmin"], j["joint"]["argmin"]);
     fs::remove_all(out);
 }
 
