@@ -371,6 +371,19 @@ def section_tables(J, params, obs):
                          [(" & ".join(map(str, lst(q.get("observables")))), cell(q.get("non_implausible_fraction")),
                            cell(q.get("min_implausibility"), 3), params_text(q.get("argmin"), params) if q.get("argmin") else "")
                           for q in pairs], [num(q.get("non_implausible_fraction")) == 0 for q in pairs]))
+    need = dct(J.get("discrepancy_needed"))
+    if need:
+        rows = [(q.get("name"), cell(q.get("sd")), cell(q.get("unit")), cell(q.get("in_units"), 3),
+                 params_text(q.get("argmin"), params) if q.get("argmin") else "none: the others conflict without it")
+                for q in map(dct, lst(need.get("per_observable")))]
+        f = need.get("uniform_factor")
+        out.append("<h2>Where the gap lies</h2><p>The least model discrepancy (standard deviation, in the observable's "
+                   "units and in units of its uncertainty: the measurement's sd, or (upper − lower)/√12 for an interval) that "
+                   "alone makes the joint set non-empty, every other observable as it is (0 where the joint set is not empty). "
+                   + (f"A common discrepancy of {esc(fmt(num(f), 3))} uncertainty units on every observable makes it non-empty, at "
+                      f"{esc(params_text(need.get('uniform_argmin'), params))}." if num(f) is not None else
+                      "No common discrepancy factor makes it non-empty (some observable is ruled out everywhere).")
+                   + "</p>" + table(["observable", "discrepancy sd needed", "unit", "in units", "where"], rows))
     out.append("<h2>Waves</h2>" + (table(["wave", "design points", "runs new", "runs cached", "joint non-implausible fraction",
                                           "emulators trusted"],
                                          [(w.get("wave"), w.get("design_points"), w.get("runs_new"), w.get("runs_cached"),

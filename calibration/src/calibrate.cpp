@@ -271,6 +271,7 @@ struct Analysis {
     std::vector<LooValidation> loo;
     std::vector<std::vector<Prediction>> preds;
     std::vector<std::vector<double>> implaus;
+    std::vector<std::vector<double>> needed;     ///< the discrepancy sd that makes each candidate plausible, per observable
     std::vector<std::vector<char>> failed_region;
     std::vector<std::vector<std::size_t>> nroy;  ///< candidate indices with I ≤ 3, per observable
     std::vector<double> joint;
@@ -330,6 +331,7 @@ private:
         Analysis an;
         const std::size_t nc = candidates_.size();
         an.implaus.assign(nobs_, std::vector<double>(nc, 0.0));
+        an.needed.assign(nobs_, std::vector<double>(nc, 0.0));
         an.preds.resize(nobs_);
         an.failed_region.resize(nobs_);
         an.nroy.resize(nobs_);
@@ -347,6 +349,7 @@ private:
             an.failed_region[o] = no_readout_region(candidates_, points_, d);
             for (std::size_t k = 0; k < nc; ++k) {
                 an.implaus[o][k] = an.failed_region[o][k] ? kInf : implausibility(c_.observables[o].measurement, an.preds[o][k]);
+                an.needed[o][k] = an.failed_region[o][k] ? kInf : discrepancy_needed(c_.observables[o].measurement, an.preds[o][k]);
                 if (an.implaus[o][k] <= kImplausibilityCutoff) an.nroy[o].push_back(k);
             }
         }
@@ -425,6 +428,30 @@ private:
                 {"best", best}};
     }
 
+    /// Where the gap lies (least_discrepancy, rule max): per observable the least model
+    /// discrepancy that alone makes the joint set non-empty, and the least common factor on every
+    /// observable's uncertainty unit that does.
+    nlohmann::json discrepancy_json(const Analysis& an) const {
+        std::vector<double> units;
+        for (const Observable& ob : c_.observables) units.push_back(uncertainty_unit(ob.measurement));
+        const LeastDiscrepancy ld = least_discrepancy(an.implaus, an.needed, units);
+        auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+        nlohmann::json per = nlohmann::json::array();
+        for (std::size_t o = 0; o < nobs_; ++o) {
+            const double d = ld.per_observable[o];
+            per.push_back({{"name", c_.observables[o].name},
+                           {"sd", finite(d)},
+                           {"unit", finite(units[o])},
+                           {"in_units", std::isfinite(d) && units[o] > 0.0 ? nlohmann::json(d / units[o]) : nlohmann::json(nullptr)},
+                           {"current_sd", c_.observables[o].measurement.discrepancy_sd},
+                           {"argmin", std::isfinite(d) ? values_json(c_, candidates_[ld.per_observable_at[o]]) : nlohmann::json(nullptr)}});
+        }
+        return {{"rule", "max"},
+                {"per_observable", per},
+                {"uniform_factor", finite(ld.uniform_factor)},
+                {"uniform_argmin", std::isfinite(ld.uniform_factor) ? values_json(c_, candidates_[ld.uniform_at]) : nlohmann::json(nullptr)}};
+    }
+
     /// calibration.json of the wave just analysed.
     nlohmann::json report(const Analysis& an, const std::vector<RunRecord>& records) const {
         nlohmann::json result = nlohmann::json::object();
@@ -461,6 +488,7 @@ private:
             }
         result["pairs"] = pairs;
         result["joint"] = joint_json(an);
+        result["discrepancy_needed"] = discrepancy_json(an);
         result["emulators_trusted"] = an.trusted;
         nlohmann::json design = nlohmann::json::array();
         for (std::size_t p = 0; p < points_.size(); ++p) {

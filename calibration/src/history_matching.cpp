@@ -52,6 +52,59 @@ double implausibility(const Measurement& z, const Prediction& p) {
     return ratio(std::abs(z.value - p.mean), std::sqrt(z.sd * z.sd + disc2 + v));
 }
 
+/// Solves I(σ_disc) = c of implausibility() for σ_disc (header); validation as there.
+double discrepancy_needed(const Measurement& z, const Prediction& p, double cutoff) {
+    Measurement none = z;
+    none.discrepancy_sd = 0.0;
+    const double at_zero = implausibility(none, p);  // validates z
+    if (std::isnan(at_zero)) return std::numeric_limits<double>::quiet_NaN();
+    if (at_zero <= cutoff) return 0.0;
+    const double v = p.variance < 0.0 ? 0.0 : p.variance;
+    const double distance = z.interval ? std::max({z.lower - p.mean, p.mean - z.upper, 0.0}) : std::abs(z.value - p.mean);
+    const double rest = z.interval ? v : z.sd * z.sd + v;
+    const double q = distance / cutoff;
+    return std::sqrt(std::max(0.0, q * q - rest));
+}
+
+double uncertainty_unit(const Measurement& z) {
+    if (!z.interval) return z.sd;
+    if (std::isfinite(z.lower) && std::isfinite(z.upper)) return (z.upper - z.lower) / std::sqrt(12.0);
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// Minima over the candidates as documented in the header. NaN entries count as ruled out.
+LeastDiscrepancy least_discrepancy(const std::vector<std::vector<double>>& implaus, const std::vector<std::vector<double>>& needed,
+                                   const std::vector<double>& units, double cutoff) {
+    const std::size_t n = implaus.size();
+    if (needed.size() != n || units.size() != n) throw std::invalid_argument("least_discrepancy: one row of each per observable");
+    const std::size_t nc = n ? implaus.front().size() : 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (implaus[i].size() != nc || needed[i].size() != nc) throw std::invalid_argument("least_discrepancy: rows of different lengths");
+    LeastDiscrepancy out;
+    out.per_observable.assign(n, kInf);
+    out.per_observable_at.assign(n, 0);
+    auto plausible = [&](std::size_t j, std::size_t k) { return implaus[j][k] <= cutoff; };  // false for NaN
+    for (std::size_t k = 0; k < nc; ++k) {
+        std::size_t bad = 0, which = 0;
+        for (std::size_t j = 0; j < n; ++j)
+            if (!plausible(j, k)) ++bad, which = j;
+        // candidate k can be rescued by observable i's discrepancy only if every other is plausible there
+        for (std::size_t i = 0; i < n; ++i) {
+            if (bad > 1 || (bad == 1 && which != i)) continue;
+            const double d = needed[i][k];
+            if (d < out.per_observable[i]) out.per_observable[i] = d, out.per_observable_at[i] = k;
+        }
+        double f = 0.0;
+        for (std::size_t i = 0; i < n && f < kInf; ++i) {
+            const double d = needed[i][k];
+            if (!(d >= 0.0)) f = kInf;  // NaN: ruled out
+            else if (d > 0.0) f = std::max(f, units[i] > 0.0 ? d / units[i] : kInf);
+        }
+        if (f < out.uniform_factor) out.uniform_factor = f, out.uniform_at = k;
+    }
+    return out;
+}
+
 /// Joint implausibility over observables j (Vernon, Goldstein & Bower 2010, Bayesian Analysis 5(4),
 /// eqs. 4–5):  I_M(x) = max_j I_j(x)  (rule max);  I_2M(x) = the second largest I_j(x)
 /// (rule second_max: robust to one badly emulated or mis-specified observable); with a single

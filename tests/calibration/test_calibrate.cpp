@@ -135,6 +135,15 @@ TEST(Calibrate, ConflictingObservablesGiveAnEmptyJointSet) {
     // joint minimum, reached at the same candidate.
     EXPECT_DOUBLE_EQ(j["pairs"][0]["min_implausibility"].get<double>(), j["joint"]["min_implausibility"].get<double>());
     EXPECT_EQ(j["pairs"][0]["argmin"], j["joint"]["argmin"]);
+    // Where the gap lies: with exact predictions the first observable alone needs a discrepancy
+    // of √((0.6/3)² − 0.05²) = 0.194 (at u0 + u1 = 1.6), the second alone (1.6 − 1.15)/3 = 0.15
+    // (at 1.15): tests/calibration/test_history_matching.cpp derives both. The emulator variance
+    // (latent, ~1e-4 or less here) lowers them by < 0.01; 2 000 candidates lie within ~0.02 of
+    // either line, which moves them by < 0.01.
+    const auto& need = j["discrepancy_needed"]["per_observable"];
+    EXPECT_NEAR(need[0]["sd"].get<double>(), 0.194, 0.015) << need.dump();
+    EXPECT_NEAR(need[1]["sd"].get<double>(), 0.15, 0.015) << need.dump();
+    EXPECT_NEAR(need[0]["in_units"].get<double>(), need[0]["sd"].get<double>() / 0.05, 1e-9);
     fs::remove_all(out);
 }
 

@@ -141,3 +141,72 @@ TEST(HistoryMatching, JointImplausibilityRules) {
     EXPECT_TRUE(std::isnan(joint_implausibility({1.0, std::nan("")}, JointRule::max)));
     EXPECT_THROW((void)joint_implausibility({}, JointRule::max), std::invalid_argument);
 }
+
+// discrepancy_needed solves I = 3 for σ_disc: with that discrepancy the implausibility is exactly
+// the cut-off (a value and an interval, each from outside), and 0 is returned where I ≤ 3 already.
+TEST(HistoryMatching, DiscrepancyNeededSolvesTheCutOff) {
+    const Measurement value{.value = 1.0, .sd = 0.05};
+    Measurement interval;
+    interval.interval = true;
+    interval.lower = 1.6;
+    interval.upper = 2.0;
+    for (const Measurement& z : {value, interval}) {
+        for (const Prediction p : {Prediction{1.45, 0.0004}, Prediction{0.2, 0.01}, Prediction{2.9, 0.0}}) {
+            const double d = discrepancy_needed(z, p);
+            ASSERT_GT(d, 0.0);
+            Measurement with = z;
+            with.discrepancy_sd = d;
+            EXPECT_NEAR(implausibility(with, p), kImplausibilityCutoff, 1e-12);
+        }
+    }
+    EXPECT_EQ(discrepancy_needed(value, Prediction{1.1, 0.0}), 0.0);     // I = 2
+    EXPECT_EQ(discrepancy_needed(interval, Prediction{1.7, 0.0}), 0.0);  // inside
+    EXPECT_DOUBLE_EQ(uncertainty_unit(value), 0.05);
+    EXPECT_DOUBLE_EQ(uncertainty_unit(interval), 0.4 / std::sqrt(12.0));
+    Measurement bound;
+    bound.interval = true;
+    bound.upper = 0.2;
+    EXPECT_TRUE(std::isnan(uncertainty_unit(bound)));
+}
+
+// Where the gap lies, on exact predictions m = s (no emulator variance) over s ∈ [0, 2] in steps
+// of 0.001, for A: 1 ± 0.05 and B: s ∈ [1.6, 2] — two observables that cannot both hold.
+//  - A's discrepancy alone: B must hold (s ≥ 1.6), the least A needs is at s = 1.6:
+//    √((0.6/3)² − 0.05²) = √0.0375 = 0.19365.
+//  - B's alone: A must hold (|s − 1| ≤ 0.15), the least B needs is at s = 1.15: 0.45/3 = 0.15.
+//  - A common factor f on the units (0.05 for A, 0.4/√12 = 0.11547 for B): min over s of
+//    max(√(((s − 1)/3)² − 0.05²)/0.05, ((1.6 − s)/3)/0.11547); the two are equal at s = 1.22201,
+//    f = 1.09116 (root of the difference by Brent's method, scipy.optimize.brentq).
+// Tolerances: the grid step 0.001 times the slopes of the needed discrepancies (≤ 1/3 and ≤ 2.9).
+TEST(HistoryMatching, LeastDiscrepancyOfTwoConflictingObservables) {
+    const Measurement a{.value = 1.0, .sd = 0.05};
+    Measurement b;
+    b.interval = true;
+    b.lower = 1.6;
+    b.upper = 2.0;
+    std::vector<std::vector<double>> implaus(2), needed(2);
+    std::vector<double> s;
+    for (int k = 0; k <= 2000; ++k) {
+        const Prediction p{k * 0.001, 0.0};
+        s.push_back(p.mean);
+        implaus[0].push_back(implausibility(a, p));
+        implaus[1].push_back(implausibility(b, p));
+        needed[0].push_back(discrepancy_needed(a, p));
+        needed[1].push_back(discrepancy_needed(b, p));
+    }
+    const LeastDiscrepancy ld = least_discrepancy(implaus, needed, {uncertainty_unit(a), uncertainty_unit(b)});
+    EXPECT_NEAR(ld.per_observable[0], std::sqrt(0.0375), 1e-3);
+    EXPECT_NEAR(s[ld.per_observable_at[0]], 1.6, 1e-3);
+    EXPECT_NEAR(ld.per_observable[1], 0.15, 1e-3);
+    EXPECT_NEAR(s[ld.per_observable_at[1]], 1.15, 2e-3);
+    EXPECT_NEAR(ld.uniform_factor, 1.09116, 3e-3);
+    EXPECT_NEAR(s[ld.uniform_at], 1.22201, 2e-3);
+    // A third observable ruled out everywhere (no readout): nothing can rescue the joint set by
+    // the others' discrepancies, and the uniform factor is infinite.
+    implaus.push_back(std::vector<double>(s.size(), std::numeric_limits<double>::infinity()));
+    needed.push_back(implaus.back());
+    const LeastDiscrepancy none = least_discrepancy(implaus, needed, {0.05, 0.11547, 1.0});
+    EXPECT_TRUE(std::isinf(none.per_observable[0]));
+    EXPECT_TRUE(std::isinf(none.per_observable[1]));
+    EXPECT_TRUE(std::isinf(none.uniform_factor));
+}
