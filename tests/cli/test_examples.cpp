@@ -82,13 +82,26 @@ TEST(Examples, FemPresets) {
     const fs::path out = tabor::test::fresh_dir("examples_fem");
     int n = 0;
     for (const fs::path& f : example_files("fem")) {
-        // The tabulated_pa6_* presets are left out: on this coarse path their contact branch keeps
-        // fewer than 2 points for the DEM table (exit 1), and each still costs 2-3 min; they need
-        // a reduced form of their own.
-        if (f.stem().string().rfind("tabulated_", 0) == 0) continue;
-        expect_runs({"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "path.steps_per_branch=6", "--set",
-                     "mesh.refinement_offset=-2"},
-                    f.string());
+        Args a = {"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "mesh.refinement_offset=-2"};
+        const bool table = f.stem().string().rfind("tabulated_", 0) == 0;
+        if (table) {
+            // The tabulated_pa6_* presets start 20 z0 apart and go 6 Maugis units deep: on 6 steps
+            // a branch their contact branch kept fewer than 2 points for the DEM table. Their own
+            // reduced path: from 4 z0 apart to 2 Maugis units deep, 32 steps a branch (~13 s each).
+            // Fewer steps (8–16) place μ = 0.75's jump-in up to 0.02 Maugis units below the traced
+            // end of its contact branch, which the table refuses.
+            for (const char* s : {"path.steps_per_branch=32", "path.delta_start_over_z0=-4", "path.delta_max_maugis=2"}) {
+                a.push_back("--set");
+                a.push_back(s);
+            }
+        } else {
+            a.push_back("--set");
+            a.push_back("path.steps_per_branch=6");
+        }
+        expect_runs(a, f.string());
+        if (table) {
+            EXPECT_TRUE(fs::exists(out / f.stem() / "tabulated_law.json")) << f << ": no DEM table written";
+        }
         ++n;
     }
     EXPECT_GE(n, 5) << "examples/fem lost presets";
