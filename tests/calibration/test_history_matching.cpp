@@ -146,10 +146,7 @@ TEST(HistoryMatching, JointImplausibilityRules) {
 // the cut-off (a value and an interval, each from outside), and 0 is returned where I ≤ 3 already.
 TEST(HistoryMatching, DiscrepancyNeededSolvesTheCutOff) {
     const Measurement value{.value = 1.0, .sd = 0.05};
-    Measurement interval;
-    interval.interval = true;
-    interval.lower = 1.6;
-    interval.upper = 2.0;
+    const Measurement interval{.interval = true, .lower = 1.6, .upper = 2.0};
     for (const Measurement& z : {value, interval}) {
         for (const Prediction p : {Prediction{1.45, 0.0004}, Prediction{0.2, 0.01}, Prediction{2.9, 0.0}}) {
             const double d = discrepancy_needed(z, p);
@@ -163,9 +160,7 @@ TEST(HistoryMatching, DiscrepancyNeededSolvesTheCutOff) {
     EXPECT_EQ(discrepancy_needed(interval, Prediction{1.7, 0.0}), 0.0);  // inside
     EXPECT_DOUBLE_EQ(uncertainty_unit(value), 0.05);
     EXPECT_DOUBLE_EQ(uncertainty_unit(interval), 0.4 / std::sqrt(12.0));
-    Measurement bound;
-    bound.interval = true;
-    bound.upper = 0.2;
+    const Measurement bound{.interval = true, .upper = 0.2};
     EXPECT_TRUE(std::isnan(uncertainty_unit(bound)));
 }
 
@@ -180,10 +175,7 @@ TEST(HistoryMatching, DiscrepancyNeededSolvesTheCutOff) {
 // Tolerances: the grid step 0.001 times the slopes of the needed discrepancies (≤ 1/3 and ≤ 2.9).
 TEST(HistoryMatching, LeastDiscrepancyOfTwoConflictingObservables) {
     const Measurement a{.value = 1.0, .sd = 0.05};
-    Measurement b;
-    b.interval = true;
-    b.lower = 1.6;
-    b.upper = 2.0;
+    const Measurement b{.interval = true, .lower = 1.6, .upper = 2.0};
     std::vector<std::vector<double>> implaus(2), needed(2);
     std::vector<double> s;
     for (int k = 0; k <= 2000; ++k) {
