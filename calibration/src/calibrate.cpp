@@ -271,7 +271,6 @@ struct Analysis {
     std::vector<LooValidation> loo;
     std::vector<std::vector<Prediction>> preds;
     std::vector<std::vector<double>> implaus;
-    std::vector<std::vector<double>> needed;     ///< the discrepancy sd that makes each candidate plausible, per observable
     std::vector<std::vector<char>> failed_region;
     std::vector<std::vector<std::size_t>> nroy;  ///< candidate indices with I ≤ 3, per observable
     std::vector<double> joint;
@@ -331,7 +330,6 @@ private:
         Analysis an;
         const std::size_t nc = candidates_.size();
         an.implaus.assign(nobs_, std::vector<double>(nc, 0.0));
-        an.needed.assign(nobs_, std::vector<double>(nc, 0.0));
         an.preds.resize(nobs_);
         an.failed_region.resize(nobs_);
         an.nroy.resize(nobs_);
@@ -349,7 +347,6 @@ private:
             an.failed_region[o] = no_readout_region(candidates_, points_, d);
             for (std::size_t k = 0; k < nc; ++k) {
                 an.implaus[o][k] = an.failed_region[o][k] ? kInf : implausibility(c_.observables[o].measurement, an.preds[o][k]);
-                an.needed[o][k] = an.failed_region[o][k] ? kInf : discrepancy_needed(c_.observables[o].measurement, an.preds[o][k]);
                 if (an.implaus[o][k] <= kImplausibilityCutoff) an.nroy[o].push_back(k);
             }
         }
@@ -433,8 +430,13 @@ private:
     /// observable's uncertainty unit that does.
     nlohmann::json discrepancy_json(const Analysis& an) const {
         std::vector<double> units;
-        for (const Observable& ob : c_.observables) units.push_back(uncertainty_unit(ob.measurement));
-        const LeastDiscrepancy ld = least_discrepancy(an.implaus, an.needed, units);
+        std::vector<std::vector<double>> needed(nobs_, std::vector<double>(candidates_.size(), kInf));
+        for (std::size_t o = 0; o < nobs_; ++o) {
+            units.push_back(uncertainty_unit(c_.observables[o].measurement));
+            for (std::size_t k = 0; k < candidates_.size(); ++k)
+                if (!an.failed_region[o][k]) needed[o][k] = discrepancy_needed(c_.observables[o].measurement, an.preds[o][k]);
+        }
+        const LeastDiscrepancy ld = least_discrepancy(an.implaus, needed, units);
         auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
         nlohmann::json per = nlohmann::json::array();
         for (std::size_t o = 0; o < nobs_; ++o) {

@@ -20,6 +20,11 @@ double ratio(double distance, double scale) {
     return distance / scale;
 }
 
+/// The mismatch of a mean m with z: |z − m| for a value, d(m, [a, b]) = max(a − m, m − b, 0) for an interval.
+double mismatch(const Measurement& z, double mean) {
+    return z.interval ? std::max({z.lower - mean, mean - z.upper, 0.0}) : std::abs(z.value - mean);
+}
+
 }  // namespace
 
 /// Implausibility of a parameter set x for one observable (Craig, Goldstein, Seheult & Smith 1997,
@@ -44,12 +49,11 @@ double implausibility(const Measurement& z, const Prediction& p) {
         if (std::isnan(z.lower) || std::isnan(z.upper) || z.lower > z.upper)
             throw std::invalid_argument("implausibility: interval needs lower ≤ upper");
         if (std::isnan(p.mean)) return std::numeric_limits<double>::quiet_NaN();
-        const double distance = std::max({z.lower - p.mean, p.mean - z.upper, 0.0});
-        return ratio(distance, std::sqrt(disc2 + v));
+        return ratio(mismatch(z, p.mean), std::sqrt(disc2 + v));
     }
     if (!(z.sd >= 0.0) || !std::isfinite(z.sd)) throw std::invalid_argument("implausibility: sd must be finite and ≥ 0");
     if (!std::isfinite(z.value)) throw std::invalid_argument("implausibility: value must be finite");
-    return ratio(std::abs(z.value - p.mean), std::sqrt(z.sd * z.sd + disc2 + v));
+    return ratio(mismatch(z, p.mean), std::sqrt(z.sd * z.sd + disc2 + v));
 }
 
 /// Solves I(σ_disc) = c of implausibility() for σ_disc (header); validation as there.
@@ -60,9 +64,8 @@ double discrepancy_needed(const Measurement& z, const Prediction& p, double cuto
     if (std::isnan(at_zero)) return std::numeric_limits<double>::quiet_NaN();
     if (at_zero <= cutoff) return 0.0;
     const double v = p.variance < 0.0 ? 0.0 : p.variance;
-    const double distance = z.interval ? std::max({z.lower - p.mean, p.mean - z.upper, 0.0}) : std::abs(z.value - p.mean);
     const double rest = z.interval ? v : z.sd * z.sd + v;
-    const double q = distance / cutoff;
+    const double q = mismatch(z, p.mean) / cutoff;
     return std::sqrt(std::max(0.0, q * q - rest));
 }
 

@@ -22,12 +22,15 @@ SERIES = [  # directory, point, preset, extra overrides, readout, transform, obs
 ]
 
 
-def softened(point, preset, extra, readout):
+def load_cache():
+    return [json.load(open(f)) for f in glob.glob(os.path.join(CACHE, "*.json"))]
+
+
+def softened(cache, point, preset, extra, readout):
     g, m = POINTS[point]
     want = sorted([f"{GAMMA}={g}", f"{MUR}={m}"] + extra)
     out = {}
-    for f in glob.glob(os.path.join(CACHE, "*.json")):
-        d = json.load(open(f))
+    for d in cache:
         ov = [o for o in d.get("overrides", []) if not o.startswith("run.seed=")]
         if d.get("preset") == preset and sorted(ov) == want:
             out[d["seed"]] = ((d.get("readout") or {}).get(readout), d.get("wall_time_s"))
@@ -60,9 +63,9 @@ def f(x, d=4):
 
 
 def main():
-    rows, missing = [], []
+    rows, missing, cache = [], [], load_cache()
     for name, point, preset, extra, readout, t, label in SERIES:
-        s, h = softened(point, preset, extra, readout), stiff(name, readout)
+        s, h = softened(cache, point, preset, extra, readout), stiff(name, readout)
         if not s or not h:
             missing.append(name)
             continue
