@@ -6,6 +6,8 @@
 //   tabor verify [--case NAME]... [--quick] [--out DIR] [--list]
 //   tabor fem FILE [--set k=v]... [--out DIR] [--quiet]   (built with deal.II: TABOR_WITH_FEM)
 //   tabor calibrate CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--scheduler local|mpi|slurm] [--resume] [--quiet]
+//   tabor diagnose CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--cache DIR] [--effect NAME]... [--quiet]
+//   tabor selfcheck [CAMPAIGN] [--quick] [--set k=v]... [--out DIR] [--jobs N] [--quiet]
 //
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
 // OUT/diagnosis.txt); 2 bad input (nothing written); 3 stopped early with a checkpoint (signal or
@@ -36,6 +38,8 @@
 #include "tabor/scenarios/drivers.hpp"
 #include "tabor/scenarios/run.hpp"
 #include "tabor/calibration/calibrate.hpp"
+#include "tabor/calibration/diagnose.hpp"
+#include "tabor/calibration/selfcheck.hpp"
 #include "tabor/calibration/mpi_scheduler.hpp"
 #include "tabor/calibration/slurm_scheduler.hpp"
 #ifdef TABOR_HAVE_VERIFY
@@ -434,6 +438,110 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
     return 0;
 }
 
+/// Load a campaign for diagnose/selfcheck: 2 with the message for bad input.
+int load_for(const char* cmd, const std::string& file, const std::vector<std::string>& sets, tabor::calibration::Campaign& c) {
+    try {
+        c = tabor::calibration::load_campaign(file, sets);
+        return 0;
+    } catch (const ConfigError& e) {
+        eprint("tabor {}: bad input: {}\n", cmd, e.what());
+        return 2;
+    }
+}
+
+int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, const std::string& cache,
+                 const std::vector<std::string>& effects, bool quiet) {
+    namespace tc = tabor::calibration;
+    std::signal(SIGPIPE, SIG_IGN);
+    tc::Campaign campaign;
+    if (const int rc = load_for("diagnose", file, sets, campaign)) return rc;
+    if (campaign.effects.empty()) {
+        eprint("tabor diagnose: bad input: {}: [[effects]]: expected at least one candidate effect (name, sets, parameters), got none\n", file);
+        return 2;
+    }
+    for (const std::string& e : effects) {
+        bool known = false;
+        for (const auto& x : campaign.effects) known = known || x.name == e;
+        if (!known) {
+            std::string names;
+            for (const auto& x : campaign.effects) names += (names.empty() ? "" : ", ") + x.name;
+            eprint("tabor diagnose: bad input: --effect: expected one of the campaign's effects ({}), got '{}'\n", names, e);
+            return 2;
+        }
+    }
+    tc::DiagnoseOptions opt;
+    opt.out_dir = out.empty() ? std::filesystem::path("out") / (campaign.name + "_diagnosis") : std::filesystem::path(out);
+    opt.cache_dir = cache;
+    opt.only_effects = effects;
+    opt.jobs = jobs;
+    opt.progress = !quiet;
+    nlohmann::json d;
+    try {
+        d = tc::diagnose(campaign, opt);
+    } catch (const ConfigError& e) {
+        eprint("tabor diagnose: bad input: {}\n", e.what());
+        return 2;
+    } catch (const tc::InterruptedError& e) {
+        eprint("tabor diagnose: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        eprint("tabor diagnose: {}\n", e.what());
+        return 1;
+    }
+    if (tabor::cli::run_report_script("render_diagnosis.py", {opt.out_dir.string()}) != 0)
+        eprint("tabor diagnose: rendering diagnosis.html failed (diagnosis.json is written)\n");
+    const auto& w = d["where"];
+    eprint("tabor diagnose: base model: least joint implausibility {:.3g}{}\n", w["misfit"].is_number() ? w["misfit"].get<double>() : NAN,
+           w["gap"].get<bool>() ? " (a gap: no parameter set matches every observable)" : " (no gap)");
+    for (const auto& p : w["conflicting_pairs"])
+        eprint("  conflict: {} & {}: {:.3g}\n", p["observables"][0].get<std::string>(), p["observables"][1].get<std::string>(),
+               p["min_implausibility"].is_number() ? p["min_implausibility"].get<double>() : INFINITY);
+    for (const auto& e : d["effects"])
+        eprint("  {}. {:28s} score gain {:+.3g} ± {:.2g}, misfit {:.3g} -> {:.3g}{}\n", e["rank"].get<int>(), e["name"].get<std::string>(),
+               e["score_gain"].is_number() ? e["score_gain"].get<double>() : -INFINITY, e["score_gain_se"].is_number() ? e["score_gain_se"].get<double>() : NAN,
+               e["misfit_before"].is_number() ? e["misfit_before"].get<double>() : NAN, e["misfit_after"].is_number() ? e["misfit_after"].get<double>() : NAN,
+               e["needed"].get<bool>() ? "  NEEDED" : "");
+    for (const auto& e : d["effects_failed"]) eprint("  {}: not evaluated: {}\n", e["name"].get<std::string>(), e["reason"].get<std::string>());
+    eprint("tabor diagnose: results in {}\n", (opt.out_dir / "diagnosis.json").string());
+    return 0;
+}
+
+int cmd_selfcheck(std::string file, bool quick, const std::vector<std::string>& sets, const std::string& out, int jobs, bool quiet) {
+    namespace tc = tabor::calibration;
+    std::signal(SIGPIPE, SIG_IGN);
+    if (file.empty()) file = std::string(TABOR_SOURCE_DIR) + (quick ? "/examples/calibration/selfcheck_quick.toml" : "/examples/calibration/selfcheck.toml");
+    tc::Campaign campaign;
+    if (const int rc = load_for("selfcheck", file, sets, campaign)) return rc;
+    tc::SelfcheckOptions opt;
+    opt.out_dir = out.empty() ? std::filesystem::path("out") / (campaign.name + "_selfcheck") : std::filesystem::path(out);
+    opt.jobs = jobs;
+    opt.progress = !quiet;
+    nlohmann::json r;
+    try {
+        r = tc::selfcheck(campaign, opt);
+    } catch (const ConfigError& e) {
+        eprint("tabor selfcheck: bad input: {}\n", e.what());
+        return 2;
+    } catch (const tc::InterruptedError& e) {
+        eprint("tabor selfcheck: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        eprint("tabor selfcheck: {}\n", e.what());
+        return 1;
+    }
+    fmt::print("{:4s} {:28s} {:>5s} {:28s} {:>8s} {:>8s}  {}\n", "case", "withheld", "rank", "top", "misfit", "after", "verdict");
+    for (const auto& c : r["cases"]) {
+        auto num = [](const nlohmann::json& j) { return j.is_number() ? fmt::format("{:.3g}", j.get<double>()) : std::string("-"); };
+        fmt::print("{:4d} {:28s} {:>5s} {:28s} {:>8s} {:>8s}  {}{}\n", c["case"].get<int>(), c["withheld"].get<std::string>(),
+                   c.contains("rank") && c["rank"].is_number() ? std::to_string(c["rank"].get<int>()) : std::string("-"),
+                   c.contains("top") && c["top"].is_string() ? c["top"].get<std::string>() : std::string("-"), num(c.value("base_misfit", nlohmann::json())),
+                   num(c.value("misfit_after", nlohmann::json())), c["verdict"].get<std::string>(), c["passed"].get<bool>() ? "" : "  FAILED");
+    }
+    fmt::print("identified {} of {} withheld effects; null case {}; {}\n", r["identified"].get<int>(), r["effect_cases"].get<int>(),
+               r["null_case_passed"].get<bool>() ? "passed" : "FAILED", (opt.out_dir / "selfcheck.json").string());
+    return r["passed"].get<bool>() ? 0 : 1;
+}
+
 int cmd_report(const std::string& dir) {
     if (tabor::cli::find_report_script("render_report.py").empty()) {
         fmt::print(stderr, "tabor report: render_report.py not found in {} (set TABOR_REPORTS_DIR to the reports/ folder)\n",
@@ -529,6 +637,39 @@ int tabor::cli::tabor_main(int argc, char** argv) {
     calibrate->add_flag("--resume", cal_resume, "continue a campaign from its run cache (refused when there is none)");
     calibrate->add_flag("--quiet", cal_quiet, "no progress lines on stderr");
 
+    std::string dg_file, dg_out, dg_cache;
+    std::vector<std::string> dg_sets, dg_effects;
+    int dg_jobs = 1;
+    bool dg_quiet = false;
+    auto* diagnose = app.add_subcommand("diagnose", "Diagnose the sim-to-real gap of a campaign: where it lies (conflicting observables, the "
+                                                    "discrepancy needed, the regime), which candidate effect of its [[effects]] catalogue "
+                                                    "explains it (each re-calibrated and scored by leave-one-observable-out prediction) and "
+                                                    "how far the misfit shrinks. Writes OUT/diagnosis.json and OUT/diagnosis.html; resumes "
+                                                    "from its run cache.");
+    diagnose->add_option("file", dg_file, "campaign file (TOML) with [[effects]]; see docs/diagnosis.md")->required()->check(CLI::ExistingFile);
+    diagnose->add_option("--set", dg_sets, "override a key of the campaign file (TOML value syntax; repeatable)");
+    diagnose->add_option("--out", dg_out, "output directory (default out/<campaign.name>_diagnosis)");
+    diagnose->add_option("--jobs", dg_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::Range(1, 4096));
+    diagnose->add_option("--cache", dg_cache, "run cache shared by every model (default: the campaign's run.cache_dir, else OUT/cache)");
+    diagnose->add_option("--effect", dg_effects, "evaluate only this effect (repeatable; default: the whole catalogue)");
+    diagnose->add_flag("--quiet", dg_quiet, "no progress lines on stderr");
+
+    std::string sc_file, sc_out;
+    std::vector<std::string> sc_sets;
+    int sc_jobs = 1;
+    bool sc_quick = false, sc_quiet = false;
+    auto* selfcheck = app.add_subcommand("selfcheck", "Check the gap diagnosis on synthetic data whose effect is withheld: each [[selfcheck]] "
+                                                      "case of the campaign makes measurements with one effect on (or none), the diagnosis "
+                                                      "must rank it first (or find no gap). Prints the confusion table, writes "
+                                                      "OUT/selfcheck.json; exit code 1 if a case fails.");
+    selfcheck->add_option("file", sc_file, "campaign file with [[effects]] and [[selfcheck]] (default examples/calibration/selfcheck.toml, "
+                                           "or selfcheck_quick.toml with --quick)")->check(CLI::ExistingFile);
+    selfcheck->add_flag("--quick", sc_quick, "the quick check: tiny presets, three withheld effects and the null case (minutes)");
+    selfcheck->add_option("--set", sc_sets, "override a key of the campaign file (TOML value syntax; repeatable)");
+    selfcheck->add_option("--out", sc_out, "output directory (default out/<campaign.name>_selfcheck)");
+    selfcheck->add_option("--jobs", sc_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::Range(1, 4096));
+    selfcheck->add_flag("--quiet", sc_quiet, "no progress lines on stderr");
+
     // one run of a SLURM job array (started by `tabor calibrate --scheduler slurm`, not by users)
     std::string task_file, task_cache;
     std::size_t task_index = 0;
@@ -585,6 +726,8 @@ int tabor::cli::tabor_main(int argc, char** argv) {
         }
     }
     if (*calibrate) return cmd_calibrate(cal_file, cal_sets, cal_out, cal_jobs, cal_resume, cal_quiet, cal_scheduler, argc, argv);
+    if (*diagnose) return cmd_diagnose(dg_file, dg_sets, dg_out, dg_jobs, dg_cache, dg_effects, dg_quiet);
+    if (*selfcheck) return cmd_selfcheck(sc_file, sc_quick, sc_sets, sc_out, sc_jobs, sc_quiet);
     if (*fem) return cmd_fem(fem_file, fem_sets, fem_out, fem_quiet);
 #ifdef TABOR_HAVE_VERIFY
     if (*verify) {

@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "tabor/calibration/analysis.hpp"
 #include "tabor/calibration/design.hpp"
 #include "tabor/calibration/emulator.hpp"
 #include "tabor/calibration/history_matching.hpp"
@@ -36,41 +37,49 @@ nlohmann::json values_json(const Campaign& c, const std::vector<double>& u) {
     return j;
 }
 
-/// The requests of design points [first, end): for each observable and seed, the observable's
-/// preset with its overrides, each parameter's key paths set to its value, the observable's own
-/// overrides and run.seed. `index[p][o][s]` is the request of point p, observable o, seed s.
+/// The requests of design points: `index[p][o][s]` is the request of point p, observable o, seed s.
 std::vector<RunRequest> requests_for(const Campaign& c, const std::vector<std::vector<double>>& points,
                                      std::vector<std::vector<std::vector<std::size_t>>>& index) {
     std::vector<RunRequest> out;
     index.assign(points.size(), {});
     for (std::size_t p = 0; p < points.size(); ++p) {
-        const std::map<std::string, double> values = values_of(c, points[p]);
+        std::vector<std::vector<RunRequest>> per = observable_requests(c, values_of(c, points[p]), c.design.seed);
         index[p].resize(c.observables.size());
-        for (std::size_t o = 0; o < c.observables.size(); ++o) {
-            const Observable& ob = c.observables[o];
-            const Preset& pr = c.preset(ob.preset);
-            for (int s = 0; s < ob.seeds; ++s) {
-                RunRequest r;
-                r.preset = pr.name;
-                r.file = pr.file;
-                r.overrides = pr.overrides;
-                for (const Parameter& par : c.parameters)
-                    for (const std::string& key : par.sets.at(pr.name)) r.overrides.push_back(fmt::format("{}={:.17g}", key, values.at(par.name)));
-                r.overrides.insert(r.overrides.end(), ob.overrides.begin(), ob.overrides.end());
-                r.seed = c.design.seed + static_cast<std::uint64_t>(s);
-                r.overrides.push_back(fmt::format("run.seed={}", r.seed));
-                r.parameters = values;
-                r.threads = c.run.threads_per_run;
-                r.key = resolve_key(r);
+        for (std::size_t o = 0; o < per.size(); ++o)
+            for (RunRequest& r : per[o]) {
                 index[p][o].push_back(out.size());
                 out.push_back(std::move(r));
             }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<RunRequest>> observable_requests(const Campaign& c, const std::map<std::string, double>& values, std::uint64_t first_seed) {
+    std::vector<std::vector<RunRequest>> out(c.observables.size());
+    for (std::size_t o = 0; o < c.observables.size(); ++o) {
+        const Observable& ob = c.observables[o];
+        const Preset& pr = c.preset(ob.preset);
+        for (int s = 0; s < ob.seeds; ++s) {
+            RunRequest r;
+            r.preset = pr.name;
+            r.file = pr.file;
+            r.overrides = pr.overrides;
+            for (const Parameter& par : c.parameters)
+                for (const std::string& key : par.sets.at(pr.name)) r.overrides.push_back(fmt::format("{}={:.17g}", key, values.at(par.name)));
+            r.overrides.insert(r.overrides.end(), ob.overrides.begin(), ob.overrides.end());
+            r.seed = first_seed + static_cast<std::uint64_t>(s);
+            r.overrides.push_back(fmt::format("run.seed={}", r.seed));
+            r.parameters = values;
+            r.threads = c.run.threads_per_run;
+            r.key = resolve_key(r);
+            out[o].push_back(std::move(r));
         }
     }
     return out;
 }
 
-/// The observable's value in a run's record, or the reason there is none.
 std::optional<double> observed(const Observable& ob, const RunRecord& rec, std::string& why) {
     if (rec.status != "finished") {
         why = "run failed: " + rec.reason;
@@ -95,118 +104,35 @@ std::optional<double> observed(const Observable& ob, const RunRecord& rec, std::
     return ob.transform == Observable::Transform::one_minus ? 1.0 - v : v;
 }
 
-/// One observable over the design: per point the seed values, their mean and the variance of the
-/// mean (the nugget); the points without a readout and why.
-struct ObservableData {
-    TrainingSet train;
-    std::vector<std::size_t> with, without;            ///< design point indices
-    std::vector<std::vector<double>> seed_values;       ///< per design point (empty: none)
-    std::map<std::string, int> reasons;                 ///< why points have no readout, with counts
-    double pooled_seed_variance = std::numeric_limits<double>::quiet_NaN();
-};
+namespace {
 
+/// One observable over the design (assemble_observable), from the runs' records.
 ObservableData assemble(const Campaign& c, std::size_t o, const std::vector<std::vector<double>>& points,
                         const std::vector<std::vector<std::vector<std::size_t>>>& index, const std::vector<RunRecord>& records) {
     const Observable& ob = c.observables[o];
-    ObservableData d;
-    d.seed_values.resize(points.size());
-    double ss = 0.0;
-    int dof = 0;
-    for (std::size_t p = 0; p < points.size(); ++p) {
+    std::vector<std::vector<double>> values(points.size());
+    std::map<std::string, int> reasons;
+    for (std::size_t p = 0; p < points.size(); ++p)
         for (std::size_t r : index[p][o]) {
             std::string why;
-            if (auto v = observed(ob, records[r], why)) d.seed_values[p].push_back(*v);
-            else ++d.reasons[why];
+            if (auto v = observed(ob, records[r], why)) values[p].push_back(*v);
+            else ++reasons[why];
         }
-        const auto& v = d.seed_values[p];
-        if (v.size() >= 2) {
-            const double m = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-            for (double x : v) ss += (x - m) * (x - m);
-            dof += static_cast<int>(v.size()) - 1;
-        }
-    }
-    // the seed-to-seed variance pooled over all points with two or more seeds
-    if (dof > 0) d.pooled_seed_variance = ss / dof;
-    for (std::size_t p = 0; p < points.size(); ++p) {
-        const auto& v = d.seed_values[p];
-        if (v.empty()) {
-            d.without.push_back(p);
-            continue;
-        }
-        d.with.push_back(p);
-        const double m = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-        d.train.x.push_back(points[p]);
-        d.train.y.push_back(m);
-        // variance of the mean from the pooled scatter (a point's own two seeds estimate it poorly)
-        d.train.noise_variance.push_back(std::isfinite(d.pooled_seed_variance) ? d.pooled_seed_variance / static_cast<double>(v.size()) : 0.0);
-    }
-    if (!std::isfinite(d.pooled_seed_variance)) {
-        // one seed per point: no scatter measured; a small nugget (1e-6 of the variance of y) keeps the
-        // emulator well conditioned, and calibration.json says the scatter was not measured
-        double my = 0.0, vy = 0.0;
-        for (double y : d.train.y) my += y;
-        my /= std::max<std::size_t>(1, d.train.y.size());
-        for (double y : d.train.y) vy += (y - my) * (y - my);
-        vy /= std::max<std::size_t>(1, d.train.y.size());
-        for (double& n : d.train.noise_variance) n = 1e-6 * std::max(vy, 1e-300);
-    }
+    ObservableData d = assemble_observable(points, std::move(values));
+    d.reasons = std::move(reasons);
     return d;
 }
 
-double squared_distance(const std::vector<double>& a, const std::vector<double>& b) {
-    double s = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+std::vector<ParameterScale> scales_of(const Campaign& c) {
+    std::vector<ParameterScale> s;
+    for (const Parameter& p : c.parameters) s.push_back(p.scale);
     return s;
 }
 
-/// For each candidate, whether its nearest design point had no readout for the observable: the
-/// region that cannot match (a heap that built a column, a bed that fell apart), ruled out.
-std::vector<char> no_readout_region(const std::vector<std::vector<double>>& candidates, const std::vector<std::vector<double>>& points,
-                                    const ObservableData& d) {
-    std::vector<char> out(candidates.size(), 0);
-    if (d.without.empty()) return out;
-    std::vector<char> bad(points.size(), 0);
-    for (std::size_t p : d.without) bad[p] = 1;
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-        double best = kInf;
-        std::size_t arg = 0;
-        for (std::size_t p = 0; p < points.size(); ++p) {
-            const double s = squared_distance(candidates[k], points[p]);
-            if (s < best) { best = s; arg = p; }
-        }
-        out[k] = bad[arg];
-    }
-    return out;
-}
-
-/// Pairs (p0, p1) where the emulator mean of an observable crosses its target, for two
-/// parameters: the curve of parameter sets that match it (on an 80 × 200 grid of the unit square).
-/// The value a matched curve follows: the measured value; for an interval its midpoint, for a
-/// one-sided bound the bound.
-double matched_target(const Measurement& m) {
-    if (!m.interval) return m.value;
-    return std::isfinite(m.lower) && std::isfinite(m.upper) ? 0.5 * (m.lower + m.upper) : (std::isfinite(m.lower) ? m.lower : m.upper);
-}
-
-nlohmann::json matched_curve(const Campaign& c, const Emulator& e, const Measurement& m) {
-    nlohmann::json curve = nlohmann::json::array();
-    if (c.parameters.size() != 2) return curve;
-    const double target = matched_target(m);
-    constexpr int n0 = 80, n1 = 200;
-    std::vector<std::vector<double>> grid;
-    grid.reserve(n0 * n1);
-    for (int i = 0; i < n0; ++i)
-        for (int j = 0; j < n1; ++j) grid.push_back({(i + 0.5) / n0, j / (n1 - 1.0)});
-    const std::vector<Prediction> pr = e.predict(grid);
-    for (int i = 0; i < n0; ++i)
-        for (int j = 1; j < n1; ++j) {
-            const double a = pr[i * n1 + j - 1].mean - target, b = pr[i * n1 + j].mean - target;
-            if ((a < 0) == (b < 0)) continue;
-            const double u1 = (j - 1 + a / (a - b)) / (n1 - 1.0);
-            const double u0 = (i + 0.5) / n0;
-            curve.push_back({c.parameters[0].scale.to_value(u0), c.parameters[1].scale.to_value(u1)});
-        }
-    return curve;
+/// The matched curve of an observable in the plane of the two parameters (none for more).
+nlohmann::json matched_curve_json(const Campaign& c, const Emulator& e, const Measurement& m) {
+    if (c.parameters.size() != 2) return nlohmann::json::array();
+    return matched_curve(e, m, scales_of(c), {});
 }
 
 nlohmann::json measurement_json(const Measurement& m) {
@@ -396,7 +322,7 @@ private:
         e["argmin"] = values_json(c_, candidates_[static_cast<std::size_t>(least - an.implaus[o].begin())]);
         e["no_readout_fraction"] = fraction(static_cast<std::size_t>(std::count(an.failed_region[o].begin(), an.failed_region[o].end(), 1)));
         e["non_implausible_samples"] = samples(an.nroy[o]);
-        e["matched_curve"] = matched_curve(c_, an.emulators[o], ob.measurement);
+        e["matched_curve"] = matched_curve_json(c_, an.emulators[o], ob.measurement);
         e["matched_target"] = matched_target(ob.measurement);
         return e;
     }
@@ -501,10 +427,16 @@ private:
         result["design_points"] = design;
         result["waves"] = waves_;
         std::size_t finished = 0, failed = 0;
+        double cpu_all = 0.0, wall_all = 0.0;  // of every distinct run, whenever it ran
         std::set<std::string> keys;
         for (const RunRecord& r : records)
-            if (keys.insert(r.key).second) (r.status == "finished" ? finished : failed)++;
-        result["runs"] = {{"distinct", keys.size()}, {"finished", finished}, {"failed", failed}, {"ran_by_this_invocation", stats_.ran},
+            if (keys.insert(r.key).second) {
+                (r.status == "finished" ? finished : failed)++;
+                cpu_all += r.cpu_time_s;
+                wall_all += r.wall_time_s;
+            }
+        result["runs"] = {{"distinct", keys.size()}, {"finished", finished}, {"failed", failed},
+                          {"run_cpu_time_s_all", cpu_all}, {"run_wall_time_s_all", wall_all}, {"ran_by_this_invocation", stats_.ran},
                           {"reused_from_cache", stats_.cached}, {"run_wall_time_s_this_invocation", stats_.wall_time_s},
                           {"run_cpu_time_s_this_invocation", stats_.cpu_time_s}, {"jobs", opt_.jobs}};
         result["wall_time_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();

@@ -74,8 +74,61 @@ Observable read_observable(const TableReader& t, const std::set<std::string>& pr
     if (seeds < 1 || seeds > 1000) t.fail("seeds", "an integer in [1, 1000]", std::to_string(seeds));
     o.seeds = static_cast<int>(seeds);
     o.overrides = t.strings("overrides", {});
+    o.regime = t.string("regime", o.preset);
     t.finish();
     return o;
+}
+
+Effect read_effect(const TableReader& t, const std::set<std::string>& presets) {
+    Effect e;
+    e.name = t.string("name");
+    if (e.name.empty() || e.name == "none" || e.name.find_first_of("/\\ ") != std::string::npos)
+        t.fail("name", "a name that can name a folder (no spaces or slashes) and is not \"none\"", "\"" + e.name + "\"");
+    e.description = t.string("description", "");
+    e.category = t.choice("category", {"physics", "numerics", "readout"}, std::string("physics"));
+    if (auto sets = t.optional_table("sets")) {
+        for (const std::string& preset : sets->keys()) {
+            if (!presets.count(preset)) sets->fail(preset, "the name of a [[presets]] entry", "\"" + preset + "\"");
+            std::vector<std::string> sw = sets->strings(preset, {});
+            for (const std::string& k : sw)
+                if (k.find('=') == std::string::npos || k.front() == '=')
+                    sets->fail(preset, "--set switches key=value (e.g. \"interactions.0.normal_model=\\\"jkr_hysteretic\\\"\")", "\"" + k + "\"");
+            e.sets[preset] = std::move(sw);
+        }
+        sets->finish();
+    }
+    std::set<std::string> names;
+    for (const TableReader& pt : t.tables("parameters")) {
+        Parameter p = read_parameter(pt, presets);
+        if (!names.insert(p.name).second) pt.fail("name", "a unique parameter name", "\"" + p.name + "\" again");
+        e.parameters.push_back(std::move(p));
+    }
+    if (auto r = t.optional_table("readouts")) {
+        for (const std::string& ob : r->keys()) e.readouts[ob] = r->string(ob);
+        r->finish();
+    }
+    if (e.sets.empty() && e.parameters.empty() && e.readouts.empty())
+        t.fail("sets", "switches, parameters or readouts: something the effect changes", "none");
+    t.finish();
+    return e;
+}
+
+DiagnosisSettings read_diagnosis(const TableReader& t, const DesignOptions& design) {
+    DiagnosisSettings d;
+    auto count = [&](const char* key, int fallback, int lo, int hi) {
+        const std::int64_t v = t.integer(key, fallback);
+        if (v < lo || v > hi) t.fail(key, fmt::format("an integer in [{}, {}]", lo, hi), std::to_string(v));
+        return static_cast<int>(v);
+    };
+    d.initial_points = count("initial_points", design.initial_points, 3, 100000);
+    d.points_per_extra_parameter = count("points_per_extra_parameter", d.points_per_extra_parameter, 0, 100000);
+    d.waves = count("waves", design.waves, 0, 100);
+    d.points_per_wave = count("points_per_wave", design.points_per_wave, 1, 100000);
+    const std::int64_t seed = t.integer("noise_seed", 1);
+    if (seed < 0) t.fail("noise_seed", "an integer >= 0", std::to_string(seed));
+    d.noise_seed = static_cast<std::uint64_t>(seed);
+    t.finish();
+    return d;
 }
 
 DesignOptions read_design(const TableReader& t) {
@@ -99,6 +152,32 @@ DesignOptions read_design(const TableReader& t) {
 }
 
 }  // namespace
+
+const Effect& Campaign::effect(const std::string& n) const {
+    for (const Effect& e : effects)
+        if (e.name == n) return e;
+    throw std::out_of_range("campaign: no effect '" + n + "'");
+}
+
+Campaign extend(const Campaign& base, const Effect& effect) {
+    Campaign c = base;
+    c.name = base.name + "+" + effect.name;
+    for (Preset& p : c.presets) {
+        const auto it = effect.sets.find(p.name);
+        if (it != effect.sets.end()) p.overrides.insert(p.overrides.end(), it->second.begin(), it->second.end());
+    }
+    c.parameters.insert(c.parameters.end(), effect.parameters.begin(), effect.parameters.end());
+    for (Observable& o : c.observables) {
+        const auto it = effect.readouts.find(o.name);
+        if (it != effect.readouts.end()) o.readout = it->second;
+    }
+    c.design.initial_points = base.diagnosis.initial_points + base.diagnosis.points_per_extra_parameter * static_cast<int>(effect.parameters.size());
+    c.design.waves = base.diagnosis.waves;
+    c.design.points_per_wave = base.diagnosis.points_per_wave;
+    c.effects.clear();
+    c.selfcheck.clear();
+    return c;
+}
 
 const Preset& Campaign::preset(const std::string& n) const {
     for (const Preset& p : presets)
@@ -145,6 +224,45 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
     }
     if (c.observables.empty()) root.fail("observables", "at least one [[observables]] entry", "none");
     if (auto t = root.optional_table("design")) c.design = read_design(*t);
+    c.diagnosis.initial_points = c.design.initial_points;
+    c.diagnosis.waves = c.design.waves;
+    c.diagnosis.points_per_wave = c.design.points_per_wave;
+    if (auto t = root.optional_table("diagnosis")) c.diagnosis = read_diagnosis(*t, c.design);
+    std::set<std::string> effect_names;
+    for (const TableReader& t : root.tables("effects")) {
+        Effect e = read_effect(t, preset_names);
+        if (!effect_names.insert(e.name).second) t.fail("name", "a unique effect name", "\"" + e.name + "\" again");
+        for (const Parameter& p : e.parameters) {
+            if (names.count(p.name)) t.fail("parameters", fmt::format("extra parameters named apart from the campaign's (\"{}\" is one of them)", p.name), "\"" + p.name + "\"");
+            for (const Observable& o : c.observables)
+                if (!p.sets.count(o.preset))
+                    t.fail("parameters", fmt::format("extra parameter '{}' setting a key in every preset an observable runs (add {} = [key paths] to its sets)", p.name, o.preset),
+                           "no entry for " + o.preset);
+        }
+        for (const auto& [ob, key] : e.readouts)
+            if (!obs_names.count(ob)) t.fail("readouts", "observable names of the campaign", "\"" + ob + "\"");
+        c.effects.push_back(std::move(e));
+    }
+    for (const TableReader& t : root.tables("selfcheck")) {
+        SelfcheckCase sc;
+        sc.effect = t.string("effect");
+        if (sc.effect != "none" && !effect_names.count(sc.effect)) t.fail("effect", "the name of an [[effects]] entry, or \"none\" (the base model)", "\"" + sc.effect + "\"");
+        std::vector<const Parameter*> wanted;
+        for (const Parameter& p : c.parameters) wanted.push_back(&p);
+        if (sc.effect != "none")
+            for (const Parameter& p : c.effect(sc.effect).parameters) wanted.push_back(&p);
+        const TableReader truth = t.table("truth");
+        for (const Parameter* p : wanted) {
+            if (!truth.has(p->name)) truth.fail(p->name, "the true value of every parameter of the case's model", "none");
+            const double v = truth.number(p->name);
+            if (!(v >= p->scale.lo && v <= p->scale.hi))
+                truth.fail(p->name, fmt::format("a value in the parameter's range [{:g}, {:g}]", p->scale.lo, p->scale.hi), fmt::format("{:g}", v));
+            sc.truth[p->name] = v;
+        }
+        truth.finish();
+        t.finish();
+        c.selfcheck.push_back(std::move(sc));
+    }
     if (auto t = root.optional_table("run")) {
         if (t->has("cache_dir")) c.run.cache_dir = std::filesystem::absolute(dir / t->string("cache_dir")).lexically_normal();
         const std::int64_t th = t->integer("threads_per_run", 1);

@@ -38,14 +38,14 @@ struct BulkPreset {
 
 /// The readouts a calibration campaign uses (examples/calibration/pa6_quick.toml; the peak
 /// strength is not one: the unconfined curves of the static/kinetic rule rarely have a peak).
-/// The uniaxial preset as shipped at 0.4 … 0.05 of the Rayleigh step; the heap as shipped, and at
-/// a tenth of its particle–particle rolling friction (0.01, where it builds a low cone rather than
-/// the steep heaps and columns of μ_r = 0.1 under the static/kinetic type A rule), at 0.4 … 0.1:
-/// a heap run at 0.05 costs about an hour on one core of the 2-core reference machine.
+/// The uniaxial preset as shipped, the heap as shipped, and the heap at a tenth of its
+/// particle–particle rolling friction (0.01, where it builds a low cone rather than the steep heaps
+/// and columns of μ_r = 0.1 under the static/kinetic type A rule), each at 0.4 … 0.05 of the
+/// Rayleigh step: a heap run at 0.05 costs 20–40 min on one core of the 2-core reference machine.
 const std::vector<BulkPreset>& bulk_presets() {
     static const std::vector<BulkPreset> p = {
-        {"heap", "heap", {}, {0.4, 0.2, 0.1}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
-        {"heap_mur0.01", "heap", {"interactions.0.rolling_friction=0.01"}, {0.4, 0.2, 0.1}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"heap", "heap", {}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"heap_mur0.01", "heap", {"interactions.0.rolling_friction=0.01"}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
         {"uniaxial", "uniaxial", {}, {0.4, 0.2, 0.1, 0.05},
          {{"unconfined_yield_strength_pa", "unconfined yield strength (Pa)"}, {"porosity_at_consolidation", "porosity at 988 Pa"}}},
     };
@@ -182,7 +182,7 @@ CaseResult bulk_timestep_convergence_case(const fs::path& out_dir) {
 
 std::vector<Case> bulk_cases() {
     Case c{"bulk_timestep_convergence",
-           "Quick heap (0.4-0.1) and uniaxial (0.4-0.05 of the Rayleigh step) readouts, 3 seeds each: each fraction against half of it, within the seed scatter",
+           "Quick heap and uniaxial readouts at 0.4-0.05 of the Rayleigh step, 3 seeds each: each fraction against half of it, within the seed scatter",
            false, nullptr, [](bool, const fs::path& out) { return bulk_timestep_convergence_case(out); }};
     return {c};
 }

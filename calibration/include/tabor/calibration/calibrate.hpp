@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +26,16 @@ struct CalibrateOptions {
         executor;
     bool progress = true;                    ///< a progress line with ETA on stderr
 };
+
+/// The runs of one parameter set: for each observable, its seeds (run.seed = first_seed, +1, …):
+/// the observable's preset with its overrides, each parameter's key paths set to its value
+/// (`values`, by parameter name: every parameter of the campaign), the observable's own overrides.
+/// Throws ConfigError for an input the scenario reader refuses.
+std::vector<std::vector<RunRequest>> observable_requests(const Campaign& c, const std::map<std::string, double>& values, std::uint64_t first_seed);
+
+/// The observable's value in a run's record (its transform applied), or nullopt with the reason
+/// in `why` (the run failed, the heap built no heap, the readout is missing or not finite).
+std::optional<double> observed(const Observable& ob, const RunRecord& rec, std::string& why);
 
 /// Run (or resume) the campaign and write OUT/calibration.json (atomically, at the end of each
 /// wave). Returns what it wrote. Throws ConfigError for a request that the scenario reader

@@ -39,6 +39,40 @@ struct Observable {
     Measurement measurement;
     int seeds = 1;
     std::vector<std::string> overrides;
+    /// The flow regime it probes (e.g. "dynamic flow", "quasi-static compaction, 988 Pa"): the
+    /// diagnosis groups residuals by it. Default: the preset's name.
+    std::string regime;
+};
+
+/// A candidate unmodelled effect (the gap diagnosis, diagnose.hpp): the switches that turn it on
+/// in each preset (`--set` switches, key=value), its extra parameters with their prior ranges and
+/// key paths, and readouts it replaces (observable name → readout key: an effect of the readout
+/// itself, e.g. the peak of the lid force instead of its plateau).
+struct Effect {
+    std::string name, description;
+    std::string category = "physics";   ///< physics, numerics or readout: for the report
+    std::map<std::string, std::vector<std::string>> sets;  ///< preset name → key=value switches
+    std::vector<Parameter> parameters;
+    std::map<std::string, std::string> readouts;
+};
+
+/// A case of the self-check (selfcheck.hpp): synthetic measurements from the presets with one
+/// effect switched on ("none": the base model itself) at parameter values the diagnosis is not
+/// told (every base parameter and every extra parameter of the effect, physical values).
+struct SelfcheckCase {
+    std::string effect;
+    std::map<std::string, double> truth;
+};
+
+/// How the diagnosis re-calibrates each effect: the design of an extended model gets
+/// initial_points + points_per_extra_parameter × (its extra parameters) Sobol points, then the
+/// waves of the campaign's design.
+struct DiagnosisSettings {
+    int initial_points = 16;
+    int points_per_extra_parameter = 8;
+    int waves = 0;
+    int points_per_wave = 8;
+    std::uint64_t noise_seed = 1;  ///< the self-check's measurement noise
 };
 
 struct DesignOptions {
@@ -66,8 +100,17 @@ struct Campaign {
     std::vector<Observable> observables;
     DesignOptions design;
     RunSettings run;
+    std::vector<Effect> effects;
+    DiagnosisSettings diagnosis;
+    std::vector<SelfcheckCase> selfcheck;
     const Preset& preset(const std::string& name) const;
+    const Effect& effect(const std::string& name) const;
 };
+
+/// The campaign of the base model extended by an effect: its switches appended to each preset's
+/// overrides, its parameters after the base ones, its readouts in place of the observables', the
+/// design of `diagnosis` (named "<campaign>+<effect>").
+Campaign extend(const Campaign& base, const Effect& effect);
 
 /// Read and validate a campaign file. Throws tabor::ConfigError (file:line: key: expected, got)
 /// for bad input: unknown keys, an empty range, a log scale over a non-positive range, an unknown

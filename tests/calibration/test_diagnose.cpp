@@ -1,0 +1,255 @@
+// The gap diagnosis: its scoring against closed forms (Gaussian integrals), the campaign file's
+// [[effects]] and [[selfcheck]] tables with their refusals, and diagnose()/selfcheck() end to end
+// on analytic "runs" (the run function is replaced; the campaigns, cache, emulators, history
+// matching and ranking are the real ones).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "support/fixtures.hpp"
+#include "tabor/calibration/campaign.hpp"
+#include "tabor/calibration/diagnose.hpp"
+#include "tabor/calibration/selfcheck.hpp"
+#include "tabor/core/config.hpp"
+
+namespace fs = std::filesystem;
+namespace tc = tabor::calibration;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("tabor_diagnose_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+/// One observable per row: predictions m = f(u) with no emulator variance on a grid of n
+/// candidates u ∈ (0, 1).
+std::vector<std::vector<tc::Prediction>> grid_predictions(const std::vector<double (*)(double)>& f, std::size_t n) {
+    std::vector<std::vector<tc::Prediction>> p(f.size());
+    for (std::size_t j = 0; j < f.size(); ++j)
+        for (std::size_t c = 0; c < n; ++c) p[j].push_back({f[j]((c + 0.5) / n), 0.0});
+    return p;
+}
+
+tc::Measurement value(double z, double sd) {
+    tc::Measurement m;
+    m.value = z;
+    m.sd = sd;
+    return m;
+}
+
+/// The analytic simulator of analytic_diagnosis.toml: a = u + 0.3 v_decoy, b = u + 0.3 v_offset,
+/// with a seed scatter of ±0.005 (seed 1: +, seed 2: −).
+tc::RunFunction analytic() {
+    return [](const tc::RunRequest& r, const fs::path&) {
+        const double u = r.parameters.at("x");
+        const double noise = r.seed % 2 == 1 ? 0.005 : -0.005;
+        const auto extra = [&](const char* k) { return r.parameters.count(k) ? r.parameters.at(k) : 0.0; };
+        tc::RunRecord rec;
+        rec.status = "finished";
+        rec.readout = {{"a", u + 0.3 * extra("v_decoy") + noise}, {"b", u + 0.3 * extra("v_offset") + noise}};
+        return rec;
+    };
+}
+
+}  // namespace
+
+// Two observables equal to the one parameter u (uniform prior), z1 = 0.4, z2 = 0.6, σ = 0.1, no
+// emulator variance. Held out, observable 1 is predicted from the posterior of u given z2,
+// N(0.6, σ²) (its truncation to [0, 1] removes 3e-5 of the mass), so z1's predictive is
+// N(0.6, 2σ²) and lpd_loo = log(σ/√(2σ²)) − (0.2)²/(4σ²) − ½ log 2π = −2.26551. In sample the
+// posterior given both is N(0.5, σ²/2), the predictive N(0.5, 1.5σ²):
+// lpd_in = log(1/√1.5) − (0.1)²/(3σ²) − ½ log 2π = −1.45498. Sums over 20 000 grid points.
+TEST(Diagnose, HeldOutScoreMatchesTheGaussianIntegrals) {
+    const auto id = +[](double u) { return u; };
+    const auto p = grid_predictions({id, id}, 20000);
+    const std::vector<std::vector<char>> none(2, std::vector<char>(20000, 0));
+    const tc::ModelEvaluation ev = tc::evaluate_model({value(0.4, 0.1), value(0.6, 0.1)}, p, none, tc::JointRule::max);
+    const double half_log_2pi = 0.5 * std::log(2.0 * M_PI);
+    const double loo = std::log(1.0 / std::sqrt(2.0)) - 0.04 / 0.04 - half_log_2pi;
+    const double in = std::log(1.0 / std::sqrt(1.5)) - 0.01 / 0.03 - half_log_2pi;
+    EXPECT_NEAR(ev.lpd_loo[0], loo, 2e-3);
+    EXPECT_NEAR(ev.lpd_loo[1], loo, 2e-3);
+    EXPECT_NEAR(ev.lpd_in[0], in, 2e-3);
+    EXPECT_NEAR(ev.elpd, 2 * loo, 4e-3);
+    EXPECT_NEAR(ev.p_loo, 2 * (in - loo), 4e-3);
+    // the held-out prediction of observable 1: the posterior of u given z2, mean 0.6, sd 0.1
+    EXPECT_NEAR(ev.heldout_mean[0], 0.6, 1e-3);
+    EXPECT_NEAR(ev.heldout_sd[0], 0.1, 1e-3);
+    // the misfit: at u = 0.5 both are 1 sd off
+    EXPECT_NEAR(ev.misfit, 1.0, 1e-3);
+}
+
+// A parameter per observable does not win by that alone: where the data agree with the
+// one-parameter model (z1 = z2 = 0.5, σ = 0.05), a model whose observable 1 follows a free
+// parameter v (a = v, b = u) predicts z1 held out from the prior of v, density 1 on [0, 1]
+// (lpd = log σ = −3.0), while the base predicts N(0.5, 2σ²) (lpd = −1.265): the base scores
+// higher although both fit in sample. Where the data conflict (z1 = 0.2, z2 = 0.8) the base's
+// held-out prediction is 0.6/(√2 σ) = 8.5 sd off and the free model wins.
+TEST(Diagnose, AFreeParameterPerObservableScoresWorseWhereTheDataAgree) {
+    const std::size_t n = 300;
+    std::vector<std::vector<tc::Prediction>> base(2), free(2);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < n; ++k) {
+            const double u = (i + 0.5) / n, v = (k + 0.5) / n;
+            base[0].push_back({u, 0.0});
+            base[1].push_back({u, 0.0});
+            free[0].push_back({v, 0.0});
+            free[1].push_back({u, 0.0});
+        }
+    const std::vector<std::vector<char>> none(2, std::vector<char>(n * n, 0));
+    const auto agree = std::vector<tc::Measurement>{value(0.5, 0.05), value(0.5, 0.05)};
+    const tc::ModelEvaluation b = tc::evaluate_model(agree, base, none, tc::JointRule::max);
+    const tc::ModelEvaluation f = tc::evaluate_model(agree, free, none, tc::JointRule::max);
+    EXPECT_NEAR(f.lpd_loo[0], std::log(0.05), 1e-2);
+    EXPECT_NEAR(b.lpd_loo[0], std::log(1.0 / std::sqrt(2.0)) - 0.5 * std::log(2.0 * M_PI), 1e-2);
+    EXPECT_LT(tc::score_gain(f, b).gain, -1.0);
+    const auto conflict = std::vector<tc::Measurement>{value(0.2, 0.05), value(0.8, 0.05)};
+    const tc::ModelEvaluation b2 = tc::evaluate_model(conflict, base, none, tc::JointRule::max);
+    const tc::ModelEvaluation f2 = tc::evaluate_model(conflict, free, none, tc::JointRule::max);
+    EXPECT_GT(tc::score_gain(f2, b2).gain, 10.0);
+    EXPECT_GT(b2.misfit, 3.0);
+    EXPECT_LT(f2.misfit, 0.05);  // 0: the grid's half spacing 1/600 over σ = 0.05 is 0.033
+}
+
+// An interval measurement scores log P(a ≤ f ≤ b): 0 for an emulator mean inside it with no
+// variance; candidates ruled out for an observable (no readout) carry no weight.
+TEST(Diagnose, IntervalsAndRuledOutCandidates) {
+    const auto id = +[](double u) { return u; };
+    const auto p = grid_predictions({id, id}, 1000);
+    tc::Measurement band;
+    band.interval = true;
+    band.lower = 0.2;
+    band.upper = 0.4;
+    std::vector<std::vector<char>> out(2, std::vector<char>(1000, 0));
+    // observable 0 measured at 0.3 ± 0.02; the band is met wherever 0.2 ≤ u ≤ 0.4
+    const tc::ModelEvaluation ev = tc::evaluate_model({value(0.3, 0.02), band}, p, out, tc::JointRule::max);
+    EXPECT_NEAR(ev.lpd_loo[1], 0.0, 1e-3);  // the posterior given z0 lies inside the band
+    EXPECT_NEAR(ev.misfit, 0.0, 0.03);  // the grid's half spacing 5e-4 over σ = 0.02 is 0.025
+    // rule out u < 0.5 for observable 1: the posterior given z0 (near 0.3) now predicts nothing in the band
+    for (std::size_t c = 0; c < 500; ++c) out[1][c] = 1;
+    const tc::ModelEvaluation ev2 = tc::evaluate_model({value(0.3, 0.02), band}, p, out, tc::JointRule::max);
+    EXPECT_LT(ev2.lpd_loo[1], -20.0);
+    EXPECT_GT(ev2.misfit, 3.0);
+}
+
+TEST(Diagnose, CampaignEffectsAndSelfcheckCasesAreReadAndExtended) {
+    const tc::Campaign c = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string());
+    ASSERT_EQ(c.effects.size(), 3u);
+    ASSERT_EQ(c.selfcheck.size(), 2u);
+    EXPECT_EQ(c.observables[0].regime, "first regime");
+    const tc::Campaign e = tc::extend(c, c.effect("offset"));
+    EXPECT_EQ(e.name, "analytic_diagnosis+offset");
+    ASSERT_EQ(e.parameters.size(), 2u);
+    EXPECT_EQ(e.parameters[1].name, "v_offset");
+    EXPECT_EQ(e.presets[0].overrides.back(), "interactions.0.sliding_friction=0.4");
+    EXPECT_EQ(e.design.initial_points, 8 + 8);
+    EXPECT_TRUE(e.effects.empty());
+    EXPECT_DOUBLE_EQ(c.selfcheck[1].truth.at("v_offset"), 1.0);
+}
+
+// Bad [[effects]] / [[selfcheck]] input: refused with file, line and key, before anything runs.
+TEST(Diagnose, BadEffectsAndSelfcheckInputIsRefusedWithFileLineAndKey) {
+    const fs::path dir = temp_dir("bad");
+    std::string good = tabor::test::fixture_text("calibration/analytic_diagnosis.toml");
+    const std::string rel = "\"../../../examples/demo/settle_pa6.toml\"";
+    good.replace(good.find(rel), rel.size(), "\"" + (fs::path(TABOR_SOURCE_DIR) / "examples/demo/settle_pa6.toml").string() + "\"");
+    struct Bad {
+        std::string name, from, to, expect;
+    };
+    const std::vector<Bad> bad = {
+        {"switch_without_value", "sets.bed = [\"interactions.0.sliding_friction=0.4\"]", "sets.bed = [\"interactions.0.sliding_friction\"]", "key=value"},
+        {"unknown_preset", "sets.bed = [\"interactions.0.sliding_friction=0.6\"]", "sets.heap = [\"interactions.0.sliding_friction=0.6\"]", "[[presets]]"},
+        {"clashing_parameter", "name = \"v_decoy\"", "name = \"x\"", "named apart"},
+        {"truth_missing", "truth = { x = 0.4, v_offset = 1.0 }", "truth = { x = 0.4 }", "v_offset"},
+        {"truth_out_of_range", "truth = { x = 0.5 }", "truth = { x = 1.5 }", "range"},
+        {"unknown_effect", "effect = \"offset\"", "effect = \"offsett\"", "[[effects]]"},
+        {"effect_named_none", "name = \"switch_only\"", "name = \"none\"", "not \"none\""},
+    };
+    for (const Bad& b : bad) {
+        std::string text = good;
+        const auto at = text.find(b.from);
+        ASSERT_NE(at, std::string::npos) << b.name;
+        text.replace(at, b.from.size(), b.to);
+        const fs::path f = dir / (b.name + ".toml");
+        std::ofstream(f) << text;
+        try {
+            tc::load_campaign(f.string());
+            ADD_FAILURE() << b.name << ": accepted";
+        } catch (const tabor::ConfigError& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find(f.string() + ":"), std::string::npos) << b.name << ": " << msg;
+            EXPECT_NE(msg.find(b.expect), std::string::npos) << b.name << ": " << msg;
+        }
+    }
+    fs::remove_all(dir);
+}
+
+// End to end on the analytic simulator. Measurements a = 0.4, b = 0.7 (σ = 0.03): the base model
+// (a = b = u) cannot meet both (the best u = 0.55 is 5 σ from each), "offset" meets both at
+// u = 0.4, v = 1, "decoy" would need v = −1, outside its range, and "switch_only" changes nothing.
+// The diagnosis must report the gap, rank "offset" first as needed with its misfit within the
+// cut-off, and not need "switch_only" or "decoy" (decoy may help: its extra spread makes the
+// held-out values less improbable, but its model cannot close the gap). On data of the base model (a = b = 0.5) it must
+// report no gap.
+TEST(Diagnose, AnalyticGapIsLocatedAndTheRightEffectRankedFirst) {
+    const fs::path out = temp_dir("analytic");
+    tc::Campaign c = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string(),
+                                       {"observables.0.value=0.4", "observables.1.value=0.7"});
+    tc::DiagnoseOptions o;
+    o.out_dir = out / "gap";
+    o.run = analytic();
+    o.progress = false;
+    const nlohmann::json d = tc::diagnose(c, o);
+    EXPECT_TRUE(d["where"]["gap"].get<bool>());
+    ASSERT_EQ(d["where"]["conflicting_pairs"].size(), 1u);
+    EXPECT_GT(d["where"]["misfit"].get<double>(), 4.0);
+    EXPECT_EQ(d["verdict"]["top"], "offset");
+    EXPECT_EQ(d["verdict"]["needed"], nlohmann::json::array({"offset"}));
+    const auto& top = d["effects"][0];
+    EXPECT_TRUE(top["gap_closed"].get<bool>()) << top.dump();
+    EXPECT_GT(top["shrink_fraction"].get<double>(), 0.5);
+    EXPECT_NEAR(top["extra_parameters"][0]["at_least_misfit"].get<double>(), 1.0, 0.25);
+    for (const auto& e : d["effects"])
+        if (e["name"] != "offset") {
+            EXPECT_FALSE(e["needed"].get<bool>()) << e["name"];
+            EXPECT_FALSE(e["gap_closed"].get<bool>()) << e["name"];
+        }
+    EXPECT_TRUE(fs::exists(out / "gap" / "diagnosis.json"));
+    EXPECT_TRUE(fs::exists(out / "gap" / "effects" / "offset" / "calibration.json"));
+
+    c = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string());
+    o.out_dir = out / "null";
+    const nlohmann::json n = tc::diagnose(c, o);
+    EXPECT_FALSE(n["where"]["gap"].get<bool>());
+    EXPECT_TRUE(n["verdict"]["needed"].empty());
+    fs::remove_all(out);
+}
+
+// The self-check on the analytic simulator: the null case reports no gap and the withheld
+// "offset" is identified; the truth runs use seeds the design does not (1001, 1002).
+TEST(Diagnose, SelfcheckIdentifiesTheWithheldEffectAndPassesTheNullCase) {
+    const fs::path out = temp_dir("selfcheck");
+    const tc::Campaign c = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string());
+    tc::SelfcheckOptions o;
+    o.out_dir = out;
+    o.run = analytic();
+    o.progress = false;
+    const nlohmann::json r = tc::selfcheck(c, o);
+    ASSERT_EQ(r["cases"].size(), 2u);
+    EXPECT_TRUE(r["null_case_passed"].get<bool>()) << r["cases"][0].dump();
+    EXPECT_EQ(r["cases"][1]["verdict"], "identified") << r["cases"][1].dump();
+    EXPECT_EQ(r["identified"].get<int>(), 1);
+    EXPECT_TRUE(r["passed"].get<bool>());
+    EXPECT_TRUE(fs::exists(out / "selfcheck.json"));
+    fs::remove_all(out);
+}
