@@ -509,7 +509,7 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
 int cmd_selfcheck(std::string file, bool quick, const std::vector<std::string>& sets, const std::string& out, int jobs, bool quiet) {
     namespace tc = tabor::calibration;
     std::signal(SIGPIPE, SIG_IGN);
-    if (file.empty()) file = std::string(TABOR_SOURCE_DIR) + (quick ? "/examples/calibration/selfcheck_quick.toml" : "/examples/calibration/selfcheck.toml");
+    if (file.empty()) file = std::string(TABOR_SOURCE_DIR) + (quick ? "/examples/calibration/selfcheck_quick.toml" : "/examples/calibration/pa6_quick.toml");
     tc::Campaign campaign;
     if (const int rc = load_for("selfcheck", file, sets, campaign)) return rc;
     tc::SelfcheckOptions opt;
@@ -662,7 +662,7 @@ int tabor::cli::tabor_main(int argc, char** argv) {
                                                       "case of the campaign makes measurements with one effect on (or none), the diagnosis "
                                                       "must rank it first (or find no gap). Prints the confusion table, writes "
                                                       "OUT/selfcheck.json; exit code 1 if a case fails.");
-    selfcheck->add_option("file", sc_file, "campaign file with [[effects]] and [[selfcheck]] (default examples/calibration/selfcheck.toml, "
+    selfcheck->add_option("file", sc_file, "campaign file with [[effects]] and [[selfcheck]] (default examples/calibration/pa6_quick.toml, "
                                            "or selfcheck_quick.toml with --quick)")->check(CLI::ExistingFile);
     selfcheck->add_flag("--quick", sc_quick, "the quick check: tiny presets, three withheld effects and the null case (minutes)");
     selfcheck->add_option("--set", sc_sets, "override a key of the campaign file (TOML value syntax; repeatable)");

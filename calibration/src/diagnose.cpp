@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -313,6 +314,21 @@ Model calibrate_model(const std::string& name, Campaign c, const std::filesystem
 nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     for (const std::string& e : opt.only_effects) campaign.effect(e);  // throws for an unknown name
+    // before anything runs: every model's runs must resolve (an effect's switch or parameter key
+    // that the scenario reader refuses is bad input, named with its effect)
+    const auto preflight = [](const Campaign& c, const std::string& what) {
+        std::map<std::string, double> centre;
+        for (const Parameter& p : c.parameters) centre[p.name] = p.scale.to_value(0.5);
+        try {
+            observable_requests(c, centre, c.design.seed);
+        } catch (const ConfigError& e) {
+            throw ConfigError(fmt::format("{}: {}", what, e.what()));
+        }
+    };
+    preflight(campaign, "the base model");
+    for (const Effect& e : campaign.effects)
+        if (opt.only_effects.empty() || std::find(opt.only_effects.begin(), opt.only_effects.end(), e.name) != opt.only_effects.end())
+            preflight(extend(campaign, e), fmt::format("effect '{}'", e.name));
     const std::filesystem::path cache = !opt.cache_dir.empty() ? opt.cache_dir : (!campaign.run.cache_dir.empty() ? campaign.run.cache_dir : opt.out_dir / "cache");
     if (opt.progress) eprint("tabor diagnose: the base model\n");
     const Model base = calibrate_model("base", campaign, opt.out_dir / "base", cache, opt);

@@ -4,11 +4,13 @@
 // matching and ranking are the real ones).
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -252,4 +254,67 @@ TEST(Diagnose, SelfcheckIdentifiesTheWithheldEffectAndPassesTheNullCase) {
     EXPECT_TRUE(r["passed"].get<bool>());
     EXPECT_TRUE(fs::exists(out / "selfcheck.json"));
     fs::remove_all(out);
+}
+
+// The shipped PA6 catalogue: every effect's switches and parameters resolve in both presets (the
+// scenario reader accepts the runs at the centre of each extended model's range), and the
+// readout effect runs exactly the base model's runs.
+TEST(Diagnose, ShippedPa6CatalogueResolves) {
+    const tc::Campaign c = tc::load_campaign((fs::path(TABOR_SOURCE_DIR) / "examples/calibration/pa6_quick.toml").string());
+    ASSERT_GE(c.effects.size(), 9u);
+    const auto centre_requests = [](const tc::Campaign& m) {
+        std::map<std::string, double> v;
+        for (const tc::Parameter& p : m.parameters) v[p.name] = p.scale.to_value(0.5);
+        return tc::observable_requests(m, v, 1);
+    };
+    const auto base = centre_requests(c);
+    for (const tc::Effect& e : c.effects) {
+        std::vector<std::vector<tc::RunRequest>> r;
+        EXPECT_NO_THROW(r = centre_requests(tc::extend(c, e))) << e.name;
+        if (e.name == "readout_peak_strength") {
+            for (std::size_t o = 0; o < r.size(); ++o) EXPECT_EQ(r[o][0].key, base[o][0].key) << c.observables[o].name;
+        }
+    }
+}
+
+// `tabor diagnose` refuses bad input with exit 2 and writes nothing: an effect switch that the
+// scenario reader refuses (named with its effect), an unknown --effect, a campaign without
+// [[effects]].
+TEST(Diagnose, CliRefusesBadEffectsBeforeAnythingRuns) {
+    const fs::path dir = temp_dir("cli");
+    std::string good = tabor::test::fixture_text("calibration/analytic_diagnosis.toml");
+    const std::string rel = "\"../../../examples/demo/settle_pa6.toml\"";
+    good.replace(good.find(rel), rel.size(), "\"" + (fs::path(TABOR_SOURCE_DIR) / "examples/demo/settle_pa6.toml").string() + "\"");
+    const auto write = [&](const std::string& name, std::string text) {
+        const fs::path f = dir / (name + ".toml");
+        std::ofstream(f) << text;
+        return f;
+    };
+    std::string bad_switch = good;
+    const std::string sw = "sets.bed = [\"interactions.0.sliding_friction=0.6\"]";
+    bad_switch.replace(bad_switch.find(sw), sw.size(), "sets.bed = [\"interactions.0.sliding_fricton=0.6\"]");
+    std::string no_effects = good.substr(0, good.find("[[effects]]"));
+    struct Case {
+        std::string name;
+        fs::path file;
+        std::string extra, expect;
+    };
+    const std::vector<Case> cases = {
+        {"refused_switch", write("refused_switch", bad_switch), "", "effect 'switch_only'"},
+        {"unknown_effect", write("good", good), " --effect offsett", "--effect"},
+        {"no_effects", write("no_effects", no_effects), "", "[[effects]]"},
+    };
+    for (const Case& k : cases) {
+        const fs::path out = dir / ("out_" + k.name);
+        const std::string cmd = std::string(TABOR_CLI) + " diagnose " + k.file.string() + " --out " + out.string() + k.extra + " --quiet 2>&1";
+        std::string msg;
+        FILE* p = popen(cmd.c_str(), "r");
+        char buf[4096];
+        while (p && fgets(buf, sizeof buf, p)) msg += buf;
+        const int status = p ? pclose(p) : -1;
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << k.name << ": " << msg;
+        EXPECT_NE(msg.find(k.expect), std::string::npos) << k.name << ": " << msg;
+        EXPECT_FALSE(fs::exists(out)) << k.name;
+    }
+    fs::remove_all(dir);
 }
