@@ -1,5 +1,6 @@
 # Tabor — the two commands of the README, plus a few more.
 #   make demo   install missing Debian packages, build (Release), run the main job on the PA6 data
+#               (the quick verification, a settled bed, and the PA6 gap diagnosis from its committed run cache)
 #   make test   same set-up, then every test through ctest
 #   make bench  the speed benchmarks (not tests)
 #   make sanitize-test  the fast tests and the mutation test under ASan + UBSan (CI runs it after make test)
@@ -27,8 +28,10 @@ demo: build
 	$(TABOR) verify --quick --out $(DEMO_OUT)/verify
 	$(TABOR) run examples/demo/settle_pa6.toml --out $(DEMO_OUT) --threads $(JOBS)
 	$(TABOR) report $(DEMO_OUT)
+	$(TABOR) diagnose examples/calibration/pa6_quick.toml --out $(DEMO_OUT)/diagnosis --cache reports/pa6/calibration/cache --cached-only --quiet
 	@echo "Verification report: $(abspath $(DEMO_OUT))/verify/verification.html"
 	@echo "Report: $(abspath $(DEMO_OUT))/report.html"
+	@echo "PA6 gap diagnosis: $(abspath $(DEMO_OUT))/diagnosis/diagnosis.html"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 1500

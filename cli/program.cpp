@@ -6,7 +6,7 @@
 //   tabor verify [--case NAME]... [--quick] [--out DIR] [--list]
 //   tabor fem FILE [--set k=v]... [--out DIR] [--quiet]   (built with deal.II: TABOR_WITH_FEM)
 //   tabor calibrate CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--scheduler local|mpi|slurm] [--resume] [--quiet]
-//   tabor diagnose CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--cache DIR] [--effect NAME]... [--quiet]
+//   tabor diagnose CAMPAIGN [--set k=v]... [--out DIR] [--jobs N] [--cache DIR] [--effect NAME]... [--cached-only] [--quiet]
 //   tabor selfcheck [CAMPAIGN] [--quick] [--set k=v]... [--out DIR] [--jobs N] [--quiet]
 //
 // Exit codes: 0 success; 1 the run failed (non-finite state, particle left the domain: see
@@ -450,7 +450,7 @@ int load_for(const char* cmd, const std::string& file, const std::vector<std::st
 }
 
 int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, const std::string& cache,
-                 const std::vector<std::string>& effects, bool quiet) {
+                 const std::vector<std::string>& effects, bool cached_only, bool quiet) {
     namespace tc = tabor::calibration;
     std::signal(SIGPIPE, SIG_IGN);
     tc::Campaign campaign;
@@ -473,6 +473,7 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
     opt.out_dir = out.empty() ? std::filesystem::path("out") / (campaign.name + "_diagnosis") : std::filesystem::path(out);
     opt.cache_dir = cache;
     opt.only_effects = effects;
+    opt.cached_only = cached_only;
     opt.jobs = jobs;
     opt.progress = !quiet;
     nlohmann::json d;
@@ -484,6 +485,9 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
     } catch (const tc::InterruptedError& e) {
         eprint("tabor diagnose: {}\n", e.what());
         return 3;
+    } catch (const tc::NotCachedError& e) {
+        eprint("tabor diagnose: --cached-only: the base model's runs are missing: {}\n", e.what());
+        return 1;
     } catch (const std::exception& e) {
         eprint("tabor diagnose: {}\n", e.what());
         return 1;
@@ -502,6 +506,7 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
                e["misfit_before"].is_number() ? e["misfit_before"].get<double>() : NAN, e["misfit_after"].is_number() ? e["misfit_after"].get<double>() : NAN,
                e["needed"].get<bool>() ? "  NEEDED" : "");
     for (const auto& e : d["effects_failed"]) eprint("  {}: not evaluated: {}\n", e["name"].get<std::string>(), e["reason"].get<std::string>());
+    for (const auto& e : d["effects_skipped"]) eprint("  {}: {}\n", e["name"].get<std::string>(), e["reason"].get<std::string>());
     eprint("tabor diagnose: results in {}\n", (opt.out_dir / "diagnosis.json").string());
     return 0;
 }
@@ -640,7 +645,7 @@ int tabor::cli::tabor_main(int argc, char** argv) {
     std::string dg_file, dg_out, dg_cache;
     std::vector<std::string> dg_sets, dg_effects;
     int dg_jobs = 1;
-    bool dg_quiet = false;
+    bool dg_quiet = false, dg_cached_only = false;
     auto* diagnose = app.add_subcommand("diagnose", "Diagnose the sim-to-real gap of a campaign: where it lies (conflicting observables, the "
                                                     "discrepancy needed, the regime), which candidate effect of its [[effects]] catalogue "
                                                     "explains it (each re-calibrated and scored by leave-one-observable-out prediction) and "
@@ -652,6 +657,8 @@ int tabor::cli::tabor_main(int argc, char** argv) {
     diagnose->add_option("--jobs", dg_jobs, "runs at a time, each in its own process (default 1)")->check(CLI::Range(1, 4096));
     diagnose->add_option("--cache", dg_cache, "run cache shared by every model (default: the campaign's run.cache_dir, else OUT/cache)");
     diagnose->add_option("--effect", dg_effects, "evaluate only this effect (repeatable; default: the whole catalogue)");
+    diagnose->add_flag("--cached-only", dg_cached_only, "run nothing: evaluate the models whose runs are all in the cache, list the others as "
+                                                     "not run yet (regenerates a committed diagnosis in about a minute)");
     diagnose->add_flag("--quiet", dg_quiet, "no progress lines on stderr");
 
     std::string sc_file, sc_out;
@@ -726,7 +733,7 @@ int tabor::cli::tabor_main(int argc, char** argv) {
         }
     }
     if (*calibrate) return cmd_calibrate(cal_file, cal_sets, cal_out, cal_jobs, cal_resume, cal_quiet, cal_scheduler, argc, argv);
-    if (*diagnose) return cmd_diagnose(dg_file, dg_sets, dg_out, dg_jobs, dg_cache, dg_effects, dg_quiet);
+    if (*diagnose) return cmd_diagnose(dg_file, dg_sets, dg_out, dg_jobs, dg_cache, dg_effects, dg_cached_only, dg_quiet);
     if (*selfcheck) return cmd_selfcheck(sc_file, sc_quick, sc_sets, sc_out, sc_jobs, sc_quiet);
     if (*fem) return cmd_fem(fem_file, fem_sets, fem_out, fem_quiet);
 #ifdef TABOR_HAVE_VERIFY

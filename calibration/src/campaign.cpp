@@ -113,20 +113,28 @@ Effect read_effect(const TableReader& t, const std::set<std::string>& presets) {
     return e;
 }
 
+/// An integer key in [lo, hi] (fallback when absent).
+int count_in(const TableReader& t, const char* key, int fallback, int lo, int hi) {
+    const std::int64_t v = t.integer(key, fallback);
+    if (v < lo || v > hi) t.fail(key, fmt::format("an integer in [{}, {}]", lo, hi), std::to_string(v));
+    return static_cast<int>(v);
+}
+
+/// A seed key: an integer >= 0 (fallback 1).
+std::uint64_t seed_in(const TableReader& t, const char* key) {
+    const std::int64_t seed = t.integer(key, 1);
+    if (seed < 0) t.fail(key, "an integer >= 0", std::to_string(seed));
+    return static_cast<std::uint64_t>(seed);
+}
+
 DiagnosisSettings read_diagnosis(const TableReader& t, const DesignOptions& design) {
     DiagnosisSettings d;
-    auto count = [&](const char* key, int fallback, int lo, int hi) {
-        const std::int64_t v = t.integer(key, fallback);
-        if (v < lo || v > hi) t.fail(key, fmt::format("an integer in [{}, {}]", lo, hi), std::to_string(v));
-        return static_cast<int>(v);
-    };
+    const auto count = [&](const char* key, int fallback, int lo, int hi) { return count_in(t, key, fallback, lo, hi); };
     d.initial_points = count("initial_points", design.initial_points, 3, 100000);
     d.points_per_extra_parameter = count("points_per_extra_parameter", d.points_per_extra_parameter, 0, 100000);
     d.waves = count("waves", design.waves, 0, 100);
     d.points_per_wave = count("points_per_wave", design.points_per_wave, 1, 100000);
-    const std::int64_t seed = t.integer("noise_seed", 1);
-    if (seed < 0) t.fail("noise_seed", "an integer >= 0", std::to_string(seed));
-    d.noise_seed = static_cast<std::uint64_t>(seed);
+    d.noise_seed = seed_in(t, "noise_seed");
     t.finish();
     return d;
 }
@@ -134,18 +142,12 @@ DiagnosisSettings read_diagnosis(const TableReader& t, const DesignOptions& desi
 DesignOptions read_design(const TableReader& t) {
     DesignOptions d;
     d.kind = t.choice("kind", {"sobol", "lhs"}, std::string("sobol")) == "lhs" ? DesignOptions::Kind::lhs : DesignOptions::Kind::sobol;
-    auto count = [&](const char* key, int fallback, int lo, int hi) {
-        const std::int64_t v = t.integer(key, fallback);
-        if (v < lo || v > hi) t.fail(key, fmt::format("an integer in [{}, {}]", lo, hi), std::to_string(v));
-        return static_cast<int>(v);
-    };
+    const auto count = [&](const char* key, int fallback, int lo, int hi) { return count_in(t, key, fallback, lo, hi); };
     d.initial_points = count("initial_points", d.initial_points, 3, 100000);
     d.waves = count("waves", d.waves, 0, 100);
     d.points_per_wave = count("points_per_wave", d.points_per_wave, 1, 100000);
     d.candidates = count("candidates", d.candidates, 100, 10000000);
-    const std::int64_t seed = t.integer("seed", 1);
-    if (seed < 0) t.fail("seed", "an integer >= 0", std::to_string(seed));
-    d.seed = static_cast<std::uint64_t>(seed);
+    d.seed = seed_in(t, "seed");
     d.joint_rule = t.choice("joint_rule", {"max", "second_max"}, std::string("max")) == "max" ? JointRule::max : JointRule::second_max;
     t.finish();
     return d;

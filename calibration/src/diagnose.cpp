@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -301,6 +302,15 @@ Model calibrate_model(const std::string& name, Campaign c, const std::filesystem
     co.jobs = opt.jobs;
     co.run = opt.run;
     co.progress = opt.progress;
+    if (opt.cached_only)
+        co.executor = [](const std::vector<RunRequest>& requests, const RunCache& run_cache,
+                         const std::function<void(std::size_t, std::size_t, const RunRecord&)>&, ExecutionStats& stats) {
+            std::size_t missing = 0;
+            for (const RunRequest& r : requests) missing += !run_cache.has(r.key);
+            if (missing > 0) throw NotCachedError(fmt::format("{} of {} runs are not in the cache {}", missing, requests.size(), run_cache.dir().string()));
+            stats.cached += requests.size();
+            return collect_records(requests, run_cache, "not cached");
+        };
     const auto t0 = std::chrono::steady_clock::now();
     m.calibration = calibrate(m.campaign, co);
     m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -335,13 +345,16 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
     const std::size_t nbase = campaign.parameters.size();
     const bool gap = !(base.eval.misfit <= kImplausibilityCutoff);
 
-    nlohmann::json effects = nlohmann::json::array(), failed = nlohmann::json::array();
+    nlohmann::json effects = nlohmann::json::array(), failed = nlohmann::json::array(), skipped = nlohmann::json::array();
     for (const Effect& e : campaign.effects) {
         if (!opt.only_effects.empty() && std::find(opt.only_effects.begin(), opt.only_effects.end(), e.name) == opt.only_effects.end()) continue;
         if (opt.progress) eprint("tabor diagnose: effect '{}'\n", e.name);
         Model m;
         try {
             m = calibrate_model(e.name, extend(campaign, e), opt.out_dir / "effects" / e.name, cache, opt);
+        } catch (const NotCachedError& ex) {
+            skipped.push_back({{"name", e.name}, {"reason", std::string("not run yet: ") + ex.what()}});
+            continue;
         } catch (const InterruptedError&) {
             throw;
         } catch (const ConfigError&) {
@@ -409,6 +422,7 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
     d["base"] = bj;
     d["effects"] = effects;
     d["effects_failed"] = failed;
+    d["effects_skipped"] = skipped;
     d["verdict"] = {{"gap", gap}, {"needed", needed}, {"top", effects.empty() ? nlohmann::json(nullptr) : effects[0]["name"]}};
     d["wall_time_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     d["cache_dir"] = cache.string();

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -149,7 +150,9 @@ nlohmann::json selfcheck(const Campaign& campaign, const SelfcheckOptions& opt) 
     out["identified_fraction"] = effect_cases > 0 ? nlohmann::json(static_cast<double>(identified) / effect_cases) : nlohmann::json(nullptr);
     out["null_case_passed"] = null_ok;
     out["passed"] = passed_all == static_cast<int>(cases.size());
-    out["truth_runs"] = {{"distinct", requests.size()}, {"ran_now", stats.ran}, {"cached", stats.cached}};
+    std::set<std::string> keys;
+    for (const RunRequest& r : requests) keys.insert(r.key);
+    out["truth_runs"] = {{"distinct", keys.size()}, {"ran_now", stats.ran}, {"cached", stats.cached}};
     out["wall_time_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::filesystem::create_directories(opt.out_dir);
     write_text_file_atomic(opt.out_dir / "selfcheck.json", out.dump(1) + "\n");

@@ -228,6 +228,26 @@ TEST(Diagnose, AnalyticGapIsLocatedAndTheRightEffectRankedFirst) {
         }
     EXPECT_TRUE(fs::exists(out / "gap" / "diagnosis.json"));
     EXPECT_TRUE(fs::exists(out / "gap" / "effects" / "offset" / "calibration.json"));
+    // --cached-only regenerates the same ranking from the cache without running anything; an
+    // effect whose runs are not cached is skipped, and a base model without its runs is an error
+    tc::DiagnoseOptions again = o;
+    again.out_dir = out / "again";
+    again.cache_dir = out / "gap" / "cache";
+    again.cached_only = true;
+    again.run = [](const tc::RunRequest&, const fs::path&) -> tc::RunRecord { throw std::logic_error("a run was started"); };
+    const nlohmann::json a = tc::diagnose(c, again);
+    ASSERT_EQ(a["effects"].size(), d["effects"].size());
+    for (std::size_t k = 0; k < d["effects"].size(); ++k) {
+        EXPECT_EQ(a["effects"][k]["name"], d["effects"][k]["name"]);
+        EXPECT_DOUBLE_EQ(a["effects"][k]["score_gain"].get<double>(), d["effects"][k]["score_gain"].get<double>());
+    }
+    tc::Campaign more = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string(),
+                                          {"observables.0.value=0.4", "observables.1.value=0.7", "diagnosis.points_per_extra_parameter=9"});
+    const nlohmann::json s = tc::diagnose(more, again);
+    EXPECT_EQ(s["effects"].size(), 1u);  // switch_only: no extra parameter, its 8 points cached
+    EXPECT_EQ(s["effects_skipped"].size(), 2u);
+    again.cache_dir = out / "empty_cache";
+    EXPECT_THROW(tc::diagnose(c, again), tc::NotCachedError);
 
     c = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string());
     o.out_dir = out / "null";

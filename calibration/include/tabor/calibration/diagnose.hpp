@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -64,12 +65,19 @@ struct DiagnoseOptions {
     int jobs = 1;
     RunFunction run = run_scenario_request;
     bool progress = true;
+    /// run nothing: a model whose runs are not all in the cache is skipped (the effect is listed
+    /// in effects_skipped; for the base model it is an error). Regenerates a committed diagnosis.
+    bool cached_only = false;
 };
 
 /// Re-calibrate the base model and each effect (resumable: every run is cached), evaluate them,
 /// rank the effects and write OUT/diagnosis.json (atomically) and each calibration's
 /// OUT/base/calibration.json, OUT/effects/NAME/calibration.json. Returns diagnosis.json. Throws as
-/// calibrate() does.
+/// calibrate() does; with cached_only, NotCachedError when the base model's runs are not cached.
+class NotCachedError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& options);
 
 }  // namespace tabor::calibration
