@@ -211,7 +211,7 @@ public:
         : c_(c), opt_(opt), dim_(c.parameters.size()), nobs_(c.observables.size()),
           cache_(c.run.cache_dir.empty() ? opt.out_dir / "cache" : c.run.cache_dir), progress_(opt.progress, opt.jobs),
           t0_(std::chrono::steady_clock::now()) {
-        cache_.clean_work();
+        if (opt.clean_work) cache_.clean_work();
         points_ = c.design.kind == DesignOptions::Kind::sobol ? sobol_points(static_cast<std::size_t>(c.design.initial_points), dim_)
                                                               : optimal_lhs(static_cast<std::size_t>(c.design.initial_points), dim_, c.design.seed);
         point_wave_.assign(points_.size(), 0);

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <set>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -302,12 +303,15 @@ Model calibrate_model(const std::string& name, Campaign c, const std::filesystem
     co.jobs = opt.jobs;
     co.run = opt.run;
     co.progress = opt.progress;
+    co.clean_work = !opt.cached_only;
     if (opt.cached_only)
         co.executor = [](const std::vector<RunRequest>& requests, const RunCache& run_cache,
                          const std::function<void(std::size_t, std::size_t, const RunRecord&)>&, ExecutionStats& stats) {
-            std::size_t missing = 0;
-            for (const RunRequest& r : requests) missing += !run_cache.has(r.key);
-            if (missing > 0) throw NotCachedError(fmt::format("{} of {} runs are not in the cache {}", missing, requests.size(), run_cache.dir().string()));
+            std::set<std::string> keys, missing;
+            for (const RunRequest& r : requests)
+                if (keys.insert(r.key).second && !run_cache.has(r.key)) missing.insert(r.key);
+            if (!missing.empty())
+                throw NotCachedError(fmt::format("{} of its {} runs are not in the cache {}", missing.size(), keys.size(), run_cache.dir().string()));
             stats.cached += requests.size();
             return collect_records(requests, run_cache, "not cached");
         };
@@ -324,15 +328,25 @@ Model calibrate_model(const std::string& name, Campaign c, const std::filesystem
 nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     for (const std::string& e : opt.only_effects) campaign.effect(e);  // throws for an unknown name
-    // before anything runs: every model's runs must resolve (an effect's switch or parameter key
-    // that the scenario reader refuses is bad input, named with its effect)
+    // before anything runs: every model's runs must resolve at the centre and at every corner of
+    // its parameter ranges (an effect's switch, key path or range that the scenario reader refuses
+    // is bad input, named with its effect and the parameter values)
     const auto preflight = [](const Campaign& c, const std::string& what) {
-        std::map<std::string, double> centre;
-        for (const Parameter& p : c.parameters) centre[p.name] = p.scale.to_value(0.5);
-        try {
-            observable_requests(c, centre, c.design.seed);
-        } catch (const ConfigError& e) {
-            throw ConfigError(fmt::format("{}: {}", what, e.what()));
+        const std::size_t dim = c.parameters.size();
+        std::vector<std::vector<double>> points = {std::vector<double>(dim, 0.5)};
+        for (std::size_t mask = 0; mask < (std::size_t{1} << std::min<std::size_t>(dim, 10)); ++mask) {
+            std::vector<double> u(dim, 0.5);
+            for (std::size_t k = 0; k < std::min<std::size_t>(dim, 10); ++k) u[k] = (mask >> k) & 1 ? 1.0 : 0.0;
+            points.push_back(u);
+        }
+        for (const auto& u : points) {
+            std::map<std::string, double> v;
+            for (std::size_t k = 0; k < dim; ++k) v[c.parameters[k].name] = c.parameters[k].scale.to_value(u[k]);
+            try {
+                observable_requests(c, v, c.design.seed);
+            } catch (const ConfigError& e) {
+                throw ConfigError(fmt::format("{} at {}: {}", what, nlohmann::json(v).dump(), e.what()));
+            }
         }
     };
     preflight(campaign, "the base model");

@@ -282,6 +282,7 @@ TEST(Diagnose, SelfcheckIdentifiesTheWithheldEffectAndPassesTheNullCase) {
 TEST(Diagnose, ShippedPa6CatalogueResolves) {
     const tc::Campaign c = tc::load_campaign((fs::path(TABOR_SOURCE_DIR) / "examples/calibration/pa6_quick.toml").string());
     ASSERT_GE(c.effects.size(), 9u);
+    // (tabor diagnose also resolves every corner of each model's ranges before it runs anything)
     const auto centre_requests = [](const tc::Campaign& m) {
         std::map<std::string, double> v;
         for (const tc::Parameter& p : m.parameters) v[p.name] = p.scale.to_value(0.5);
@@ -337,4 +338,72 @@ TEST(Diagnose, CliRefusesBadEffectsBeforeAnythingRuns) {
         EXPECT_FALSE(fs::exists(out)) << k.name;
     }
     fs::remove_all(dir);
+}
+
+namespace {
+
+/// A run function for regenerating committed results: it must never be called.
+tc::RunRecord no_run(const tc::RunRequest& r, const fs::path&) { throw std::logic_error("a run was started: " + r.key); }
+
+bool close(const nlohmann::json& a, const nlohmann::json& b) {
+    if (a.is_number() && b.is_number()) return std::fabs(a.get<double>() - b.get<double>()) <= 1e-6 * std::max(1.0, std::fabs(b.get<double>()));
+    return a == b;
+}
+
+}  // namespace
+
+// Regression: the committed quick self-check (reports/selfcheck_quick) regenerates from its run
+// cache, without running anything, to the committed confusion table (verdicts, ranks, misfits).
+// The reference values are the project's own earlier output: a change that moves them must come
+// with the regenerated report.
+TEST(Diagnose, CommittedQuickSelfcheckRegeneratesFromItsCache) {
+    const fs::path committed = fs::path(TABOR_SOURCE_DIR) / "reports/selfcheck_quick";
+    const fs::path out = temp_dir("selfcheck_quick");
+    fs::copy(committed / "cache", out / "cache", fs::copy_options::recursive);
+    const tc::Campaign c = tc::load_campaign((fs::path(TABOR_SOURCE_DIR) / "examples/calibration/selfcheck_quick.toml").string());
+    tc::SelfcheckOptions o;
+    o.out_dir = out;
+    o.run = no_run;
+    o.progress = false;
+    const nlohmann::json r = tc::selfcheck(c, o);
+    std::ifstream in(committed / "selfcheck.json");
+    const nlohmann::json ref = nlohmann::json::parse(in);
+    ASSERT_EQ(r["cases"].size(), ref["cases"].size());
+    for (std::size_t k = 0; k < ref["cases"].size(); ++k)
+        for (const char* key : {"verdict", "passed", "rank", "top", "base_misfit", "misfit_after"})
+            EXPECT_TRUE(close(r["cases"][k].value(key, nlohmann::json()), ref["cases"][k].value(key, nlohmann::json())))
+                << "case " << k << " " << key << ": " << r["cases"][k].value(key, nlohmann::json()) << " against " << ref["cases"][k].value(key, nlohmann::json());
+    EXPECT_EQ(r["null_case_passed"], ref["null_case_passed"]);
+    fs::remove_all(out);
+}
+
+// Regression: the committed PA6 diagnosis (reports/pa6/diagnosis) regenerates from the PA6 run
+// cache with --cached-only to the committed verdict, ranking and misfits.
+TEST(Diagnose, CommittedPa6DiagnosisRegeneratesFromTheCache) {
+    const fs::path committed = fs::path(TABOR_SOURCE_DIR) / "reports/pa6/diagnosis/diagnosis.json";
+    std::ifstream in(committed);
+    ASSERT_TRUE(in) << committed;
+    const nlohmann::json ref = nlohmann::json::parse(in);
+    const fs::path out = temp_dir("pa6");
+    fs::create_directories(out / "cache");
+    const tc::Campaign c = tc::load_campaign((fs::path(TABOR_SOURCE_DIR) / "examples/calibration/pa6_quick.toml").string());
+    tc::DiagnoseOptions o;
+    o.out_dir = out;
+    // a copy: opening a cache removes the work folders of interrupted runs, and a campaign may be
+    // running in the source tree's cache
+    for (const auto& e : fs::directory_iterator(fs::path(TABOR_SOURCE_DIR) / "reports/pa6/calibration/cache"))
+        if (e.path().extension() == ".json") fs::copy_file(e.path(), out / "cache" / e.path().filename(), fs::copy_options::overwrite_existing);
+    o.cache_dir = out / "cache";
+    o.cached_only = true;
+    o.run = no_run;
+    o.progress = false;
+    for (const auto& e : ref["effects"]) o.only_effects.push_back(e["name"].get<std::string>());
+    const nlohmann::json d = tc::diagnose(c, o);
+    EXPECT_TRUE(close(d["where"]["misfit"], ref["where"]["misfit"])) << d["where"]["misfit"];
+    EXPECT_EQ(d["verdict"], ref["verdict"]);
+    ASSERT_EQ(d["effects"].size(), ref["effects"].size());
+    for (std::size_t k = 0; k < ref["effects"].size(); ++k)
+        for (const char* key : {"name", "misfit_after", "score_gain", "needed"})
+            EXPECT_TRUE(close(d["effects"][k][key], ref["effects"][k][key])) << k << " " << key << ": " << d["effects"][k][key];
+    fs::remove_all(out);
 }

@@ -25,6 +25,9 @@ struct CalibrateOptions {
                                          const std::function<void(std::size_t, std::size_t, const RunRecord&)>&, ExecutionStats&)>
         executor;
     bool progress = true;                    ///< a progress line with ETA on stderr
+    /// remove the work folders that interrupted runs left in the cache before starting; off for a
+    /// reader that runs nothing (another campaign may be running in the same cache)
+    bool clean_work = true;
 };
 
 /// The runs of one parameter set: for each observable, its seeds (run.seed = first_seed, +1, …):
