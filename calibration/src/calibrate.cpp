@@ -445,12 +445,18 @@ private:
     }
 
     /// New points where the emulators are least sure, inside the current set: the joint set if
-    /// non-empty, else the union of the observables' sets, else everywhere; an emulator that failed
-    /// its own validation gets its points anywhere.
+    /// non-empty, else the union of the observables' sets (or, with refocus_when_empty =
+    /// least_conflict, the candidates within one unit of the least joint implausibility), else
+    /// everywhere; an emulator that failed its own validation gets its points anywhere.
     void refocus_points(const Analysis& an, int next_wave) {
         std::vector<std::size_t> pool = an.joint_set;
         if (!an.trusted) {
             pool.clear();
+        } else if (pool.empty() && c_.design.refocus_when_empty == DesignOptions::WhenEmpty::least_conflict) {
+            const double least = *std::min_element(an.joint.begin(), an.joint.end());
+            if (std::isfinite(least))
+                for (std::size_t k = 0; k < an.joint.size(); ++k)
+                    if (an.joint[k] <= least + 1.0) pool.push_back(k);
         } else if (pool.empty()) {
             std::set<std::size_t> u;
             for (std::size_t o = 0; o < nobs_; ++o) u.insert(an.nroy[o].begin(), an.nroy[o].end());

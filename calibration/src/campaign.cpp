@@ -149,6 +149,9 @@ DesignOptions read_design(const TableReader& t) {
     d.candidates = count("candidates", d.candidates, 100, 10000000);
     d.seed = seed_in(t, "seed");
     d.joint_rule = t.choice("joint_rule", {"max", "second_max"}, std::string("max")) == "max" ? JointRule::max : JointRule::second_max;
+    d.refocus_when_empty = t.choice("refocus_when_empty", {"union", "least_conflict"}, std::string("union")) == "union"
+                               ? DesignOptions::WhenEmpty::union_of_sets
+                               : DesignOptions::WhenEmpty::least_conflict;
     t.finish();
     return d;
 }

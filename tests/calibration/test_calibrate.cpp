@@ -147,6 +147,48 @@ TEST(Calibrate, ConflictingObservablesGiveAnEmptyJointSet) {
     fs::remove_all(out);
 }
 
+// refocus_when_empty = "least_conflict": with an empty joint set the next wave goes where the
+// conflict is least. On the conflicting campaign above the joint implausibility depends on
+// s = u0 + u1 only; the candidates within one unit of its minimum lie in a band of s around the
+// wave-0 argmin no wider than 0.05 on either side (the measured value's implausibility
+// |s − 1|/0.05 changes by one unit over 0.05 of s, the interval's over less, its emulator
+// variance being smaller). Every wave-1 point must lie within 0.1 of the argmin's s (twice that
+// half width, for the refitted emulators), while the default (union of the two sets) places
+// points farther out.
+TEST(Calibrate, LeastConflictRefocusingPlacesTheWaveWhereTheConflictIsLeast) {
+    const fs::path out = temp_dir("least_conflict");
+    const std::vector<std::string> conflict = {"observables.1.readout=\"sum\"", "observables.1.upper=2.0", "observables.1.lower=1.6"};
+    auto with = [&](std::vector<std::string> more) {
+        more.insert(more.end(), conflict.begin(), conflict.end());
+        return tc::load_campaign(tabor::test::fixture_path("calibration/analytic.toml").string(), more);
+    };
+    tc::CalibrateOptions o;
+    o.run = analytic();
+    o.progress = false;
+    o.out_dir = out / "wave0";
+    const nlohmann::json w0 = tc::calibrate(with({"design.waves=0"}), o);
+    const auto s_of = [](const nlohmann::json& unit) { return unit[0].get<double>() + unit[1].get<double>(); };
+    const double u0 = w0["joint"]["argmin"]["x0"].get<double>();
+    const double u1 = std::log(w0["joint"]["argmin"]["x1"].get<double>() / 1e-3) / std::log(1e3);
+    const double s_best = u0 + u1;
+    o.out_dir = out / "least";
+    const nlohmann::json j = tc::calibrate(with({"design.waves=1", "design.refocus_when_empty=\"least_conflict\""}), o);
+    int wave1 = 0;
+    for (const auto& p : j["design_points"])
+        if (p["wave"] == 1) {
+            ++wave1;
+            EXPECT_NEAR(s_of(p["unit"]), s_best, 0.1) << p.dump();
+        }
+    EXPECT_EQ(wave1, 6);
+    o.out_dir = out / "union";
+    const nlohmann::json ju = tc::calibrate(with({"design.waves=1"}), o);
+    double farthest = 0.0;
+    for (const auto& p : ju["design_points"])
+        if (p["wave"] == 1) farthest = std::max(farthest, std::fabs(s_of(p["unit"]) - s_best));
+    EXPECT_GT(farthest, 0.1);
+    fs::remove_all(out);
+}
+
 // Resume: a campaign killed (SIGKILL, the whole process group) mid-wave and restarted runs no
 // finished run twice and writes the same calibration.json as an uninterrupted campaign.
 TEST(Calibrate, KilledCampaignResumesWithoutRerunningAndGivesTheSameResult) {

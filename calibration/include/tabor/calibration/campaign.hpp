@@ -83,6 +83,10 @@ struct DesignOptions {
     std::uint64_t seed = 1;        ///< LHS optimisation and the first run.seed
     int candidates = 4000;         ///< Sobol sample on which implausibility is evaluated
     JointRule joint_rule = JointRule::max;
+    /// Where a wave goes when the joint set is empty: `union` of the observables' sets, or
+    /// `least_conflict`: the candidates within one unit of the least joint implausibility (to
+    /// refine the conflict where it is least, for the gap diagnosis).
+    enum class WhenEmpty { union_of_sets, least_conflict } refocus_when_empty = WhenEmpty::union_of_sets;
 };
 
 struct RunSettings {
