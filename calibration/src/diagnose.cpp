@@ -143,7 +143,7 @@ ModelEvaluation evaluate_model(const std::vector<Measurement>& measurements, con
     const double lse_all = log_sum_exp(total);
     std::vector<double> a(nc), b(nc);
     for (std::size_t j = 0; j < n; ++j) {
-        // others: Σ_{i≠j} ℓ_i = total − ℓ_j (where ℓ_j = −∞ the candidate predicts nothing for j)
+        // others: Σ_{i≠j} ℓ_i, summed afresh (total − ℓ_j is NaN where ℓ_j = −∞)
         for (std::size_t c = 0; c < nc; ++c) {
             double others = 0.0;
             for (std::size_t i = 0; i < n; ++i)
@@ -183,6 +183,10 @@ ScoreGain score_gain(const ModelEvaluation& effect, const ModelEvaluation& base)
     std::vector<double> d(n);
     for (std::size_t j = 0; j < n; ++j) d[j] = effect.lpd_loo[j] - base.lpd_loo[j];
     g.gain = std::accumulate(d.begin(), d.end(), 0.0);
+    if (std::isinf(g.gain)) {  // one model predicts an observable the other cannot reach at all
+        g.se = 0.0;
+        return g;
+    }
     if (!std::isfinite(g.gain)) {
         g.se = std::numeric_limits<double>::quiet_NaN();
         return g;
@@ -395,7 +399,7 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
         // helps: the base model has a gap and the effect predicts held-out observables better by
         // more than twice the standard error of the gain; needed: it helps and its model closes
         // the gap (a flexible wrong model can help by widening its predictions without matching)
-        const bool helps = gap && std::isfinite(g.gain) && g.gain > 0.0 && g.gain > 2.0 * (std::isfinite(g.se) ? g.se : kInf);
+        const bool helps = gap && g.gain > 0.0 && g.gain > 2.0 * (std::isfinite(g.se) ? g.se : kInf);
         j["helps"] = helps;
         j["needed"] = helps && m.eval.misfit <= kImplausibilityCutoff;
         j["wall_time_s_this_invocation"] = m.wall_time_s;

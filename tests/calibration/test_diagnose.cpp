@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -406,4 +407,20 @@ TEST(Diagnose, CommittedPa6DiagnosisRegeneratesFromTheCache) {
         for (const char* key : {"name", "misfit_after", "score_gain", "needed"})
             EXPECT_TRUE(close(d["effects"][k][key], ref["effects"][k][key])) << k << " " << key << ": " << d["effects"][k][key];
     fs::remove_all(out);
+}
+
+// The gain's standard error √(n · var_j(d_j)) (Vehtari et al. 2017, eq. 24) on hand-picked
+// pointwise values: d = (1, 2, 3) gives gain 6, sample variance 1, se = √3; an observable that
+// only the effect can reach gives an infinite gain with se 0.
+TEST(Diagnose, ScoreGainAndItsStandardError) {
+    tc::ModelEvaluation base, effect;
+    base.lpd_loo = {-3.0, -3.0, -3.0};
+    effect.lpd_loo = {-2.0, -1.0, 0.0};
+    const tc::ScoreGain g = tc::score_gain(effect, base);
+    EXPECT_DOUBLE_EQ(g.gain, 6.0);
+    EXPECT_NEAR(g.se, std::sqrt(3.0), 1e-12);
+    base.lpd_loo[0] = -std::numeric_limits<double>::infinity();
+    const tc::ScoreGain h = tc::score_gain(effect, base);
+    EXPECT_TRUE(std::isinf(h.gain) && h.gain > 0);
+    EXPECT_EQ(h.se, 0.0);
 }

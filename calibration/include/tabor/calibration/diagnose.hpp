@@ -51,6 +51,8 @@ ModelEvaluation evaluate_model(const std::vector<Measurement>& measurements, con
 /// The comparison of an extended model with the base: the gain in held-out score and its standard
 /// error √(n · var_j(d_j)) over the per-observable differences d_j = lpd_loo_j(effect) −
 /// lpd_loo_j(base) (n observables; Vehtari et al. 2017, eq. 24: crude for a handful of them).
+/// An infinite gain (one model gives an observable zero density, the other not) has se 0; NaN
+/// when both give it zero density.
 struct ScoreGain {
     double gain = 0.0, se = 0.0;
 };
