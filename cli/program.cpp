@@ -47,6 +47,7 @@
 #endif
 #ifdef TABOR_HAVE_FEM
 #include "tabor/fem/input.hpp"
+#include "tabor/fem/patch3d_input.hpp"
 #endif
 
 using namespace tabor;
@@ -307,10 +308,62 @@ int cmd_contact(const ContactOptions& o) {
     return 0;
 }
 
+#ifdef TABOR_HAVE_FEM
+/// `tabor fem` with `[problem] kind = "bonded_patch_3d"`: the 3-D elastic block under a rigid patch
+/// (fem_reference/.../patch3d.hpp). Under mpirun every rank solves its part; rank 0 writes.
+int cmd_fem_patch3d(const std::string& file, const std::vector<std::string>& sets, const std::string& out, bool quiet) {
+    namespace tf = tabor::fem;
+    tf::Patch3dRun run;
+    try {
+        run = tf::load_patch3d_input(file, sets);
+    } catch (const ConfigError& e) {
+        eprint("tabor: bad input: {}\n", e.what());
+        return 2;
+    }
+    const tf::MpiSession mpi;
+    const bool root = tf::MpiSession::world_rank() == 0;
+    const std::filesystem::path dir = out.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(out);
+    std::vector<tf::Patch3dResult> results;
+    try {
+        for (const auto& c : run.cases) {
+            results.push_back(tf::solve_patch3d(c));
+            const auto& r = results.back();
+            if (!quiet && root)
+                eprint("tabor fem: {} load: k = {:.6e} N/m, closed form {:.6e} N/m ({:+.3f} %), {} dofs, {} CG iterations, {:.1f} s\n",
+                       c.load == tf::PatchLoad::normal ? "normal" : "tangential", r.stiffness_n_m, r.closed_form_n_m, 100.0 * r.relative_error,
+                       r.n_dofs, r.cg_iterations, r.wall_time_s);
+        }
+    } catch (const std::invalid_argument& e) {
+        eprint("tabor: bad input: {}: {}\n", file, e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        eprint("tabor fem: the FEM solve failed, nothing written: {}\n", e.what());
+        return 1;
+    }
+    if (!root) return 0;
+    try {
+        tf::write_patch3d_outputs(run, results, dir);
+    } catch (const std::exception& e) {
+        eprint("tabor fem: the outputs in {} could not be written: {}\n", dir.string(), e.what());
+        return 1;
+    }
+    if (!quiet) eprint("tabor fem: results in {}\n", (dir / "fem_summary.json").string());
+    return 0;
+}
+#endif
+
 int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const std::string& out, bool quiet) {
 #ifdef TABOR_HAVE_FEM
     namespace tf = tabor::fem;
     std::signal(SIGPIPE, SIG_IGN);  // a long FEM path must not die with its stderr reader (stderr_log.hpp)
+    std::string kind;
+    try {
+        kind = tf::fem_problem_kind(file, sets);
+    } catch (const ConfigError& e) {
+        eprint("tabor: bad input: {}\n", e.what());
+        return 2;
+    }
+    if (kind == "bonded_patch_3d") return cmd_fem_patch3d(file, sets, out, quiet);
     tf::FemRun run;
     try {
         run = tf::load_fem_input(file, sets);

@@ -1,10 +1,11 @@
 # FEM reference (deal.II): axisymmetric adhesive contact of an elastic half-space and a rigid
 # sphere profile (the two-sphere contact in R*, E*). Only src/solver.cpp includes deal.II (dim = 2
-# only), so the deal.II compile cost is one translation unit.
+# only), so the deal.II compile cost is one translation unit; src/patch3d.cpp is the 3-D elastic
+# block under a rigid patch (p4est mesh, Trilinos CG + ML AMG), its own translation unit.
 if(NOT TARGET ${DEAL_II_TARGET_RELEASE})
   include(${DEAL_II_TARGET_CONFIG})  # the imported deal.ii targets (what deal_ii_setup_target would do)
 endif()
-add_library(tabor_fem STATIC src/physics.cpp src/input.cpp src/solver.cpp)
+add_library(tabor_fem STATIC src/physics.cpp src/input.cpp src/solver.cpp src/patch3d_input.cpp src/patch3d.cpp)
 add_library(tabor::fem ALIAS tabor_fem)
 set_target_properties(tabor_fem PROPERTIES EXPORT_NAME fem)
 target_include_directories(tabor_fem PUBLIC
@@ -20,3 +21,7 @@ target_link_libraries(tabor_fem PRIVATE ${DEAL_II_TARGET_RELEASE})
 target_compile_definitions(tabor_fem PUBLIC TABOR_HAVE_FEM=1)
 install(TARGETS tabor_fem EXPORT TaborTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# the mesh and block-size study of the 3-D patch stiffness (docs/fem_reference.md)
+add_executable(tabor_patch3d_study tools/patch3d_study.cpp)
+target_compile_options(tabor_patch3d_study PRIVATE ${TABOR_WARNINGS})
+target_link_libraries(tabor_patch3d_study PRIVATE tabor_fem)

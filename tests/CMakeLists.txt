@@ -29,3 +29,14 @@ foreach(src ${TABOR_TEST_SOURCES})
                                              TABOR_CLI="$<TARGET_FILE:tabor>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
 endforeach()
+
+# The 3-D patch solver (fem_reference/.../patch3d.hpp) is MPI-parallel: its test also runs under
+# mpirun with 2 ranks, where FemPatch3dMpi compares the 2-rank solve with each rank's own.
+if(TARGET test_fem_patch3d)
+  find_program(TABOR_MPIEXEC NAMES mpirun mpiexec)
+  if(TABOR_MPIEXEC)
+    add_test(NAME FemPatch3dMpi.TwoRanks
+             COMMAND ${TABOR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:test_fem_patch3d> --gtest_filter=FemPatch3dMpi.*)
+    set_tests_properties(FemPatch3dMpi.TwoRanks PROPERTIES LABELS fem)
+  endif()
+endif()

@@ -33,6 +33,10 @@ FemRun load_fem_input(const std::string& file, const std::vector<std::string>& o
     FemRun run;
     run.file = file;
     FemProblem& p = run.problem;
+    if (const auto t = root.optional_table("problem")) {  // the 3-D patch problem has its own reader (patch3d_input.hpp)
+        t->choice("kind", {"axisymmetric_adhesion"});
+        t->finish();
+    }
     {
         const auto t = root.optional_table("run");
         run.name = t ? t->string("name", std::filesystem::path(file).stem().string()) : std::filesystem::path(file).stem().string();

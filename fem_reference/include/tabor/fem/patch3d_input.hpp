@@ -1,0 +1,45 @@
+// Tabor FEM reference — the input of the 3-D patch problem (`tabor fem FILE` with
+// `[problem] kind = "bonded_patch_3d"`, validated: file:line, key, expected, got) and its output
+// (OUT/fem_summary.json). No deal.II here.
+//
+// Input file (lengths in m, moduli in Pa; examples/fem/tangential_bonded_patch.toml):
+//   [problem]  kind = "bonded_patch_3d"
+//   [run]      name
+//   [material] youngs_modulus_pa, poisson_ratio (in (-1, 0.5): compressible)
+//   [patch]    radius_m, load = "normal" | "tangential" | "both", condition = "mixed" | "bonded",
+//              displacement_over_radius (δ/a, default 1e-3; the problem is linear)
+//   [mesh]     block_size_over_radius (L/a in [2, 1024], default 16), global_refinements [0, 3],
+//              edge_refinements [0, 8], edge_band (cell diameters, default 1), degree (1 | 2)
+//   [solver]   cg_relative_tolerance (default 1e-10), cg_max_iterations (default 5000)
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tabor/fem/patch3d.hpp"
+
+namespace tabor::fem {
+
+/// The `[problem] kind` of a FEM input file: "axisymmetric_adhesion" (the default, the 2-D
+/// solver) or "bonded_patch_3d". Throws tabor::ConfigError (syntax, or an unknown kind).
+std::string fem_problem_kind(const std::string& file, const std::vector<std::string>& overrides = {});
+
+struct Patch3dRun {
+    std::string file, name;
+    std::vector<Patch3dProblem> cases;  ///< one per load ("both": normal, then tangential)
+};
+
+/// Read and validate a 3-D patch input (with `--set key=value` overrides). Throws tabor::ConfigError.
+Patch3dRun load_patch3d_input(const std::string& file, const std::vector<std::string>& overrides = {});
+
+/// The summary: inputs, and per case the stiffness, the closed form, the relative error, dofs,
+/// cells, CG iterations, wall time.
+nlohmann::json patch3d_summary_json(const Patch3dRun& run, const std::vector<Patch3dResult>& results);
+
+/// Write OUT/fem_summary.json (through a temporary: nothing is half written).
+void write_patch3d_outputs(const Patch3dRun& run, const std::vector<Patch3dResult>& results, const std::filesystem::path& out_dir);
+
+}  // namespace tabor::fem
