@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "support/cli_run.hpp"
+#include "support/fixtures.hpp"
 
 namespace fs = std::filesystem;
 using Args = std::vector<std::string>;
@@ -82,6 +83,14 @@ TEST(Examples, FemPresets) {
     const fs::path out = tabor::test::fresh_dir("examples_fem");
     int n = 0;
     for (const fs::path& f : example_files("fem")) {
+        const bool patch3d = tabor::test::read_text(f).find("bonded_patch_3d") != std::string::npos;
+        if (patch3d) {
+            // the 3-D patch problem has no path and its own mesh keys: 2 edge levels (~15k dofs)
+            expect_runs({"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "mesh.edge_refinements=2"}, f.string());
+            EXPECT_TRUE(fs::exists(out / f.stem() / "fem_summary.json")) << f;
+            ++n;
+            continue;
+        }
         Args a = {"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "mesh.refinement_offset=-2"};
         const bool table = f.stem().string().rfind("tabulated_", 0) == 0;
         if (table) {
