@@ -406,6 +406,29 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
 #endif
 }
 
+/// Run a campaign command's work and map its exceptions to the exit codes: bad input 2 (with
+/// `bad_input_prefix`), interrupted 3, anything else 1 (with `cmd`'s prefix). 0 when it returned.
+template <class Work>
+int campaign_exit_code(const char* cmd, const char* bad_input_prefix, Work&& work) {
+    namespace tc = tabor::calibration;
+    try {
+        work();
+        return 0;
+    } catch (const ConfigError& e) {
+        eprint("{}: {}\n", bad_input_prefix, e.what());
+        return 2;
+    } catch (const tc::InterruptedError& e) {
+        eprint("tabor {}: {}\n", cmd, e.what());
+        return 3;
+    } catch (const tc::NotCachedError& e) {
+        eprint("tabor {}: --cached-only: the base model's runs are missing: {}\n", cmd, e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        eprint("tabor {}: {}\n", cmd, e.what());
+        return 1;
+    }
+}
+
 int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, bool resume, bool quiet,
                   const std::string& scheduler, int& argc, char**& argv) {
     namespace tc = tabor::calibration;
@@ -460,18 +483,7 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
         }
     } ranks_guard{mpi};
     nlohmann::json result;
-    try {
-        result = tc::calibrate(campaign, opt);
-    } catch (const ConfigError& e) {
-        eprint("tabor: bad input: {}\n", e.what());
-        return 2;
-    } catch (const tc::InterruptedError& e) {
-        eprint("tabor calibrate: {}\n", e.what());
-        return 3;
-    } catch (const std::exception& e) {
-        eprint("tabor calibrate: {}\n", e.what());
-        return 1;
-    }
+    if (const int rc = campaign_exit_code("calibrate", "tabor: bad input", [&] { result = tc::calibrate(campaign, opt); })) return rc;
     if (mpi) {  // the ranks are done before the renderer is started (no fork inside MPI)
         ranks_guard.on = false;
         tc::release_ranks();
@@ -512,16 +524,6 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
         eprint("tabor diagnose: bad input: {}: [[effects]]: expected at least one candidate effect (name, sets, parameters), got none\n", file);
         return 2;
     }
-    for (const std::string& e : effects) {
-        bool known = false;
-        for (const auto& x : campaign.effects) known = known || x.name == e;
-        if (!known) {
-            std::string names;
-            for (const auto& x : campaign.effects) names += (names.empty() ? "" : ", ") + x.name;
-            eprint("tabor diagnose: bad input: --effect: expected one of the campaign's effects ({}), got '{}'\n", names, e);
-            return 2;
-        }
-    }
     tc::DiagnoseOptions opt;
     opt.out_dir = out.empty() ? std::filesystem::path("out") / (campaign.name + "_diagnosis") : std::filesystem::path(out);
     opt.cache_dir = cache;
@@ -530,21 +532,7 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
     opt.jobs = jobs;
     opt.progress = !quiet;
     nlohmann::json d;
-    try {
-        d = tc::diagnose(campaign, opt);
-    } catch (const ConfigError& e) {
-        eprint("tabor diagnose: bad input: {}\n", e.what());
-        return 2;
-    } catch (const tc::InterruptedError& e) {
-        eprint("tabor diagnose: {}\n", e.what());
-        return 3;
-    } catch (const tc::NotCachedError& e) {
-        eprint("tabor diagnose: --cached-only: the base model's runs are missing: {}\n", e.what());
-        return 1;
-    } catch (const std::exception& e) {
-        eprint("tabor diagnose: {}\n", e.what());
-        return 1;
-    }
+    if (const int rc = campaign_exit_code("diagnose", "tabor diagnose: bad input", [&] { d = tc::diagnose(campaign, opt); })) return rc;
     if (tabor::cli::run_report_script("render_diagnosis.py", {opt.out_dir.string()}) != 0)
         eprint("tabor diagnose: rendering diagnosis.html failed (diagnosis.json is written)\n");
     const auto& w = d["where"];
@@ -575,18 +563,7 @@ int cmd_selfcheck(std::string file, bool quick, const std::vector<std::string>& 
     opt.jobs = jobs;
     opt.progress = !quiet;
     nlohmann::json r;
-    try {
-        r = tc::selfcheck(campaign, opt);
-    } catch (const ConfigError& e) {
-        eprint("tabor selfcheck: bad input: {}\n", e.what());
-        return 2;
-    } catch (const tc::InterruptedError& e) {
-        eprint("tabor selfcheck: {}\n", e.what());
-        return 3;
-    } catch (const std::exception& e) {
-        eprint("tabor selfcheck: {}\n", e.what());
-        return 1;
-    }
+    if (const int rc = campaign_exit_code("selfcheck", "tabor selfcheck: bad input", [&] { r = tc::selfcheck(campaign, opt); })) return rc;
     fmt::print("{:4s} {:28s} {:>5s} {:28s} {:>8s} {:>8s}  {}\n", "case", "withheld", "rank", "top", "misfit", "after", "verdict");
     for (const auto& c : r["cases"]) {
         auto num = [](const nlohmann::json& j) { return j.is_number() ? fmt::format("{:.3g}", j.get<double>()) : std::string("-"); };

@@ -21,21 +21,40 @@
 
 namespace tabor::calibration {
 
-namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::map<std::string, double> values_of(const Campaign& c, const std::vector<double>& u) {
+std::map<std::string, double> parameter_values(const Campaign& c, const std::vector<double>& u) {
     std::map<std::string, double> v;
     for (std::size_t k = 0; k < c.parameters.size(); ++k) v[c.parameters[k].name] = c.parameters[k].scale.to_value(u[k]);
     return v;
 }
 
-nlohmann::json values_json(const Campaign& c, const std::vector<double>& u) {
+nlohmann::json parameter_values_json(const Campaign& c, const std::vector<double>& u) {
     nlohmann::json j = nlohmann::json::object();
-    for (const auto& [k, v] : values_of(c, u)) j[k] = v;
+    for (const auto& [k, v] : parameter_values(c, u)) j[k] = v;
     return j;
 }
+
+std::vector<ParameterScale> parameter_scales(const Campaign& c) {
+    std::vector<ParameterScale> s;
+    for (const Parameter& p : c.parameters) s.push_back(p.scale);
+    return s;
+}
+
+nlohmann::json measurement_json(const Measurement& m) {
+    nlohmann::json j;
+    if (m.interval) {
+        j["lower"] = std::isfinite(m.lower) ? nlohmann::json(m.lower) : nlohmann::json(nullptr);
+        j["upper"] = std::isfinite(m.upper) ? nlohmann::json(m.upper) : nlohmann::json(nullptr);
+    } else {
+        j["value"] = m.value;
+        j["sd"] = m.sd;
+    }
+    j["discrepancy_sd"] = m.discrepancy_sd;
+    return j;
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The requests of design points: `index[p][o][s]` is the request of point p, observable o, seed s.
 std::vector<RunRequest> requests_for(const Campaign& c, const std::vector<std::vector<double>>& points,
@@ -43,7 +62,7 @@ std::vector<RunRequest> requests_for(const Campaign& c, const std::vector<std::v
     std::vector<RunRequest> out;
     index.assign(points.size(), {});
     for (std::size_t p = 0; p < points.size(); ++p) {
-        std::vector<std::vector<RunRequest>> per = observable_requests(c, values_of(c, points[p]), c.design.seed);
+        std::vector<std::vector<RunRequest>> per = observable_requests(c, parameter_values(c, points[p]), c.design.seed);
         index[p].resize(c.observables.size());
         for (std::size_t o = 0; o < per.size(); ++o)
             for (RunRequest& r : per[o]) {
@@ -123,29 +142,10 @@ ObservableData assemble(const Campaign& c, std::size_t o, const std::vector<std:
     return d;
 }
 
-std::vector<ParameterScale> scales_of(const Campaign& c) {
-    std::vector<ParameterScale> s;
-    for (const Parameter& p : c.parameters) s.push_back(p.scale);
-    return s;
-}
-
 /// The matched curve of an observable in the plane of the two parameters (none for more).
 nlohmann::json matched_curve_json(const Campaign& c, const Emulator& e, const Measurement& m) {
     if (c.parameters.size() != 2) return nlohmann::json::array();
-    return matched_curve(e, m, scales_of(c), {});
-}
-
-nlohmann::json measurement_json(const Measurement& m) {
-    nlohmann::json j;
-    if (m.interval) {
-        j["lower"] = std::isfinite(m.lower) ? nlohmann::json(m.lower) : nlohmann::json(nullptr);
-        j["upper"] = std::isfinite(m.upper) ? nlohmann::json(m.upper) : nlohmann::json(nullptr);
-    } else {
-        j["value"] = m.value;
-        j["sd"] = m.sd;
-    }
-    j["discrepancy_sd"] = m.discrepancy_sd;
-    return j;
+    return matched_curve(e, m, parameter_scales(c), {});
 }
 
 /// The progress line: wave, runs done of this wave, the campaign's wall time and an ETA from the
@@ -319,7 +319,7 @@ private:
         e["non_implausible_fraction"] = fraction(an.nroy[o].size());
         const auto least = std::min_element(an.implaus[o].begin(), an.implaus[o].end());
         e["min_implausibility"] = std::isfinite(*least) ? nlohmann::json(*least) : nlohmann::json(nullptr);
-        e["argmin"] = values_json(c_, candidates_[static_cast<std::size_t>(least - an.implaus[o].begin())]);
+        e["argmin"] = parameter_values_json(c_, candidates_[static_cast<std::size_t>(least - an.implaus[o].begin())]);
         e["no_readout_fraction"] = fraction(static_cast<std::size_t>(std::count(an.failed_region[o].begin(), an.failed_region[o].end(), 1)));
         e["non_implausible_samples"] = samples(an.nroy[o]);
         e["matched_curve"] = matched_curve_json(c_, an.emulators[o], ob.measurement);
@@ -340,14 +340,14 @@ private:
                 per[c_.observables[o].name] = std::isfinite(an.implaus[o][k]) ? nlohmann::json(an.implaus[o][k]) : nlohmann::json("no readout");
                 mean[c_.observables[o].name] = {{"mean", an.preds[o][k].mean}, {"sd", std::sqrt(std::max(0.0, an.preds[o][k].variance))}};
             }
-            best.push_back({{"parameters", values_json(c_, candidates_[k])}, {"joint_implausibility", an.joint[k]}, {"implausibility", per}, {"emulated", mean}});
+            best.push_back({{"parameters", parameter_values_json(c_, candidates_[k])}, {"joint_implausibility", an.joint[k]}, {"implausibility", per}, {"emulated", mean}});
         }
         const double jmin = an.joint[order.front()];
         return {{"non_implausible_fraction", fraction(an.joint_set.size())},
                 {"non_implausible_samples", samples(an.joint_set)},
                 {"empty", an.joint_set.empty()},
                 {"min_implausibility", std::isfinite(jmin) ? nlohmann::json(jmin) : nlohmann::json(nullptr)},
-                {"argmin", values_json(c_, candidates_[order.front()])},
+                {"argmin", parameter_values_json(c_, candidates_[order.front()])},
                 {"best", best}};
     }
 
@@ -372,12 +372,12 @@ private:
                            {"unit", finite(units[o])},
                            {"in_units", std::isfinite(d) && units[o] > 0.0 ? nlohmann::json(d / units[o]) : nlohmann::json(nullptr)},
                            {"current_sd", c_.observables[o].measurement.discrepancy_sd},
-                           {"argmin", std::isfinite(d) ? values_json(c_, candidates_[ld.per_observable_at[o]]) : nlohmann::json(nullptr)}});
+                           {"argmin", std::isfinite(d) ? parameter_values_json(c_, candidates_[ld.per_observable_at[o]]) : nlohmann::json(nullptr)}});
         }
         return {{"rule", "max"},
                 {"per_observable", per},
                 {"uniform_factor", finite(ld.uniform_factor)},
-                {"uniform_argmin", std::isfinite(ld.uniform_factor) ? values_json(c_, candidates_[ld.uniform_at]) : nlohmann::json(nullptr)}};
+                {"uniform_argmin", std::isfinite(ld.uniform_factor) ? parameter_values_json(c_, candidates_[ld.uniform_at]) : nlohmann::json(nullptr)}};
     }
 
     /// calibration.json of the wave just analysed.
@@ -412,7 +412,7 @@ private:
                 pairs.push_back({{"observables", {c_.observables[a].name, c_.observables[b].name}},
                                  {"non_implausible_fraction", fraction(both)},
                                  {"min_implausibility", std::isfinite(least) ? nlohmann::json(least) : nlohmann::json(nullptr)},
-                                 {"argmin", values_json(c_, candidates_[at])}});
+                                 {"argmin", parameter_values_json(c_, candidates_[at])}});
             }
         result["pairs"] = pairs;
         result["joint"] = joint_json(an);
@@ -422,7 +422,7 @@ private:
         for (std::size_t p = 0; p < points_.size(); ++p) {
             nlohmann::json per = nlohmann::json::object();
             for (std::size_t o = 0; o < nobs_; ++o) per[c_.observables[o].name] = an.data[o].seed_values[p];
-            design.push_back({{"wave", point_wave_[p]}, {"unit", points_[p]}, {"parameters", values_json(c_, points_[p])}, {"observed", per}});
+            design.push_back({{"wave", point_wave_[p]}, {"unit", points_[p]}, {"parameters", parameter_values_json(c_, points_[p])}, {"observed", per}});
         }
         result["design_points"] = design;
         result["waves"] = waves_;

@@ -75,23 +75,6 @@ std::vector<Measurement> measurements_of(const Campaign& c) {
     return m;
 }
 
-std::vector<ParameterScale> scales_of(const Campaign& c) {
-    std::vector<ParameterScale> s;
-    for (const Parameter& p : c.parameters) s.push_back(p.scale);
-    return s;
-}
-
-nlohmann::json values_json(const Campaign& c, const std::vector<double>& u) {
-    nlohmann::json j = nlohmann::json::object();
-    for (std::size_t k = 0; k < c.parameters.size(); ++k) j[c.parameters[k].name] = c.parameters[k].scale.to_value(u[k]);
-    return j;
-}
-
-nlohmann::json measurement_json(const Measurement& m) {
-    if (m.interval) return {{"lower", finite_or_null(m.lower)}, {"upper", finite_or_null(m.upper)}, {"discrepancy_sd", m.discrepancy_sd}};
-    return {{"value", m.value}, {"sd", m.sd}, {"discrepancy_sd", m.discrepancy_sd}};
-}
-
 /// A model's emulators rebuilt from its calibration.json (the design and each point's seed
 /// values), with their predictions at the candidates and the regions ruled out.
 struct Fitted {
@@ -230,7 +213,7 @@ nlohmann::json model_json(const Model& m, std::size_t base_parameters) {
     nlohmann::json curves = nlohmann::json::object();
     const std::vector<double>& at = m.fit.candidates[m.eval.argmin];
     for (std::size_t j = 0; j < c.observables.size(); ++j)
-        curves[c.observables[j].name] = matched_curve(m.fit.emulators[j], c.observables[j].measurement, scales_of(c), at);
+        curves[c.observables[j].name] = matched_curve(m.fit.emulators[j], c.observables[j].measurement, parameter_scales(c), at);
     nlohmann::json extra = nlohmann::json::array();
     for (std::size_t k = base_parameters; k < c.parameters.size(); ++k)
         extra.push_back({{"name", c.parameters[k].name}, {"min", c.parameters[k].scale.lo}, {"max", c.parameters[k].scale.hi},
@@ -242,7 +225,7 @@ nlohmann::json model_json(const Model& m, std::size_t base_parameters) {
     }
     const nlohmann::json& runs = m.calibration.at("runs");
     return {{"misfit", finite_or_null(m.eval.misfit)},
-            {"argmin", values_json(c, at)},
+            {"argmin", parameter_values_json(c, at)},
             {"emulated_at_argmin", emulated},
             {"joint_empty", m.calibration.at("joint").at("empty")},
             {"emulators_trusted", m.calibration.at("emulators_trusted")},
@@ -288,7 +271,7 @@ nlohmann::json where_json(const Model& base) {
             {"cutoff", kImplausibilityCutoff},
             {"gap", !(misfit <= kImplausibilityCutoff)},
             {"joint_empty", base.calibration.at("joint").at("empty")},
-            {"least_conflict", values_json(c, base.fit.candidates[base.eval.argmin])},
+            {"least_conflict", parameter_values_json(c, base.fit.candidates[base.eval.argmin])},
             {"residuals_at_least_conflict", residuals},
             {"regimes", regimes},
             {"largest_residual_regime", worst_regime},
@@ -331,7 +314,15 @@ Model calibrate_model(const std::string& name, Campaign c, const std::filesystem
 
 nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (const std::string& e : opt.only_effects) campaign.effect(e);  // throws for an unknown name
+    for (const std::string& e : opt.only_effects) {
+        bool known = false;
+        std::string names;
+        for (const Effect& x : campaign.effects) {
+            known = known || x.name == e;
+            names += (names.empty() ? "" : ", ") + x.name;
+        }
+        if (!known) throw ConfigError(fmt::format("--effect: expected one of the campaign's effects ({}), got '{}'", names, e));
+    }
     // before anything runs: every model's runs must resolve at the centre and at every corner of
     // its parameter ranges (an effect's switch, key path or range that the scenario reader refuses
     // is bad input, named with its effect and the parameter values)

@@ -30,6 +30,16 @@ struct CalibrateOptions {
     bool clean_work = true;
 };
 
+/// A point of the unit cube as the parameters' physical values, by name (a map, or a JSON object
+/// for reports); the parameters' scales in their order.
+std::map<std::string, double> parameter_values(const Campaign& c, const std::vector<double>& unit);
+nlohmann::json parameter_values_json(const Campaign& c, const std::vector<double>& unit);
+std::vector<ParameterScale> parameter_scales(const Campaign& c);
+
+/// A measurement for the reports: value and sd, or lower and upper (null where infinite), and
+/// the discrepancy sd.
+nlohmann::json measurement_json(const Measurement& m);
+
 /// The runs of one parameter set: for each observable, its seeds (run.seed = first_seed, +1, …):
 /// the observable's preset with its overrides, each parameter's key paths set to its value
 /// (`values`, by parameter name: every parameter of the campaign), the observable's own overrides.

@@ -75,7 +75,9 @@ struct DiagnoseOptions {
 /// Re-calibrate the base model and each effect (resumable: every run is cached), evaluate them,
 /// rank the effects and write OUT/diagnosis.json (atomically) and each calibration's
 /// OUT/base/calibration.json, OUT/effects/NAME/calibration.json. Returns diagnosis.json. Throws as
-/// calibrate() does; with cached_only, NotCachedError when the base model's runs are not cached.
+/// calibrate() does, ConfigError for an unknown name in only_effects or a model whose runs the
+/// scenario reader refuses; with cached_only, NotCachedError when the base model's runs are not
+/// cached.
 class NotCachedError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;

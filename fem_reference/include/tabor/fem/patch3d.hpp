@@ -110,8 +110,8 @@ struct Patch3dResult {
 Patch3dResult solve_patch3d(const Patch3dProblem& problem, PatchCommunicator comm = PatchCommunicator::world);
 
 /// MPI (and p4est, Trilinos) initialisation for a process that solves 3-D problems: the first
-/// session of a process initialises and its destruction finalises (once per process); a session
-/// made while MPI is already initialised does nothing. Threads: one per rank.
+/// MpiSession object of a process initialises and its destruction finalises (once per process);
+/// one made while MPI is already initialised does nothing. Threads: one per rank.
 class MpiSession {
 public:
     MpiSession(int& argc, char**& argv);
