@@ -40,3 +40,11 @@ if(TARGET test_fem_patch3d)
     set_tests_properties(FemPatch3dMpi.TwoRanks PROPERTIES LABELS fem)
   endif()
 endif()
+
+# The quick self-check of the gap diagnosis (docs/diagnosis.md): `tabor selfcheck --quick` runs
+# its tiny presets live (about 300 runs, ~4 minutes on 2 cores) from an empty cache, and exits 0
+# only when the null case and every withheld effect pass.
+add_test(NAME Selfcheck.Quick
+         COMMAND sh -c "rm -rf \"$1\" && \"$0\" selfcheck --quick --out \"$1\" --jobs 2 --quiet" $<TARGET_FILE:tabor> ${CMAKE_CURRENT_BINARY_DIR}/selfcheck_quick
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Selfcheck.Quick PROPERTIES LABELS calibration PROCESSORS 2 TIMEOUT 1200)

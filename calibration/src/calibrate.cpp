@@ -86,7 +86,8 @@ std::vector<std::vector<RunRequest>> observable_requests(const Campaign& c, cons
             r.file = pr.file;
             r.overrides = pr.overrides;
             for (const Parameter& par : c.parameters)
-                for (const std::string& key : par.sets.at(pr.name)) r.overrides.push_back(fmt::format("{}={:.17g}", key, values.at(par.name)));
+                if (const auto keys = par.sets.find(pr.name); keys != par.sets.end())
+                    for (const std::string& key : keys->second) r.overrides.push_back(fmt::format("{}={:.17g}", key, values.at(par.name)));
             r.overrides.insert(r.overrides.end(), ob.overrides.begin(), ob.overrides.end());
             r.seed = first_seed + static_cast<std::uint64_t>(s);
             r.overrides.push_back(fmt::format("run.seed={}", r.seed));

@@ -135,6 +135,7 @@ DiagnosisSettings read_diagnosis(const TableReader& t, const DesignOptions& desi
     d.waves = count("waves", design.waves, 0, 100);
     d.points_per_wave = count("points_per_wave", design.points_per_wave, 1, 100000);
     d.noise_seed = seed_in(t, "noise_seed");
+    d.min_score_gain = t.in_range("min_score_gain_nats", 0.0, false, INFINITY, true, d.min_score_gain);
     t.finish();
     return d;
 }
@@ -220,14 +221,21 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
     for (const TableReader& t : root.tables("observables")) {
         Observable o = read_observable(t, preset_names);
         if (!obs_names.insert(o.name).second) t.fail("name", "a unique observable name", "\"" + o.name + "\" again");
-        // every parameter must act on every preset an observable runs
-        for (const Parameter& p : c.parameters)
-            if (!p.sets.count(o.preset))
-                t.fail("preset", fmt::format("a preset that parameter '{}' sets (its sets: add {} = [key paths])", p.name, o.preset),
-                       "\"" + o.preset + "\"");
         c.observables.push_back(std::move(o));
     }
     if (c.observables.empty()) root.fail("observables", "at least one [[observables]] entry", "none");
+    // A parameter leaves the presets it has no keys for unchanged (an observable may not depend
+    // on it: the pull-off from an aluminium probe does not on the powder's own adhesion), but it
+    // must act on some observable, or it would be a dimension of the design that nothing sees.
+    auto acts_on_an_observable = [&](const Parameter& p) {
+        for (const Observable& o : c.observables)
+            if (p.sets.count(o.preset)) return true;
+        return false;
+    };
+    for (const Parameter& p : c.parameters)
+        if (!acts_on_an_observable(p))
+            root.fail("parameters", fmt::format("parameter '{}' setting a key in a preset some observable runs", p.name),
+                      "sets for no such preset");
     if (auto t = root.optional_table("design")) c.design = read_design(*t);
     c.diagnosis.initial_points = c.design.initial_points;
     c.diagnosis.waves = c.design.waves;
@@ -239,10 +247,9 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
         if (!effect_names.insert(e.name).second) t.fail("name", "a unique effect name", "\"" + e.name + "\" again");
         for (const Parameter& p : e.parameters) {
             if (names.count(p.name)) t.fail("parameters", fmt::format("extra parameters named apart from the campaign's (\"{}\" is one of them)", p.name), "\"" + p.name + "\"");
-            for (const Observable& o : c.observables)
-                if (!p.sets.count(o.preset))
-                    t.fail("parameters", fmt::format("extra parameter '{}' setting a key in every preset an observable runs (add {} = [key paths] to its sets)", p.name, o.preset),
-                           "no entry for " + o.preset);
+            if (!acts_on_an_observable(p))
+                t.fail("parameters", fmt::format("extra parameter '{}' setting a key in a preset some observable runs", p.name),
+                       "sets for no such preset");
         }
         for (const auto& [ob, key] : e.readouts)
             if (!obs_names.count(ob)) t.fail("readouts", "observable names of the campaign", "\"" + ob + "\"");

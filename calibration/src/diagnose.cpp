@@ -387,10 +387,13 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
         j["penalty"] = finite_or_null(m.eval.p_loo);
         j["score_gain"] = finite_or_null(g.gain);
         j["score_gain_se"] = finite_or_null(g.se);
-        // helps: the base model has a gap and the effect predicts held-out observables better by
-        // more than twice the standard error of the gain; needed: it helps and its model closes
-        // the gap (a flexible wrong model can help by widening its predictions without matching)
-        const bool helps = gap && g.gain > 0.0 && g.gain > 2.0 * (std::isfinite(g.se) ? g.se : kInf);
+        // helps: the base model has a gap and the effect's held-out predictive density beats the
+        // base model's by more than the threshold (the gain is the log pseudo-Bayes factor; not
+        // judged by its se across observables, which with a handful of them measures how evenly
+        // the gain is spread: one observable carrying it gives gain/se = 1 for n = 4 whatever its
+        // size); needed: it helps and its model closes the gap (a flexible wrong model can help
+        // by widening its predictions without matching)
+        const bool helps = gap && std::isfinite(g.gain) && g.gain > campaign.diagnosis.min_score_gain;
         j["helps"] = helps;
         j["needed"] = helps && m.eval.misfit <= kImplausibilityCutoff;
         j["wall_time_s_this_invocation"] = m.wall_time_s;
@@ -423,8 +426,11 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
         {"score", "elpd_loo: the sum over observables of the log posterior predictive density of each observable given all the others "
                   "(leave-one-observable-out), uniform prior over the parameters' unit cube, Gaussian emulators and measurement errors"},
         {"penalty", "p_loo: the sum over observables of the in-sample minus the held-out log predictive density (effective number of parameters)"},
-        {"ranking", "effects ranked by score_gain = elpd_loo(effect) - elpd_loo(base); an effect helps when the base model has a gap and "
-                    "score_gain > 2 score_gain_se, and is needed when it helps and its model closes the gap (misfit <= cut-off)"}};
+        {"ranking", fmt::format("effects ranked by score_gain = elpd_loo(effect) - elpd_loo(base), the log pseudo-Bayes factor (nats); an "
+                                "effect helps when the base model has a gap and score_gain > {:g} ([diagnosis] min_score_gain_nats), and is "
+                                "needed when it helps and its model closes the gap (misfit <= cut-off); score_gain_se (the spread of the "
+                                "per-observable gains) is reported, not used", campaign.diagnosis.min_score_gain)},
+        {"min_score_gain_nats", campaign.diagnosis.min_score_gain}};
     d["where"] = where_json(base);
     nlohmann::json bj = model_json(base, nbase);
     bj["wall_time_s_this_invocation"] = base.wall_time_s;

@@ -156,6 +156,10 @@ struct Emulator::Impl {
     OT::KrigingResult result;
     double log_likelihood = 0.0;  // the optimiser's ℓ, standardised units
     std::vector<std::pair<Kernel, double>> candidates;
+    /// Every training output is the same number (an observable the design does not move, e.g. a
+    /// readout no parameter acts on): no GP is fitted; see Emulator::fit.
+    bool constant = false;
+    double constant_variance = 0.0;  // variance of the constant's estimate, 1/Σ(1/τᵢ²)
 
     OT::Sample x_sample() const { return to_sample(training.x, dim); }
     OT::Sample y_standardised() const {
@@ -213,6 +217,21 @@ Emulator Emulator::fit(const TrainingSet& training) {
         impl.y_scale = mean_noise > 0.0 ? std::sqrt(mean_noise) : 1.0;
     }
 
+    if (ss == 0.0) {
+        // Outputs all equal: the maximum-likelihood GP amplitude is 0 and OpenTURNS' optimiser
+        // has nothing to fit (it fails on an all-zero standardised sample). The model is then the
+        // constant trend alone: m(x) = ȳ, v(x) = the variance of the GLS estimate of the constant,
+        // 1/Σ(1/τᵢ²) (0 if any τᵢ = 0), the limit σ → 0 of the predictor below.
+        impl.constant = true;
+        double precision = 0.0;
+        bool exact = false;
+        for (const double t : training.noise_variance) {
+            if (t == 0.0) exact = true;
+            else precision += 1.0 / t;
+        }
+        impl.constant_variance = exact ? 0.0 : 1.0 / precision;
+        return emulator;
+    }
     const OT::Sample x = impl.x_sample();
     const OT::Sample y = impl.y_standardised();
     const OT::Point noise = impl.noise_standardised();
@@ -249,9 +268,13 @@ Prediction Emulator::predict(const std::vector<double>& x) const {
 std::vector<Prediction> Emulator::predict(const std::vector<std::vector<double>>& xs) const {
     if (!impl_) throw std::logic_error("Emulator::predict: emulator not fitted");
     if (xs.empty()) return {};
+    std::vector<Prediction> out(xs.size());
+    if (impl_->constant) {
+        for (Prediction& p : out) p = {impl_->y_mean, impl_->constant_variance};
+        return out;
+    }
     detail::QuietOpenTurns quiet;
     const OT::Sample sample = to_sample(xs, impl_->dim);
-    std::vector<Prediction> out(xs.size());
     try {
         const OT::Sample mean = impl_->result.getConditionalMean(sample);
         const OT::Sample variance = impl_->result.getConditionalMarginalVariance(sample);
@@ -276,9 +299,16 @@ std::vector<Prediction> Emulator::predict(const std::vector<std::vector<double>>
 /// A zero denominator gives eᵢ = 0 for an exact match, ±∞ otherwise.
 LooValidation Emulator::leave_one_out() const {
     if (!impl_) throw std::logic_error("Emulator::leave_one_out: emulator not fitted");
-    detail::QuietOpenTurns quiet;
     const Impl& impl = *impl_;
     const std::size_t n = impl.training.x.size();
+    if (impl.constant) {  // every left-out output equals the constant of the others: eᵢ = 0
+        LooValidation loo;
+        loo.standardised_errors.assign(n, 0.0);
+        loo.coverage_2sigma = 1.0;
+        loo.passed = true;
+        return loo;
+    }
+    detail::QuietOpenTurns quiet;
     const OT::Sample x = impl.x_sample();
     const OT::Sample y = impl.y_standardised();
     const OT::Point noise = impl.noise_standardised();
@@ -327,6 +357,12 @@ LooValidation Emulator::leave_one_out() const {
 nlohmann::json Emulator::describe() const {
     if (!impl_) throw std::logic_error("Emulator::describe: emulator not fitted");
     const Impl& impl = *impl_;
+    if (impl.constant)
+        return {{"covariance_model", "none: every training output is the same"}, {"length_scales", nlohmann::json::array()},
+                {"amplitude", 0.0}, {"trend", "constant"}, {"trend_coefficient", impl.y_mean},
+                {"trend_variance", impl.constant_variance}, {"n_points", impl.training.x.size()}, {"y_mean", impl.y_mean},
+                {"y_scale", impl.y_scale}, {"log_likelihood", nullptr}, {"log_likelihood_original_units", nullptr},
+                {"candidates", nlohmann::json::array()}};
     const OT::Point scale = impl.model.getScale();
     std::vector<double> scales(scale.begin(), scale.end());
     const double beta = impl.result.getTrendCoefficients()[0][0];

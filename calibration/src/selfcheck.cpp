@@ -131,7 +131,7 @@ nlohmann::json selfcheck(const Campaign& campaign, const SelfcheckOptions& opt) 
             const bool closes = !mine.is_null() && mine["gap_closed"].get<bool>();
             const bool needed = !mine.is_null() && mine["needed"].get<bool>();
             pass = gap && first && needed && closes;
-            row["verdict"] = !gap ? "undetected: the base model matches these data" : (first ? (needed ? (closes ? "identified" : "ranked first, gap not closed") : "ranked first, not significant") : "not ranked first");
+            row["verdict"] = !gap ? "undetected: the base model matches these data" : (first ? (needed ? (closes ? "identified" : "ranked first, gap not closed") : "ranked first, score gain below the threshold") : "not ranked first");
             identified += pass;
         }
         row["passed"] = pass;
@@ -142,8 +142,9 @@ nlohmann::json selfcheck(const Campaign& campaign, const SelfcheckOptions& opt) 
     out["tabor_version"] = TABOR_VERSION;
     out["campaign"] = campaign.name;
     out["campaign_file"] = campaign.file;
-    out["rule"] = "an effect case passes when the base model shows a gap, the withheld effect is ranked first, is needed (score gain > 2 se) "
-                  "and its model closes the gap (least joint implausibility <= 3); the null case passes when no gap is reported";
+    out["rule"] = fmt::format("an effect case passes when the base model shows a gap, the withheld effect is ranked first, is needed (score "
+                              "gain > {:g} nats) and its model closes the gap (least joint implausibility <= 3); the null case passes when no "
+                              "gap is reported (then no effect is needed)", campaign.diagnosis.min_score_gain);
     out["cases"] = cases;
     out["effect_cases"] = effect_cases;
     out["identified"] = identified;

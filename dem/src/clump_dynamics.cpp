@@ -69,6 +69,7 @@ std::size_t Simulation::add_clump(int s, double d, const Vec3& x, const Quat& q_
 }
 
 void Simulation::sum_clump_forces() {
+    if (clumps.empty()) return;  // no parallel region (use_team)
     const Particles& p = particles;
 #pragma omp parallel for schedule(static) if (static_cast<long>(clumps.size()) > kParallelMin)
     for (long kk = 0; kk < static_cast<long>(clumps.size()); ++kk) {
@@ -95,6 +96,7 @@ void Simulation::sum_clump_forces() {
 }
 
 void Simulation::kick_drift_clumps() {
+    if (clumps.empty()) return;  // no parallel region (use_team)
     const double h = dt, hh = 0.5 * dt;
     Particles& p = particles;
 #pragma omp parallel for schedule(static) if (static_cast<long>(clumps.size()) > kParallelMin)
@@ -129,6 +131,7 @@ void Simulation::kick_drift_clumps() {
 }
 
 void Simulation::kick_clumps() {
+    if (clumps.empty()) return;  // no parallel region (use_team)
     const double hh = 0.5 * dt;
     Particles& p = particles;
 #pragma omp parallel for schedule(static) if (static_cast<long>(clumps.size()) > kParallelMin)

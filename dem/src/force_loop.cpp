@@ -246,8 +246,7 @@ void Simulation::compute_pair_forces() {
         rolling_a_sum_[j] += w.rolling_a_j;
     };
 
-#pragma omp parallel num_threads(chunks) reduction(+ : active) if (chunks > 1)
-    {
+    auto pair_pass = [&](std::size_t& counted) {
         const int team = chunks > 1 ? thread_count_in_team() : 1;
         const int first = chunks > 1 ? thread_id() : 0;
         // 1: the cross pairs of all chunks, shared out evenly (each writes only its own wrench and history)
@@ -255,7 +254,7 @@ void Simulation::compute_pair_forces() {
         for (long cc = 0; cc < static_cast<long>(cross_slots_.size()); ++cc) {
             const std::size_t c = static_cast<std::size_t>(cc);
             cross_active_[c] = evaluate(cross_slots_[c], cross_wrench_[c]) ? 1 : 0;
-            active += cross_active_[c];
+            counted += cross_active_[c];
         }
         // 2: per chunk, its particles' gravity and incoming cross pairs (all lower in the list
         // than the chunk's own), then its own pairs in list order
@@ -287,11 +286,20 @@ void Simulation::compute_pair_forces() {
                 }
                 PairWrench w;
                 if (!evaluate(sl, w)) continue;
-                ++active;
+                ++counted;
                 add_to_i(i, w);
                 add_to_j(j, w);
             }
         }
+        };
+    // No team of one: libgomp wakes even a lone thread through a futex system call at every
+    // barrier (about ten a step, ~5 us each on a VM), more than a small system's whole step.
+    // Outside a parallel region the orphaned worksharing loop runs every iteration itself.
+    if (chunks > 1) {
+#pragma omp parallel num_threads(chunks) reduction(+ : active)
+        pair_pass(active);
+    } else {
+        pair_pass(active);
     }
     pair_contacts_ = active;
     if (!law_error_.empty()) throw std::runtime_error(std::exchange(law_error_, std::string{}));
@@ -334,8 +342,7 @@ void Simulation::compute_wall_forces() {
     const bool sleeping = sleep.enabled;
     if (sleeping) wall_touch_.assign(n, 0);
     const bool defer_type_a = type_a_rolling == TypeARolling::static_kinetic;
-#pragma omp parallel num_threads(nt)
-    {
+    auto wall_pass = [&] {
         const int t = thread_id();
         auto& out = wall_scratch_[t];
         auto& gf = geo_force_scratch_[t];
@@ -414,6 +421,12 @@ void Simulation::compute_wall_forces() {
                 }
             }
         }
+        };
+    if (nt > 1) {  // no team of one (see compute_pair_forces)
+#pragma omp parallel num_threads(nt)
+        wall_pass();
+    } else {
+        wall_pass();
     }
     wall_contacts.clear();
     for (int t = 0; t < nt; ++t) {
@@ -435,13 +448,12 @@ void Simulation::apply_type_a_rolling() {
     const std::size_t n = p.size();
     if (rolling_a_sum_.size() != n) return;  // no force loop has run over these particles
     const double h = dt;
-#pragma omp parallel for schedule(static) if (static_cast<long>(n) > kParallelMin)
-    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+    parallel_each(static_cast<long>(n), [&](long ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         const double s = rolling_a_sum_[i];
-        if (!(s > 0.0) || p.clump[i] >= 0) continue;
+        if (!(s > 0.0) || p.clump[i] >= 0) return;
         p.torque[i] += contact::type_a_rolling_torque(s, p.inertia_kg_m2[i], p.omega[i], h, p.torque[i]);
-    }
+    });
 }
 
 void Simulation::locate_old_wall_contacts() {

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "simulation_internal.hpp"
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -214,11 +216,9 @@ bool NeighborList::needs_rebuild(const Particles& p, const Domain& d) const {
     if (!p.id.empty() && (p.id.front() != ids_ref.front() || p.id.back() != ids_ref.back())) return true;
     const double lim2 = 0.25 * skin_ * skin_;
     const std::size_t n = p.size();
-    int flag = 0;
-#pragma omp parallel for schedule(static) reduction(| : flag) if (n > 512)
-    for (long i = 0; i < static_cast<long>(n); ++i)
-        if (norm2(d.min_image(p.x[i] - x_ref[i])) > lim2) flag = 1;
-    return flag != 0;
+    return simulation_internal::parallel_any(static_cast<long>(n), [&](long i) {
+        return norm2(d.min_image(p.x[static_cast<std::size_t>(i)] - x_ref[static_cast<std::size_t>(i)])) > lim2;
+    });
 }
 
 }  // namespace tabor::dem

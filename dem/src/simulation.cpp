@@ -251,11 +251,9 @@ bool Simulation::inner_pairs_stale() const {
     if (n && (p.id.front() != neighbors.ids_ref.front() || p.id.back() != neighbors.ids_ref.back())) return true;
     if (drift_checked_step_ == step) return drift_moved_;  // answered by this step's drift (advance)
     const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
-    int flag = 0;
-#pragma omp parallel for schedule(static) reduction(| : flag) if (static_cast<long>(n) > kParallelMin)
-    for (long i = 0; i < static_cast<long>(n); ++i)
-        if (norm2(domain.min_image(p.x[static_cast<std::size_t>(i)] - inner_x_ref_[static_cast<std::size_t>(i)])) > lim2) flag = 1;
-    return flag != 0;
+    return parallel_any(static_cast<long>(n), [&](long i) {
+        return norm2(domain.min_image(p.x[static_cast<std::size_t>(i)] - inner_x_ref_[static_cast<std::size_t>(i)])) > lim2;
+    });
 }
 
 std::optional<Diagnosis> Simulation::advance() {
@@ -269,15 +267,13 @@ std::optional<Diagnosis> Simulation::advance() {
     // skin?), saving it a pass over the positions; only without clumps (members move later).
     const bool check = clumps.empty() && inner_x_ref_.size() == n;
     const double lim2 = 0.25 * inner_skin_m_ * inner_skin_m_;
-    int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved) if (static_cast<long>(n) > kParallelMin)
-    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+    const bool moved = parallel_any(static_cast<long>(n), [&](long ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
-        if (p.clump[i] >= 0) continue;  // moved with its clump below
-        if (p.asleep[i]) {              // at rest, not integrated (Sleep)
+        if (p.clump[i] >= 0) return false;  // moved with its clump below
+        if (p.asleep[i]) {                  // at rest, not integrated (Sleep)
             v_pred_[i] = Vec3{};
             omega_pred_[i] = Vec3{};
-            continue;
+            return false;
         }
         const Vec3 dv = (hh * p.inv_mass[i]) * p.force[i];
         const Vec3 dw = (hh * p.inv_inertia[i]) * p.torque[i];
@@ -289,30 +285,26 @@ std::optional<Diagnosis> Simulation::advance() {
         // velocity-dependent terms (damping), which makes them second order as well
         v_pred_[i] = p.v[i] + dv;
         omega_pred_[i] = p.omega[i] + dw;
-        if (check && norm2(domain.min_image(p.x[i] - inner_x_ref_[i])) > lim2) moved = 1;
-    }
+        return check && norm2(domain.min_image(p.x[i] - inner_x_ref_[i])) > lim2;
+    });
     kick_drift_clumps();
     for (auto& g : geometries) g->advance(h);
     time += h;
     ++step;
     drift_checked_step_ = check ? step : kNoStep;
-    drift_moved_ = moved != 0;
+    drift_moved_ = moved;
     monitor_ = stiffness_check.interval_steps > 0 && step % stiffness_check.interval_steps == 0;
     compute_forces_at(true);
     monitor_ = false;
     kick_clumps();
-    int bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad) if (static_cast<long>(n) > kParallelMin)
-    for (long ii = 0; ii < static_cast<long>(n); ++ii) {
+    const bool bad = parallel_any(static_cast<long>(n), [&](long ii) {
         const std::size_t i = static_cast<std::size_t>(ii);
         if (p.clump[i] < 0 && !p.asleep[i]) {
             p.v[i] += (hh * p.inv_mass[i]) * p.force[i];
             p.omega[i] += (hh * p.inv_inertia[i]) * p.torque[i];
         }
-        if (!is_finite(p.x[i]) || !is_finite(p.v[i]) || !is_finite(p.force[i]) || !is_finite(p.omega[i]) ||
-            !domain.contains(p.x[i]))
-            bad = 1;
-    }
+        return !is_finite(p.x[i]) || !is_finite(p.v[i]) || !is_finite(p.force[i]) || !is_finite(p.omega[i]) || !domain.contains(p.x[i]);
+    });
     if (sleep.enabled && !bad) update_sleep();
     const StiffnessCheck& sc = stiffness_check;
     if (bad) {

@@ -11,19 +11,21 @@
 
 namespace tabor::scenarios {
 
-// the drivers (heap_driver.cpp, uniaxial_driver.cpp, spreading_driver.cpp); each reads and
+// the drivers (heap_driver.cpp, uniaxial_driver.cpp, spreading_driver.cpp, pull_off_driver.cpp); each reads and
 // finishes its own table
 std::unique_ptr<dem::ScenarioDriver> make_heap_driver(const TableReader& t, const dem::Scenario& sc);
 std::unique_ptr<dem::ScenarioDriver> make_uniaxial_driver(const TableReader& t, const dem::Scenario& sc);
 std::unique_ptr<dem::ScenarioDriver> make_spreading_driver(const TableReader& t, const dem::Scenario& sc);
+std::unique_ptr<dem::ScenarioDriver> make_pull_off_driver(const TableReader& t, const dem::Scenario& sc);
 
 namespace {
 
 std::unique_ptr<dem::ScenarioDriver> make_driver(const TableReader& t, const dem::Scenario& sc) {
-    const std::string kind = t.choice("kind", {"generic", "heap", "uniaxial", "spreading"}, std::string("generic"));
+    const std::string kind = t.choice("kind", {"generic", "heap", "uniaxial", "spreading", "pull_off"}, std::string("generic"));
     if (kind == "heap") return make_heap_driver(t, sc);
     if (kind == "uniaxial") return make_uniaxial_driver(t, sc);
     if (kind == "spreading") return make_spreading_driver(t, sc);
+    if (kind == "pull_off") return make_pull_off_driver(t, sc);
     t.finish();
     return dem::make_generic_driver();
 }

@@ -302,3 +302,27 @@ TEST(Emulator, RejectsBadInput) {
     const Emulator e = Emulator::fit(ok);
     EXPECT_THROW((void)e.predict(std::vector<double>{0.5, 0.5}), std::invalid_argument);
 }
+
+// Outputs that the design does not move (a readout no parameter acts on): the emulator is the
+// constant trend alone. Reference: the GLS estimate of a constant from independent noisy values,
+// β̂ = Σ(yᵢ/τᵢ²)/Σ(1/τᵢ²) with variance 1/Σ(1/τᵢ²) (every yᵢ equal: β̂ = y), the σ → 0 limit of
+// the kriging predictor (R&W 2006 eq. 2.42).
+TEST(Emulator, ConstantOutputsGiveTheConstant) {
+    TrainingSet t{{{0.1, 0.2}, {0.5, 0.9}, {0.9, 0.4}, {0.3, 0.6}}, {1.4e-10, 1.4e-10, 1.4e-10, 1.4e-10}, {1e-22, 1e-22, 2e-22, 4e-22}};
+    const Emulator e = Emulator::fit(t);
+    const double v = 1.0 / (1e22 + 1e22 + 0.5e22 + 0.25e22);
+    for (const auto& x : std::vector<std::vector<double>>{{0.0, 0.0}, {0.5, 0.9}, {1.0, 0.3}}) {
+        const Prediction p = e.predict(x);
+        EXPECT_EQ(p.mean, 1.4e-10);
+        EXPECT_NEAR(p.variance, v, 1e-12 * v);
+    }
+    const LooValidation loo = e.leave_one_out();
+    EXPECT_TRUE(loo.passed);
+    EXPECT_EQ(loo.max_abs_standardised, 0.0);
+    EXPECT_EQ(e.describe().at("trend_coefficient").get<double>(), 1.4e-10);
+    // noise-free: the constant is known exactly
+    TrainingSet exact{{{0.1}, {0.5}, {0.9}}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+    const Prediction p = Emulator::fit(exact).predict(std::vector<double>{0.3});
+    EXPECT_EQ(p.mean, 0.0);
+    EXPECT_EQ(p.variance, 0.0);
+}

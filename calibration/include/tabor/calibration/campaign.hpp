@@ -73,6 +73,10 @@ struct DiagnosisSettings {
     int waves = 0;
     int points_per_wave = 8;
     std::uint64_t noise_seed = 1;  ///< the self-check's measurement noise
+    /// An effect helps when its score gain (the log pseudo-Bayes factor against the base model,
+    /// nats) exceeds this: 3 is "strong" evidence on Kass & Raftery's scale (JASA 90 (1995) 773:
+    /// 2 ln B > 6), a factor e³ ≈ 20 in held-out predictive density (docs/diagnosis.md).
+    double min_score_gain = 3.0;
 };
 
 struct DesignOptions {

@@ -1,4 +1,4 @@
-// Tabor scenarios — the scenario kinds (heap, uniaxial, spreading) and the history stop
+// Tabor scenarios — the scenario kinds (heap, uniaxial, spreading, pull-off) and the history stop
 // conditions that this library adds to the engine's scenario reader.
 #pragma once
 
@@ -10,7 +10,7 @@
 
 namespace tabor::scenarios {
 
-/// Every scenario kind ("generic", "heap", "uniaxial", "spreading"; options in
+/// Every scenario kind ("generic", "heap", "uniaxial", "spreading", "pull_off"; options in
 /// docs/input_reference.md) and every history stop ("force_rise_after_plateau").
 const dem::ScenarioPlugins& plugins();
 

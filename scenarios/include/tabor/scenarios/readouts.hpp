@@ -295,4 +295,30 @@ double sphere_box_volume(const Vec3& c, double r, double x0, double x1, double y
 /// Volume of the sphere between the planes z0 < z1 (spherical segment, closed form).
 double sphere_slab_volume(double zc, double r, double z0, double z1);
 
+
+// ================================================================================================
+// 4. Pull-off (a colloidal-probe test): a probe flat pressed onto a particle, then pulled away.
+// ================================================================================================
+
+/// The readout of one approach-and-retract cycle, from the probe's force along its normal
+/// (compressive positive) at the rows of the load stage and of the pull stage.
+struct PullOffReadout {
+    double preload_force_n = 0.0;      ///< largest compressive force of the load stage
+    bool separated = false;            ///< the contact broke: the pull ends at zero force after a tensile peak
+    double pull_off_force_n = 0.0;     ///< largest tensile force of the pull stage (≥ 0), 0 without adhesion
+    std::size_t pull_off_index = 0;    ///< its row in the pull stage
+    std::string reason;                ///< why separated is false ("" otherwise)
+};
+
+/// Pull-off force as a colloidal-probe (AFM) test defines it: the largest tensile force on the
+/// probe while it is withdrawn at constant speed (Butt, Cappella & Kappl, Surf. Sci. Rep. 59
+/// (2005) 1, §2.4). For an elastic JKR contact this is 1.5πwR* whatever the preload (Johnson,
+/// Kendall & Roberts 1971); a plastic adhesive contact (Thornton & Ning 1998) pulls off at
+/// 1.5πwR_p with R_p growing with the largest load, so pull-offs after two preloads tell the
+/// two apart. The readout is valid only when the contact broke within the pull stage, i.e. the
+/// last force of the pull stage is zero (|f| ≤ 1e-9 × the larger of preload and pull-off: a
+/// broken contact carries none); a non-adhesive contact has no tensile row and a pull-off of 0.
+/// An empty stage or a preload that is not compressive: separated false, with the reason.
+PullOffReadout measure_pull_off(const std::vector<double>& load_force_n, const std::vector<double>& pull_force_n);
+
 }  // namespace tabor::scenarios
