@@ -564,13 +564,14 @@ int cmd_selfcheck(std::string file, bool quick, const std::vector<std::string>& 
     opt.progress = !quiet;
     nlohmann::json r;
     if (const int rc = campaign_exit_code("selfcheck", "tabor selfcheck: bad input", [&] { r = tc::selfcheck(campaign, opt); })) return rc;
-    fmt::print("{:4s} {:28s} {:>5s} {:28s} {:>8s} {:>8s}  {}\n", "case", "withheld", "rank", "top", "misfit", "after", "verdict");
+    fmt::print("{:4s} {:28s} {:>5s} {:28s} {:>8s} {:>8s} {:>8s}  {}\n", "case", "withheld", "rank", "top", "misfit", "after", "truth I", "verdict");
     for (const auto& c : r["cases"]) {
         auto num = [](const nlohmann::json& j) { return j.is_number() ? fmt::format("{:.3g}", j.get<double>()) : std::string("-"); };
-        fmt::print("{:4d} {:28s} {:>5s} {:28s} {:>8s} {:>8s}  {}{}\n", c["case"].get<int>(), c["withheld"].get<std::string>(),
+        fmt::print("{:4d} {:28s} {:>5s} {:28s} {:>8s} {:>8s} {:>8s}  {}{}\n", c["case"].get<int>(), c["withheld"].get<std::string>(),
                    c.contains("rank") && c["rank"].is_number() ? std::to_string(c["rank"].get<int>()) : std::string("-"),
                    c.contains("top") && c["top"].is_string() ? c["top"].get<std::string>() : std::string("-"), num(c.value("base_misfit", nlohmann::json())),
-                   num(c.value("misfit_after", nlohmann::json())), c["verdict"].get<std::string>(), c["passed"].get<bool>() ? "" : "  FAILED");
+                   num(c.value("misfit_after", nlohmann::json())), num(c.value("truth_implausibility", nlohmann::json())),
+                   c["verdict"].get<std::string>(), c["passed"].get<bool>() ? "" : "  FAILED");
     }
     fmt::print("identified {} of {} withheld effects; null case {}; {}\n", r["identified"].get<int>(), r["effect_cases"].get<int>(),
                r["null_case_passed"].get<bool>() ? "passed" : "FAILED", (opt.out_dir / "selfcheck.json").string());

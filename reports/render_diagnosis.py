@@ -8,7 +8,7 @@ model's least joint implausibility and where, the conflicting pairs, the effects
 campaign notes; where the gap lies (the pairs of observables, the model discrepancy each would need alone and the
 common factor, the standardised residuals at the least conflict by regime); which effect (the ranking table, the effects
 that failed, the criterion); the costs (runs, failed runs, CPU time, design points per model and in all); the warnings.
-Figures: ranking: each effect's score gain with ±2 standard errors, needed ones green; misfit: the least joint
+Figures: ranking: each effect's score gain with ±2 standard errors and the threshold, needed ones green; misfit: the least joint
 implausibility before and after each effect, with the cut-off; heldout: per observable the measurement band and each
 model's prediction of it from the other observables (mean ± 2 sd); matched_curves: per model (base, top 3 effects with a
 curve) each observable's matched curve in the plane of its first two parameters (extra ones held at the least misfit),
@@ -49,7 +49,7 @@ def model_params(params, model):
 # ----------------------------------------------------------------------------------------------
 # Figures
 
-def fig_ranking(F, effects):
+def fig_ranking(F, effects, threshold):
     fig, ax = plt.subplots(figsize=(7.5, 1.2 + 0.45 * len(effects)))
     ax.grid(True, axis="x", alpha=0.3)
     y = np.arange(len(effects))[::-1]  # the top-ranked effect at the top
@@ -62,13 +62,17 @@ def fig_ranking(F, effects):
         if se is not None:
             ax.errorbar(g, yi, xerr=2 * se, fmt="none", ecolor="k", capsize=3, lw=1, zorder=3)
     ax.axvline(0, color="0.2", lw=1)
+    if threshold is not None:
+        ax.axvline(threshold, color="C2", lw=1, ls="--", zorder=1)
     ax.set_yticks(y)
     ax.set_yticklabels([f"{e.get('rank', '?')}. {e['name']}" for e in effects], fontsize=9)
     ax.set_xlabel("score gain: elpd_loo(effect) − elpd_loo(base)")
     ax.legend(handles=[Patch(color="C2", label="needed"), Patch(color="C0", label="not needed")], fontsize=8, loc="best")
     F.save(fig, "ranking", "Ranking of the effects",
-           "The gain in the leave-one-observable-out score over the base model; bars: ±2 standard errors of the gain. "
-           "Green: needed (the base model has a gap and the gain exceeds twice its standard error).")
+           "The gain in the leave-one-observable-out score over the base model (the log pseudo-Bayes factor, nats); bars: "
+           "±2 standard errors over the per-observable gains (how evenly the gain is spread; not the rule). Dashed: the "
+           "threshold an effect's gain must exceed to help" + (f" ({fmt(threshold, 3)} nats)" if threshold is not None else "") +
+           ". Green: needed (the base model has a gap, the gain exceeds the threshold and the effect's model closes the gap).")
 
 def fig_misfit(F, effects, cutoff):
     fig, ax = plt.subplots(figsize=(max(5.5, 1.0 * len(effects) + 2.5), 4.0))
@@ -356,7 +360,7 @@ def main(argv):
     models = [("base", J["base"])] + [(e["name"], e) for e in effects]
     F = Figures(d)
     if effects:
-        run_figure(fig_ranking, F, effects)
+        run_figure(fig_ranking, F, effects, num(dct(J.get("criterion")).get("min_score_gain_nats")))
         run_figure(fig_misfit, F, effects, num(J["where"].get("cutoff")) or 3.0)
     run_figure(fig_heldout, F, obs, models)
     without, left_out = run_figure(fig_matched, F, params, obs, models) or ([], [])

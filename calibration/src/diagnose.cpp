@@ -194,7 +194,29 @@ struct Model {
 };
 
 /// The held-out predictions, misfit and cost of a model, for diagnosis.json.
-nlohmann::json model_json(const Model& m, std::size_t base_parameters) {
+/// The model's emulated implausibilities at given parameter values (physical units, by name):
+/// null unless every parameter of the model is named. A point outside a parameter's range is
+/// clamped to it (the emulators are fitted on the unit cube).
+nlohmann::json at_point(const Model& m, const std::map<std::string, double>& values) {
+    const Campaign& c = m.campaign;
+    std::vector<double> u;
+    for (const Parameter& p : c.parameters) {
+        const auto it = values.find(p.name);
+        if (it == values.end()) return nullptr;
+        u.push_back(std::clamp(p.scale.to_unit(it->second), 0.0, 1.0));
+    }
+    std::vector<double> per;
+    nlohmann::json obs = nlohmann::json::object();
+    for (std::size_t j = 0; j < c.observables.size(); ++j) {
+        const Prediction p = m.fit.emulators[j].predict(u);
+        per.push_back(implausibility(c.observables[j].measurement, p));
+        obs[c.observables[j].name] = {{"mean", p.mean}, {"sd", std::sqrt(std::max(0.0, p.variance))}, {"implausibility", finite_or_null(per.back())}};
+    }
+    const double joint = joint_implausibility(per, c.design.joint_rule);
+    return {{"parameters", values}, {"joint_implausibility", finite_or_null(joint)}, {"observables", obs}};
+}
+
+nlohmann::json model_json(const Model& m, std::size_t base_parameters, const std::map<std::string, double>& truth) {
     const Campaign& c = m.campaign;
     nlohmann::json heldout = nlohmann::json::array();
     for (std::size_t j = 0; j < c.observables.size(); ++j) {
@@ -238,7 +260,8 @@ nlohmann::json model_json(const Model& m, std::size_t base_parameters) {
             {"failed_runs", runs.at("failed")},
             {"run_cpu_time_s", runs.value("run_cpu_time_s_all", 0.0)},
             {"run_wall_time_s", runs.value("run_wall_time_s_all", 0.0)},
-            {"matched_curves", curves}};
+            {"matched_curves", curves},
+            {"at_truth", truth.empty() ? nlohmann::json(nullptr) : at_point(m, truth)}};
 }
 
 /// Where the gap lies, from the base model: the conflicting pairs, the discrepancy needed, the
@@ -373,7 +396,7 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
             failed.push_back({{"name", e.name}, {"reason", ex.what()}});
             continue;
         }
-        nlohmann::json j = model_json(m, nbase);
+        nlohmann::json j = model_json(m, nbase, opt.truth);
         const ScoreGain g = score_gain(m.eval, base.eval);
         j["name"] = e.name;
         j["category"] = e.category;
@@ -432,7 +455,7 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
                                 "per-observable gains) is reported, not used", campaign.diagnosis.min_score_gain)},
         {"min_score_gain_nats", campaign.diagnosis.min_score_gain}};
     d["where"] = where_json(base);
-    nlohmann::json bj = model_json(base, nbase);
+    nlohmann::json bj = model_json(base, nbase, opt.truth);
     bj["wall_time_s_this_invocation"] = base.wall_time_s;
     d["base"] = bj;
     d["effects"] = effects;

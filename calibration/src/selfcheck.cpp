@@ -10,6 +10,7 @@
 
 #include "tabor/calibration/calibrate.hpp"
 #include "tabor/calibration/diagnose.hpp"
+#include "tabor/calibration/history_matching.hpp"
 #include "tabor/core/config.hpp"
 #include "tabor/core/files.hpp"
 #include "tabor/core/stderr_log.hpp"
@@ -103,6 +104,7 @@ nlohmann::json selfcheck(const Campaign& campaign, const SelfcheckOptions& opt) 
         d.jobs = opt.jobs;
         d.run = opt.run;
         d.progress = opt.progress;
+        d.truth = sc.truth;
         if (opt.progress) eprint("tabor selfcheck: case {} (withheld: {})\n", k, sc.effect);
         const nlohmann::json diag = diagnose(data, d);
         const bool gap = diag["verdict"]["gap"].get<bool>();
@@ -130,8 +132,20 @@ nlohmann::json selfcheck(const Campaign& campaign, const SelfcheckOptions& opt) 
             const bool first = !mine.is_null() && mine["rank"].get<int>() == 1;
             const bool closes = !mine.is_null() && mine["gap_closed"].get<bool>();
             const bool needed = !mine.is_null() && mine["needed"].get<bool>();
-            pass = gap && first && needed && closes;
-            row["verdict"] = !gap ? "undetected: the base model matches these data" : (first ? (needed ? (closes ? "identified" : "ranked first, gap not closed") : "ranked first, score gain below the threshold") : "not ranked first");
+            // the truth is not ruled out by the withheld effect's model: the shrink it reports is
+            // one the true parameters share, not a match found elsewhere (where its emulators are unsure)
+            const nlohmann::json at = mine.is_null() ? nlohmann::json(nullptr) : mine.value("at_truth", nlohmann::json());
+            const nlohmann::json ti = at.is_object() ? at["joint_implausibility"] : nlohmann::json(nullptr);
+            const bool consistent = ti.is_number() && ti.get<double>() <= kImplausibilityCutoff;
+            row["truth_implausibility"] = ti;
+            row["extra_parameters_at_least_misfit"] = mine.is_null() ? nlohmann::json(nullptr) : mine["extra_parameters"];
+            pass = gap && first && needed && closes && consistent;
+            row["verdict"] = !gap ? "undetected: the base model matches these data"
+                             : !first ? "not ranked first"
+                             : !needed ? "ranked first, score gain below the threshold"
+                             : !closes ? "ranked first, gap not closed"
+                             : !consistent ? "ranked first and closes the gap, but rules out the truth"
+                                           : "identified";
             identified += pass;
         }
         row["passed"] = pass;
@@ -143,8 +157,9 @@ nlohmann::json selfcheck(const Campaign& campaign, const SelfcheckOptions& opt) 
     out["campaign"] = campaign.name;
     out["campaign_file"] = campaign.file;
     out["rule"] = fmt::format("an effect case passes when the base model shows a gap, the withheld effect is ranked first, is needed (score "
-                              "gain > {:g} nats) and its model closes the gap (least joint implausibility <= 3); the null case passes when no "
-                              "gap is reported (then no effect is needed)", campaign.diagnosis.min_score_gain);
+                              "gain > {:g} nats), its model closes the gap (least joint implausibility <= 3) and does not rule out the truth "
+                              "(emulated joint implausibility at the truth <= 3); the null case passes when no gap is reported (then no "
+                              "effect is needed)", campaign.diagnosis.min_score_gain);
     out["cases"] = cases;
     out["effect_cases"] = effect_cases;
     out["identified"] = identified;

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -70,6 +71,9 @@ struct DiagnoseOptions {
     /// run nothing: a model whose runs are not all in the cache is skipped (the effect is listed
     /// in effects_skipped; for the base model it is an error). Regenerates a committed diagnosis.
     bool cached_only = false;
+    /// Parameter values (physical units, by name) at which each model whose parameters they all
+    /// name also reports its emulated joint implausibility (`at_truth`): the self-check's truth.
+    std::map<std::string, double> truth;
 };
 
 /// Re-calibrate the base model and each effect (resumable: every run is cached), evaluate them,
