@@ -177,6 +177,7 @@ TEST(Diagnose, BadEffectsAndSelfcheckInputIsRefusedWithFileLineAndKey) {
         {"truth_out_of_range", "truth = { x = 0.5 }", "truth = { x = 1.5 }", "range"},
         {"unknown_effect", "effect = \"offset\"", "effect = \"offsett\"", "[[effects]]"},
         {"effect_named_none", "name = \"switch_only\"", "name = \"none\"", "not \"none\""},
+        {"negative_threshold", "points_per_extra_parameter = 8\n", "points_per_extra_parameter = 8\nmin_score_gain_nats = -1\n", "min_score_gain_nats"},
     };
     for (const Bad& b : bad) {
         std::string text = good;
