@@ -291,7 +291,7 @@ void Simulation::compute_pair_forces() {
                 add_to_j(j, w);
             }
         }
-        };
+    };
     // No team of one: libgomp wakes even a lone thread through a futex system call at every
     // barrier (about ten a step, ~5 us each on a VM), more than a small system's whole step.
     // Outside a parallel region the orphaned worksharing loop runs every iteration itself.
@@ -421,7 +421,7 @@ void Simulation::compute_wall_forces() {
                 }
             }
         }
-        };
+    };
     if (nt > 1) {  // no team of one (see compute_pair_forces)
 #pragma omp parallel num_threads(nt)
         wall_pass();
