@@ -111,18 +111,26 @@ int report_outcome(const tabor::scenarios::RunOutcome& o) {
     return 1;
 }
 
+/// Read a command's input with `read`: a ConfigError (it names the file, line and key) is bad
+/// input, printed after `prefix`, exit code 2; 0 when the input was read.
+template <class Read>
+int read_input(Read&& read, const char* prefix = "tabor: bad input") {
+    try {
+        read();
+        return 0;
+    } catch (const ConfigError& e) {
+        eprint("{}: {}\n", prefix, e.what());
+        return 2;
+    }
+}
+
 int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int threads,
             const std::string& restart, std::uint64_t max_steps, bool quiet, bool strict, int seeds) {
     namespace ts = tabor::scenarios;
     // A closed stderr pipe must not end a run (or a --seeds series) by SIGPIPE: see stderr_log.hpp.
     std::signal(SIGPIPE, SIG_IGN);
     std::unique_ptr<Scenario> sc;
-    try {
-        sc = ts::load(file, sets);
-    } catch (const ConfigError& e) {
-        eprint("tabor: bad input: {}\n", e.what());
-        return 2;
-    }
+    if (const int rc = read_input([&] { sc = ts::load(file, sets); })) return rc;
     RunOptions opt;
     opt.out_dir = out.empty() ? std::filesystem::path("out") / sc->name : std::filesystem::path(out);
     opt.threads = threads;
@@ -314,12 +322,7 @@ int cmd_contact(const ContactOptions& o) {
 int cmd_fem_patch3d(const std::string& file, const std::vector<std::string>& sets, const std::string& out, bool quiet) {
     namespace tf = tabor::fem;
     tf::Patch3dRun run;
-    try {
-        run = tf::load_patch3d_input(file, sets);
-    } catch (const ConfigError& e) {
-        eprint("tabor: bad input: {}\n", e.what());
-        return 2;
-    }
+    if (const int rc = read_input([&] { run = tf::load_patch3d_input(file, sets); })) return rc;
     const tf::MpiSession mpi;
     const bool root = tf::MpiSession::world_rank() == 0;
     const std::filesystem::path dir = out.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(out);
@@ -357,20 +360,10 @@ int cmd_fem(const std::string& file, const std::vector<std::string>& sets, const
     namespace tf = tabor::fem;
     std::signal(SIGPIPE, SIG_IGN);  // a long FEM path must not die with its stderr reader (stderr_log.hpp)
     std::string kind;
-    try {
-        kind = tf::fem_problem_kind(file, sets);
-    } catch (const ConfigError& e) {
-        eprint("tabor: bad input: {}\n", e.what());
-        return 2;
-    }
+    if (const int rc = read_input([&] { kind = tf::fem_problem_kind(file, sets); })) return rc;
     if (kind == "bonded_patch_3d") return cmd_fem_patch3d(file, sets, out, quiet);
     tf::FemRun run;
-    try {
-        run = tf::load_fem_input(file, sets);
-    } catch (const ConfigError& e) {
-        eprint("tabor: bad input: {}\n", e.what());
-        return 2;
-    }
+    if (const int rc = read_input([&] { run = tf::load_fem_input(file, sets); })) return rc;
     const std::filesystem::path dir = out.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(out);
     tf::FemResult r;
     try {
@@ -434,12 +427,7 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
     namespace tc = tabor::calibration;
     std::signal(SIGPIPE, SIG_IGN);
     tc::Campaign campaign;
-    try {
-        campaign = tc::load_campaign(file, sets);
-    } catch (const ConfigError& e) {
-        eprint("tabor: bad input: {}\n", e.what());
-        return 2;
-    }
+    if (const int rc = read_input([&] { campaign = tc::load_campaign(file, sets); })) return rc;
     tc::CalibrateOptions opt;
     opt.out_dir = out.empty() ? std::filesystem::path("out") / campaign.name : std::filesystem::path(out);
     opt.jobs = jobs;
@@ -503,23 +491,14 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
     return 0;
 }
 
-/// Load a campaign for diagnose/selfcheck: 2 with the message for bad input.
-int load_for(const char* cmd, const std::string& file, const std::vector<std::string>& sets, tabor::calibration::Campaign& c) {
-    try {
-        c = tabor::calibration::load_campaign(file, sets);
-        return 0;
-    } catch (const ConfigError& e) {
-        eprint("tabor {}: bad input: {}\n", cmd, e.what());
-        return 2;
-    }
-}
+
 
 int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, const std::string& cache,
                  const std::vector<std::string>& effects, bool cached_only, bool quiet) {
     namespace tc = tabor::calibration;
     std::signal(SIGPIPE, SIG_IGN);
     tc::Campaign campaign;
-    if (const int rc = load_for("diagnose", file, sets, campaign)) return rc;
+    if (const int rc = read_input([&] { campaign = tc::load_campaign(file, sets); }, "tabor diagnose: bad input")) return rc;
     if (campaign.effects.empty()) {
         eprint("tabor diagnose: bad input: {}: [[effects]]: expected at least one candidate effect (name, sets, parameters), got none\n", file);
         return 2;
@@ -557,7 +536,7 @@ int cmd_selfcheck(std::string file, bool quick, const std::vector<std::string>& 
     std::signal(SIGPIPE, SIG_IGN);
     if (file.empty()) file = std::string(TABOR_SOURCE_DIR) + (quick ? "/examples/calibration/selfcheck_quick.toml" : "/examples/calibration/pa6_quick.toml");
     tc::Campaign campaign;
-    if (const int rc = load_for("selfcheck", file, sets, campaign)) return rc;
+    if (const int rc = read_input([&] { campaign = tc::load_campaign(file, sets); }, "tabor selfcheck: bad input")) return rc;
     tc::SelfcheckOptions opt;
     opt.out_dir = out.empty() ? std::filesystem::path("out") / (campaign.name + "_selfcheck") : std::filesystem::path(out);
     opt.jobs = jobs;

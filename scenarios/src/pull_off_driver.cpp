@@ -19,21 +19,13 @@ namespace {
 class PullOffDriver final : public ScenarioDriver {
 public:
     PullOffDriver(const TableReader& t, const Scenario& sc) {
-        const std::string probe = t.string("probe", "probe");
-        for (std::size_t g = 0; g < sc.sim.geometries.size(); ++g)
-            if (sc.sim.geometries[g]->name() == probe) probe_ = static_cast<int>(g);
-        if (probe_ < 0) t.fail("probe", "the name of a geometry", "\"" + probe + "\"");
+        probe_ = detail::geometry_index(t, sc, "probe", "probe");
+        const std::string probe = sc.sim.geometries[static_cast<std::size_t>(probe_)]->name();
         const auto* disk = dynamic_cast<const Disk*>(sc.sim.geometries[static_cast<std::size_t>(probe_)].get());
         if (!disk) t.fail("probe", "a geometry of kind \"disk\" (the probe flat)", "\"" + probe + "\"");
         n_ = disk->normal();  // points towards the particle; compressive force = -F.n
-        auto stage = [&](const char* key, const char* fallback) {
-            const std::string name = t.string(key, fallback);
-            for (std::size_t s = 0; s < sc.stages.size(); ++s)
-                if (sc.stages[s].name == name) return static_cast<int>(s);
-            t.fail(key, "the name of a stage", "\"" + name + "\"");
-        };
-        load_ = stage("load_stage", "load");
-        pull_ = stage("pull_stage", "pull");
+        load_ = detail::stage_index(t, sc, "load_stage", "load");
+        pull_ = detail::stage_index(t, sc, "pull_stage", "pull");
         if (pull_ == load_) t.fail("pull_stage", "a stage other than the load stage", "\"" + sc.stages[static_cast<std::size_t>(pull_)].name + "\"");
         t.finish();
     }
@@ -70,7 +62,7 @@ public:
     }
 
 private:
-    int probe_ = -1, load_ = 0, pull_ = 0;
+    int probe_ = 0, load_ = 0, pull_ = 0;
     Vec3 n_{0, 0, -1};
 };
 

@@ -18,30 +18,16 @@ using namespace tabor::dem;
 
 namespace {
 
-int geometry_index(const TableReader& t, const Scenario& sc, const std::string& key, const std::string& fallback) {
-    const std::string name = t.string(key, fallback);
-    for (std::size_t g = 0; g < sc.sim.geometries.size(); ++g)
-        if (sc.sim.geometries[g]->name() == name) return static_cast<int>(g);
-    t.fail(key, "the name of a geometry", "\"" + name + "\"");
-}
-
-int stage_index(const TableReader& t, const Scenario& sc, const std::string& key, const std::string& fallback) {
-    const std::string name = t.string(key, fallback);
-    for (std::size_t s = 0; s < sc.stages.size(); ++s)
-        if (sc.stages[s].name == name) return static_cast<int>(s);
-    t.fail(key, "the name of a stage", "\"" + name + "\"");
-}
-
 class UniaxialDriver final : public ScenarioDriver {
 public:
     UniaxialDriver(const TableReader& t, const Scenario& sc) {
-        lid_ = geometry_index(t, sc, "lid", "lid");
+        lid_ = detail::geometry_index(t, sc, "lid", "lid");
         const auto* disk = dynamic_cast<const Disk*>(sc.sim.geometries[static_cast<std::size_t>(lid_)].get());
         if (!disk) t.fail("lid", "a geometry of kind \"disk\"", "\"" + sc.sim.geometries[static_cast<std::size_t>(lid_)]->name() + "\"");
         n_ = disk->normal();  // points into the bed; compressive force = -F.n
-        base_ = geometry_index(t, sc, "base", "base");
-        compact_ = stage_index(t, sc, "compaction_stage", "compact");
-        unconfined_ = stage_index(t, sc, "unconfined_stage", "unconfined");
+        base_ = detail::geometry_index(t, sc, "base", "base");
+        compact_ = detail::stage_index(t, sc, "compaction_stage", "compact");
+        unconfined_ = detail::stage_index(t, sc, "unconfined_stage", "unconfined");
         if (t.has("area_m2")) {
             area_ = t.positive("area_m2");
         } else {
