@@ -41,7 +41,8 @@ struct BulkPreset {
 /// The uniaxial preset as shipped, the heap as shipped, and the heap at a tenth of its
 /// particle–particle rolling friction (0.01, where it builds a low cone rather than the steep heaps
 /// and columns of μ_r = 0.1 under the static/kinetic type A rule), each at 0.4 … 0.05 of the
-/// Rayleigh step: a heap run at 0.05 costs 20–40 min on one core of the 2-core reference machine.
+/// Rayleigh step: a heap run at 0.05 (about 6 million steps) costs 10–15 min on one core of the
+/// 2-core reference machine beside one other job.
 const std::vector<BulkPreset>& bulk_presets() {
     static const std::vector<BulkPreset> p = {
         {"heap", "heap", {}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
