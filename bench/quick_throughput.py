@@ -28,6 +28,7 @@ import json
 import math
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import time
@@ -74,6 +75,7 @@ def run_one(tabor, preset, overrides, seed, out):
            "--set", f"run.seed={seed}", "--set", "output.vtk=false", "--set", "scenario.figures=false"]
     for o in overrides:
         cmd += ["--set", o]
+    shutil.rmtree(out, ignore_errors=True)  # no summary of an earlier invocation is read as this run's
     t0 = time.monotonic()
     with open(str(out) + ".log", "w") as log:
         proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
