@@ -29,6 +29,7 @@ import math
 import os
 import pathlib
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -100,12 +101,11 @@ def value_of(summary, key):
 
 
 def mean_sd(xs):
+    """(count, mean, sample s.d.) of the values that are not None; NaN where undefined."""
     xs = [x for x in xs if x is not None]
-    if not xs:
-        return 0, math.nan, math.nan
-    m = sum(xs) / len(xs)
-    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else math.nan
-    return len(xs), m, sd
+    mean = statistics.fmean(xs) if xs else math.nan
+    sd = statistics.stdev(xs) if len(xs) > 1 else math.nan
+    return len(xs), mean, sd
 
 
 def main():

@@ -405,11 +405,7 @@ template <class Work>
 int campaign_exit_code(const char* cmd, const char* bad_input_prefix, Work&& work) {
     namespace tc = tabor::calibration;
     try {
-        work();
-        return 0;
-    } catch (const ConfigError& e) {
-        eprint("{}: {}\n", bad_input_prefix, e.what());
-        return 2;
+        return read_input(work, bad_input_prefix);
     } catch (const tc::InterruptedError& e) {
         eprint("tabor {}: {}\n", cmd, e.what());
         return 3;
