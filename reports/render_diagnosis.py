@@ -287,14 +287,16 @@ def section_costs(J, models):
     for mname, m in models:
         tot.update({k: v + (num(m.get(k)) or 0) for k, v in tot.items()})
         c = num(m.get("run_cpu_time_s"))
+        wr, wp = m.get("waves_run"), m.get("waves_planned")
+        waves = "" if wr is None else (f"{wr} of {wp}" + (" (the rest not run yet)" if dct(m.get("waves_not_run")) else ""))
         rows.append((mname, m.get("runs"), m.get("failed_runs"), cell(c, 5), cell(c / 3600 if c is not None else None, 4),
-                     cell(m.get("run_wall_time_s"), 5), m.get("design_points"), cell(m.get("wall_time_s_this_invocation"), 5)))
+                     cell(m.get("run_wall_time_s"), 5), m.get("design_points"), waves, cell(m.get("wall_time_s_this_invocation"), 5)))
     cpu = tot["run_cpu_time_s"]
     rows.append(("total", int(tot["runs"]), int(tot["failed_runs"]), cell(cpu, 5), cell(cpu / 3600, 4), "",
-                 int(tot["design_points"]), ""))
+                 int(tot["design_points"]), "", ""))
     wt = num(J.get("wall_time_s_this_invocation"))
     head = ["model", "runs", "failed runs", "run CPU time [s]", "CPU-hours", "run wall time [s]", "design points",
-            "wall time this invocation [s]"]
+            "refocusing waves", "wall time this invocation [s]"]
     return ("<h2>Costs</h2>" + table(head, rows) +
             f"<p>This invocation of <code>tabor diagnose</code> took {esc(fmt(wt, 5))} s"
             f"{' (' + esc(fmt(wt / 3600, 3)) + ' h)' if wt is not None else ''}; the runs are cached in "

@@ -226,7 +226,15 @@ public:
         for (int wave = 0; wave <= c_.design.waves; ++wave) {
             std::vector<std::vector<std::vector<std::size_t>>> index;
             const std::size_t cached_before = stats_.cached, ran_before = stats_.ran;
-            const std::vector<RunRecord> records = run_wave(wave, index);
+            std::vector<RunRecord> records;
+            try {
+                records = run_wave(wave, index);
+            } catch (const RunsUnavailableError& e) {
+                if (wave == 0) throw;
+                result["waves_not_run"] = {{"from_wave", wave}, {"waves_planned", c_.design.waves}, {"reason", e.what()}};
+                write_text_file_atomic(opt_.out_dir / "calibration.json", result.dump(1) + "\n");
+                break;
+            }
             const Analysis an = analyse(index, records);
             waves_.push_back({{"wave", wave},
                               {"design_points", points_.size()},

@@ -79,6 +79,13 @@ Observable read_observable(const TableReader& t, const std::set<std::string>& pr
     return o;
 }
 
+/// An integer key in [lo, hi] (fallback when absent).
+int count_in(const TableReader& t, const char* key, int fallback, int lo, int hi) {
+    const std::int64_t v = t.integer(key, fallback);
+    if (v < lo || v > hi) t.fail(key, fmt::format("an integer in [{}, {}]", lo, hi), std::to_string(v));
+    return static_cast<int>(v);
+}
+
 Effect read_effect(const TableReader& t, const std::set<std::string>& presets) {
     Effect e;
     e.name = t.string("name");
@@ -109,16 +116,13 @@ Effect read_effect(const TableReader& t, const std::set<std::string>& presets) {
     }
     if (e.sets.empty() && e.parameters.empty() && e.readouts.empty())
         t.fail("sets", "switches, parameters or readouts: something the effect changes", "none");
+    e.waves = count_in(t, "waves", -1, -1, 100);
+    e.points_per_wave = count_in(t, "points_per_wave", -1, -1, 100000);
+    if (e.points_per_wave == 0) t.fail("points_per_wave", "an integer >= 1 (or -1: the [diagnosis] setting)", "0");
     t.finish();
     return e;
 }
 
-/// An integer key in [lo, hi] (fallback when absent).
-int count_in(const TableReader& t, const char* key, int fallback, int lo, int hi) {
-    const std::int64_t v = t.integer(key, fallback);
-    if (v < lo || v > hi) t.fail(key, fmt::format("an integer in [{}, {}]", lo, hi), std::to_string(v));
-    return static_cast<int>(v);
-}
 
 /// A seed key: an integer >= 0 (fallback 1).
 std::uint64_t seed_in(const TableReader& t, const char* key) {
@@ -134,6 +138,9 @@ DiagnosisSettings read_diagnosis(const TableReader& t, const DesignOptions& desi
     d.points_per_extra_parameter = count("points_per_extra_parameter", d.points_per_extra_parameter, 0, 100000);
     d.waves = count("waves", design.waves, 0, 100);
     d.points_per_wave = count("points_per_wave", design.points_per_wave, 1, 100000);
+    d.refocus_when_empty = t.choice("refocus_when_empty", {"union", "least_conflict"}, std::string("least_conflict")) == "union"
+                               ? DesignOptions::WhenEmpty::union_of_sets
+                               : DesignOptions::WhenEmpty::least_conflict;
     d.noise_seed = seed_in(t, "noise_seed");
     d.min_score_gain = t.in_range("min_score_gain_nats", 0.0, false, INFINITY, true, d.min_score_gain);
     t.finish();
@@ -178,8 +185,9 @@ Campaign extend(const Campaign& base, const Effect& effect) {
         if (it != effect.readouts.end()) o.readout = it->second;
     }
     c.design.initial_points = base.diagnosis.initial_points + base.diagnosis.points_per_extra_parameter * static_cast<int>(effect.parameters.size());
-    c.design.waves = base.diagnosis.waves;
-    c.design.points_per_wave = base.diagnosis.points_per_wave;
+    c.design.waves = effect.waves >= 0 ? effect.waves : base.diagnosis.waves;
+    c.design.points_per_wave = effect.points_per_wave >= 1 ? effect.points_per_wave : base.diagnosis.points_per_wave;
+    c.design.refocus_when_empty = base.diagnosis.refocus_when_empty;
     c.effects.clear();
     c.selfcheck.clear();
     return c;

@@ -177,6 +177,9 @@ TEST(Diagnose, BadEffectsAndSelfcheckInputIsRefusedWithFileLineAndKey) {
         {"truth_out_of_range", "truth = { x = 0.5 }", "truth = { x = 1.5 }", "range"},
         {"unknown_effect", "effect = \"offset\"", "effect = \"offsett\"", "[[effects]]"},
         {"effect_named_none", "name = \"switch_only\"", "name = \"none\"", "not \"none\""},
+        {"effect_waves_below_minus_one", "name = \"switch_only\"", "name = \"switch_only\"\nwaves = -2", "waves"},
+        {"effect_wave_of_no_points", "name = \"switch_only\"", "name = \"switch_only\"\npoints_per_wave = 0", "points_per_wave"},
+        {"unknown_refocus_rule", "points_per_extra_parameter = 8\n", "points_per_extra_parameter = 8\nrefocus_when_empty = \"nearest\"\n", "refocus_when_empty"},
         {"negative_threshold", "points_per_extra_parameter = 8\n", "points_per_extra_parameter = 8\nmin_score_gain_nats = -1\n", "min_score_gain_nats"},
     };
     for (const Bad& b : bad) {
@@ -256,6 +259,71 @@ TEST(Diagnose, AnalyticGapIsLocatedAndTheRightEffectRankedFirst) {
     const nlohmann::json n = tc::diagnose(c, o);
     EXPECT_FALSE(n["where"]["gap"].get<bool>());
     EXPECT_TRUE(n["verdict"]["needed"].empty());
+    fs::remove_all(out);
+}
+
+// An effect's own refocusing wave, on the analytic simulator with the gap of the test above
+// (a = 0.4, b = 0.7, σ = 0.03). For "decoy" (a = u + 0.3 v) the joint implausibility (max rule)
+// is least, 5σ, at v = 0, u = 0.55; the candidates within one unit of it have |u − 0.7| ≤ 6σ and
+// u + 0.3 v − 0.4 ≤ 6σ, so u ∈ [0.52, 0.58]: the wave must go there (where the conflict is least),
+// not into the union of the single-observable sets (u ≤ 0.49 or u ≥ 0.61 at v = 0). Regenerated
+// from a cache without the wave's runs, the effect is reported from its first wave and says so.
+TEST(Diagnose, AnEffectsOwnWaveGoesWhereTheConflictIsLeastAndMayBeMissingFromTheCache) {
+    const fs::path out = temp_dir("effect_wave");
+    const std::vector<std::string> gap = {"observables.0.value=0.4", "observables.1.value=0.7"};
+    tc::Campaign c0 = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string(), gap);
+    tc::DiagnoseOptions o;
+    o.out_dir = out / "first";
+    o.cache_dir = out / "cache";
+    o.run = analytic();
+    o.progress = false;
+    o.only_effects = {"decoy"};
+    const nlohmann::json d0 = tc::diagnose(c0, o);
+    ASSERT_EQ(d0["effects"].size(), 1u);
+    EXPECT_EQ(d0["effects"][0]["waves_run"], 0);
+
+    std::vector<std::string> with_wave = gap;
+    with_wave.push_back("effects.1.waves=1");
+    with_wave.push_back("effects.1.points_per_wave=6");
+    const tc::Campaign c1 = tc::load_campaign(tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string(), with_wave);
+    EXPECT_EQ(c1.effects[1].waves, 1);
+    EXPECT_EQ(tc::extend(c1, c1.effects[1]).design.waves, 1);
+    EXPECT_EQ(tc::extend(c1, c1.effects[0]).design.waves, 0);  // the others keep [diagnosis] waves
+    // read from the cache without the wave's runs: the first wave's result, and why
+    tc::DiagnoseOptions cached = o;
+    cached.out_dir = out / "cached";
+    cached.cached_only = true;
+    cached.run = [](const tc::RunRequest&, const fs::path&) -> tc::RunRecord { throw std::logic_error("a run was started"); };
+    const nlohmann::json dc = tc::diagnose(c1, cached);
+    ASSERT_EQ(dc["effects"].size(), 1u);
+    const auto& ec = dc["effects"][0];
+    EXPECT_EQ(ec["waves_planned"], 1);
+    EXPECT_EQ(ec["waves_run"], 0);
+    ASSERT_TRUE(ec["waves_not_run"].is_object());
+    EXPECT_EQ(ec["waves_not_run"]["from_wave"], 1);
+    EXPECT_DOUBLE_EQ(ec["misfit_after"].get<double>(), d0["effects"][0]["misfit_after"].get<double>());
+    // run: the wave's 6 points lie where the conflict is least
+    o.out_dir = out / "wave";
+    const nlohmann::json d1 = tc::diagnose(c1, o);
+    const auto& e1 = d1["effects"][0];
+    EXPECT_EQ(e1["waves_run"], 1);
+    EXPECT_TRUE(e1["waves_not_run"].is_null());
+    EXPECT_EQ(e1["design_points"], 16 + 6);
+    const nlohmann::json cal = nlohmann::json::parse(std::ifstream(out / "wave" / "effects" / "decoy" / "calibration.json"));
+    int in_wave = 0;
+    for (const auto& p : cal["design_points"])
+        if (p["wave"] == 1) {
+            ++in_wave;
+            const double u = p["parameters"]["x"].get<double>();
+            EXPECT_GT(u, 0.50) << p.dump();
+            EXPECT_LT(u, 0.60) << p.dump();
+        }
+    EXPECT_EQ(in_wave, 6);
+    // a wave's points are cached like the first's: read again from the cache, the same result
+    cached.out_dir = out / "cached_again";
+    const nlohmann::json da = tc::diagnose(c1, cached);
+    EXPECT_EQ(da["effects"][0]["waves_run"], 1);
+    EXPECT_DOUBLE_EQ(da["effects"][0]["score_gain"].get<double>(), e1["score_gain"].get<double>());
     fs::remove_all(out);
 }
 

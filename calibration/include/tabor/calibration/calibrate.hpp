@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,15 @@
 #include "tabor/calibration/runner.hpp"
 
 namespace tabor::calibration {
+
+/// Thrown by an executor that cannot give a wave's runs (a reader that runs nothing, e.g. the
+/// diagnosis regenerated from a cache). In the first wave it ends the campaign; in a later
+/// wave the campaign ends with the waves before it, and calibration.json says so
+/// (`waves_not_run`): a refocusing wave that has not run yet leaves the earlier result standing.
+class RunsUnavailableError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 struct CalibrateOptions {
     std::filesystem::path out_dir = "out/calibration";

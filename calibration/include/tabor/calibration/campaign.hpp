@@ -54,6 +54,8 @@ struct Effect {
     std::map<std::string, std::vector<std::string>> sets;  ///< preset name → key=value switches
     std::vector<Parameter> parameters;
     std::map<std::string, std::string> readouts;
+    /// Refocusing waves of its re-calibration and points per wave; -1: those of [diagnosis].
+    int waves = -1, points_per_wave = -1;
 };
 
 /// A case of the self-check (selfcheck.hpp): synthetic measurements from the presets with one
@@ -62,21 +64,6 @@ struct Effect {
 struct SelfcheckCase {
     std::string effect;
     std::map<std::string, double> truth;
-};
-
-/// How the diagnosis re-calibrates each effect: the design of an extended model gets
-/// initial_points + points_per_extra_parameter × (its extra parameters) Sobol points, then the
-/// waves of the campaign's design.
-struct DiagnosisSettings {
-    int initial_points = 16;
-    int points_per_extra_parameter = 8;
-    int waves = 0;
-    int points_per_wave = 8;
-    std::uint64_t noise_seed = 1;  ///< the self-check's measurement noise
-    /// An effect helps when its score gain (the log pseudo-Bayes factor against the base model,
-    /// nats) exceeds this: 3 is "strong" evidence on Kass & Raftery's scale (JASA 90 (1995) 773:
-    /// 2 ln B > 6), a factor e³ ≈ 20 in held-out predictive density (docs/diagnosis.md).
-    double min_score_gain = 3.0;
 };
 
 struct DesignOptions {
@@ -92,6 +79,24 @@ struct DesignOptions {
     /// refine the conflict where it is least, for the gap diagnosis).
     enum class WhenEmpty { union_of_sets, least_conflict } refocus_when_empty = WhenEmpty::union_of_sets;
 };
+
+/// How the diagnosis re-calibrates each effect: the design of an extended model gets
+/// initial_points + points_per_extra_parameter × (its extra parameters) Sobol points, then
+/// `waves` refocusing waves of points_per_wave points (an effect may set its own), which go,
+/// while the joint set is empty, where the conflict is least: where the misfit is measured.
+struct DiagnosisSettings {
+    int initial_points = 16;
+    int points_per_extra_parameter = 8;
+    int waves = 0;
+    int points_per_wave = 8;
+    DesignOptions::WhenEmpty refocus_when_empty = DesignOptions::WhenEmpty::least_conflict;
+    std::uint64_t noise_seed = 1;  ///< the self-check's measurement noise
+    /// An effect helps when its score gain (the log pseudo-Bayes factor against the base model,
+    /// nats) exceeds this: 3 is "strong" evidence on Kass & Raftery's scale (JASA 90 (1995) 773:
+    /// 2 ln B > 6), a factor e³ ≈ 20 in held-out predictive density (docs/diagnosis.md).
+    double min_score_gain = 3.0;
+};
+
 
 struct RunSettings {
     std::filesystem::path cache_dir;  ///< empty: OUT/cache

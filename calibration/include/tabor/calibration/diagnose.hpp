@@ -81,10 +81,11 @@ struct DiagnoseOptions {
 /// OUT/base/calibration.json, OUT/effects/NAME/calibration.json. Returns diagnosis.json. Throws as
 /// calibrate() does, ConfigError for an unknown name in only_effects or a model whose runs the
 /// scenario reader refuses; with cached_only, NotCachedError when the base model's runs are not
-/// cached.
-class NotCachedError : public std::runtime_error {
+/// cached (an effect whose first wave is not cached is skipped; one whose later refocusing wave
+/// is not is reported from the waves before it).
+class NotCachedError : public RunsUnavailableError {
 public:
-    using std::runtime_error::runtime_error;
+    using RunsUnavailableError::RunsUnavailableError;
 };
 nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& options);
 
