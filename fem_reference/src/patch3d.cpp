@@ -38,80 +38,12 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include "patch3d_mesh.hpp"
+
 namespace tabor::fem {
 
-namespace {
-
 using namespace dealii;
-
-// Boundary ids of the block (lengths in units of the patch radius a: the patch edge is r = 1).
-constexpr types::boundary_id kTopFree = 1, kBottom = 2, kMantle = 3, kPatch = 4;
-constexpr types::manifold_id kCylinder = 1, kCore = 2;
-
-/// The coarse mesh in units of a: a 2-D disk of radius 1 (deal.II's 5-cell ball) surrounded by
-/// rings of 4 cells up to radius L (vertex radius: the outer rings are flat, so the mantle is a
-/// square), each ring's outer radius q times its inner one (q ≤ 2, so the cells stay near aspect
-/// 1.6), extruded downwards through the slices z = 0, −0.5, −1, −q, …, −L.
-/// The circle r = 1 on the top face is a line of the mesh at every level: the patch is exactly
-/// the set of top faces with centre r < 1.
-void make_coarse_block(Triangulation<3>& block, double L) {
-    const int n_rings = std::max(1, static_cast<int>(std::ceil(std::log2(L) - 1e-9)));
-    const double q = std::pow(L, 1.0 / n_rings);
-    std::vector<double> radii{1.0};
-    for (int k = 1; k <= n_rings; ++k) radii.push_back(k == n_rings ? L : radii.back() * q);
-
-    Triangulation<2> disk;
-    GridGenerator::hyper_ball(disk, Point<2>(), 1.0);  // outer vertices at 45°, 135°, ...
-    std::vector<Triangulation<2>> rings(n_rings);
-    std::vector<const Triangulation<2>*> parts{&disk};
-    const double c = std::cos(std::numbers::pi / 4), s = std::sin(std::numbers::pi / 4);
-    for (int k = 0; k < n_rings; ++k) {
-        GridGenerator::hyper_shell(rings[k], Point<2>(), radii[k], radii[k + 1], 4);  // vertices at 0°, 90°, ...
-        GridTools::transform([c, s](const Point<2>& p) { return Point<2>(c * p[0] - s * p[1], s * p[0] + c * p[1]); }, rings[k]);
-        parts.push_back(&rings[k]);
-    }
-    Triangulation<2> plane;
-    GridGenerator::merge_triangulations(parts, plane, 1e-10);
-
-    std::vector<double> slices{0.0, -0.5};
-    for (double r : radii) slices.push_back(-r);
-    std::vector<double> ascending(slices.rbegin(), slices.rend());
-    GridGenerator::extrude_triangulation(plane, ascending, block);
-
-    // Manifolds. Only the patch edge is curved: the faces and lines on the cylinder r = 1 follow it
-    // (cylindrical manifold, axis z); the core column r < 1 and the first ring 1 < r < q are a
-    // transfinite interpolation between that cylinder and their flat faces (as in deal.II's own
-    // balls); the outer rings are flat. So refinement changes the domain only at the patch edge
-    // (which it resolves): the far faces are a square prism (mantle: sides at L/√2 from the axis,
-    // corners at L) whatever the refinement, and the refined FE spaces stay nested there.
-    for (const auto& cell : block.active_cell_iterators()) {
-        const Point<3> x = cell->center();
-        cell->set_all_manifold_ids(std::hypot(x[0], x[1]) < q ? kCore : numbers::flat_manifold_id);
-    }
-    for (const auto& cell : block.active_cell_iterators()) {
-        const Point<3> x = cell->center();
-        if (std::hypot(x[0], x[1]) > q) cell->set_all_manifold_ids(numbers::flat_manifold_id);
-    }
-    for (const auto& cell : block.active_cell_iterators())
-        for (const auto f : cell->face_indices()) {
-            bool on_edge_cylinder = true;
-            for (const auto v : cell->face(f)->vertex_indices()) {
-                const Point<3>& y = cell->face(f)->vertex(v);
-                on_edge_cylinder = on_edge_cylinder && std::fabs(std::hypot(y[0], y[1]) - 1.0) < 1e-9;
-            }
-            if (on_edge_cylinder) cell->face(f)->set_all_manifold_ids(kCylinder);
-        }
-    for (const auto& cell : block.active_cell_iterators())
-        for (const auto f : cell->face_indices()) {
-            if (!cell->face(f)->at_boundary()) continue;
-            const Point<3> x = cell->face(f)->center();
-            if (std::fabs(x[2]) < 1e-9) cell->face(f)->set_boundary_id(std::hypot(x[0], x[1]) < 1.0 ? kPatch : kTopFree);
-            else if (std::fabs(x[2] + L) < 1e-9 * L) cell->face(f)->set_boundary_id(kBottom);
-            else cell->face(f)->set_boundary_id(kMantle);
-        }
-}
-
-}  // namespace
+using namespace detail;
 
 struct MpiSession::Impl {
     std::unique_ptr<Utilities::MPI::MPI_InitFinalize> init;
@@ -155,21 +87,8 @@ Patch3dResult solve_patch3d(const Patch3dProblem& P, PatchCommunicator which) {
     make_coarse_block(coarse, L);
     parallel::distributed::Triangulation<3> tria(comm);
     tria.copy_triangulation(coarse);
-    tria.set_manifold(kCylinder, CylindricalManifold<3>(2));
     TransfiniteInterpolationManifold<3> core;
-    core.initialize(tria);
-    tria.set_manifold(kCore, core);
-
-    tria.refine_global(P.global_refinements);
-    for (int e = 0; e < P.edge_refinements; ++e) {
-        for (const auto& cell : tria.active_cell_iterators()) {
-            if (!cell->is_locally_owned()) continue;
-            const Point<3> x = cell->center();
-            const double d = std::hypot(std::hypot(x[0], x[1]) - 1.0, x[2]);  // distance to the patch edge
-            if (d < P.edge_band * cell->diameter()) cell->set_refine_flag();
-        }
-        tria.execute_coarsening_and_refinement();
-    }
+    detail::refine_block(tria, core, P);
 
     const FESystem<3> fe(FE_Q<3>(P.degree), 3);
     // The mapping follows the manifolds (degree ≥ 2): with a Q1 mapping a coarse cell next to a

@@ -11,7 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "tabor/fem/partial_slip.hpp"
 
 #include "tabor/laws/contact_laws.hpp"
 
@@ -26,6 +31,27 @@ namespace tf = tabor::fem;
 // −2.8 points), so a mesh that lost a level of resolution fails.
 constexpr double kNormalBound = 0.145;
 constexpr double kTangentialBound = 0.125;
+
+// Partial slip on the small mesh: L/a = 8, Q1, 2 patch refinements (89 patch nodes, cells ≈ a/4
+// on the patch, 10665 dofs), P = 10 mN, μ_f = 0.5, cycles at Q*/μP = 0.2, 0.4, 0.6, 0.8, 0.95 with
+// 8 steps a branch. Measured there (docs/fem_reference.md, "Partial slip"; tabor_partial_slip_study
+// 8 2 2 8), and the bounds:
+//  - no-slip stiffness k_FEM/(8Ga/(2−ν)) − 1 = +22.6 % (block c·a/L ≈ 13 % at L/a = 8, and Q1):
+//    bound (0, 24 %).
+//  - δ(Q*) × k_FEM/k_closed against Cattaneo–Mindlin: +1.9 … +8.7 % (largest at 0.95): bound 10 %.
+//    One patch level coarser gives up to +13.8 %, so a lost level fails.
+//  - c/a from the stick set's nodal area: within 0.075 of (1 − x)^{1/3} (the stick set moves by
+//    rings of nodes a/4 apart): bound 0.10.
+//  - loop area × k_FEM/k_closed against Mindlin–Deresiewicz, only where the slip annulus a − c
+//    spans two cells or more (x ≥ 0.6): +38.4, +22.5, +21.9 %: bound 42 %. At x = 0.2 and 0.4 the
+//    annulus (0.07a, 0.16a) lies within one ring of cells and the loss is off by +212 % and +65 %:
+//    not checked here (the finer meshes of `tabor verify` show it converging).
+//  - loop area (trapezoids, 8 steps) against the frictional work Σ f Δs: −1.2 … −2.7 %: bound 3.5 %.
+//  - discrete normal force P_h/P − 1 = 3.3e-4: bound 1e-3.
+constexpr int kSlipTestLevel = 2;
+constexpr double kSlipTestBlock = 8.0;
+constexpr double kSlipTestStiffness = 0.24, kSlipTestNormalForce = 1e-3, kSlipTestDisplacement = 0.10, kSlipTestStickRadius = 0.10,
+                 kSlipTestDissipation = 0.42, kSlipTestWorkBalance = 0.035, kSlipTestResolvedAmplitude = 0.6;
 
 namespace {
 
@@ -114,6 +140,180 @@ TEST(FemPatch3dMpi, SameAnswerOnAllRanksAndOnOneRank) {
         EXPECT_EQ(all.n_dofs, one.n_dofs);
         EXPECT_NEAR(all.stiffness_n_m / one.stiffness_n_m, 1.0, 1e-8);
     }
+}
+
+// ---- Cattaneo–Mindlin partial slip (tabor/fem/partial_slip.hpp) ---------------------------------
+//
+// References: Johnson, Contact Mechanics (1985) §7.2 (Cattaneo–Mindlin: c = a(1 − Q/μP)^{1/3},
+// δ = 3μP/(16G1*a)[1 − (1 − Q/μP)^{2/3}]) and §7.3 (Mindlin & Deresiewicz 1953: the loop and its
+// area); one body on a rigid indenter, G1* = G/(2 − ν).
+
+namespace {
+
+tf::Patch3dProblem slip_problem(int patch_refinements, double block) {
+    tf::Patch3dProblem p;
+    p.youngs_modulus_pa = 3.4e9;
+    p.poisson_ratio = 0.35;
+    p.radius_m = 1e-5;
+    p.displacement_m = 1e-8;
+    p.load = tf::PatchLoad::tangential;
+    p.block_size_over_radius = block;
+    p.patch_refinements = patch_refinements;
+    p.edge_refinements = 0;
+    return p;
+}
+
+tf::PartialSlipLoading slip_loading(std::vector<double> amplitudes, int steps) {
+    tf::PartialSlipLoading l;
+    l.normal_force_n = 1e-2;
+    l.friction_coefficient = 0.5;
+    l.amplitudes_over_mu_p = std::move(amplitudes);
+    l.steps_per_branch = steps;
+    return l;
+}
+
+}  // namespace
+
+TEST(FemPartialSlip, ClosedForms) {
+    const double muP = 2.0, G1 = 3.0, a = 0.5;
+    // c(0) = a; c(1) = 0
+    EXPECT_DOUBLE_EQ(tf::cattaneo_mindlin_stick_radius(a, 0.0), a);
+    EXPECT_NEAR(tf::cattaneo_mindlin_stick_radius(a, 1.0), 0.0, 1e-15);
+    // the slope at Q = 0 is the no-slip compliance 1/(8 G1* a): δ(x) ≈ x μP/(8G1* a)
+    const double x = 1e-7;
+    EXPECT_NEAR(tf::cattaneo_mindlin_displacement(muP, G1, a, x) / (x * muP / (8.0 * G1 * a)), 1.0, 1e-6);
+    // 8 G1* a is the one-body no-slip stiffness patch_tangential_stiffness, 8Ga/(2 − ν)
+    EXPECT_NEAR(8.0 * tf::one_body_tangential_modulus(3.4e9, 0.35) * 1e-5, tf::patch_tangential_stiffness(3.4e9, 0.35, 1e-5), 1e-9);
+    // the MD unloading branch runs from (Q*, δ*) to (−Q*, −δ*)
+    const double xs = 0.7, ds = tf::cattaneo_mindlin_displacement(muP, G1, a, xs);
+    EXPECT_NEAR(tf::mindlin_deresiewicz_unloading_displacement(muP, G1, a, xs, xs), ds, 1e-15);
+    EXPECT_NEAR(tf::mindlin_deresiewicz_unloading_displacement(muP, G1, a, xs, -xs), -ds, 1e-15);
+    // W is the area between the two branches: midpoint rule with 1e5 intervals (error ~1e-9)
+    for (double amp : {0.1, 0.5, 0.95}) {
+        const int n = 100000;
+        double area = 0.0;
+        for (int k = 0; k < n; ++k) {
+            const double q = -amp + (k + 0.5) * 2.0 * amp / n;
+            area += (tf::mindlin_deresiewicz_unloading_displacement(muP, G1, a, amp, q) + tf::mindlin_deresiewicz_unloading_displacement(muP, G1, a, amp, -q)) *
+                    (2.0 * amp * muP / n);
+        }
+        EXPECT_NEAR(area / tf::mindlin_deresiewicz_dissipation(muP, G1, a, amp), 1.0, 1e-6) << amp;
+    }
+    // small amplitudes: W → Q*³/(36 G1* a μP); gross slip: W = (3/20) μ²P²/(G1* a)
+    EXPECT_NEAR(tf::mindlin_deresiewicz_dissipation(muP, G1, a, 1e-3) / (std::pow(1e-3 * muP, 3) / (36.0 * G1 * a * muP)), 1.0, 2e-3);
+    EXPECT_NEAR(tf::mindlin_deresiewicz_dissipation(muP, G1, a, 1.0), 0.15 * muP * muP / (G1 * a), 1e-14);
+}
+
+TEST(FemPartialSlip, IndependentSpringsHaveTheElasticPlasticLoop) {
+    // A hand-made condensed model with a diagonal compliance: each node is a spring k_i = 1/C_ii
+    // with the Coulomb limit F_i = μ p0 w_i, independent of the others. Virgin loading: Q(δ) =
+    // Σ min(k_i δ, F_i); a cycle ±δ* of one elastic–perfectly-plastic spring dissipates
+    // 4 F_i (δ* − F_i/k_i) where k_i δ* > F_i, else nothing: exact for the frictional work
+    // (the slip force is F_i throughout), and the active set must find it.
+    tf::PatchCompliance m;
+    m.radius_m = 1.0;
+    const std::vector<double> k = {1.0, 2.0, 4.0, 8.0}, w = {0.1, 0.3, 0.2, 0.4};
+    const std::size_t n = k.size();
+    m.compliance_m_per_n.assign(n * n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        m.x_m.push_back(0.1 * i);
+        m.y_m.push_back(0.0);
+        m.area_m2.push_back(1.0);
+        m.hertz_weight_m2.push_back(w[i]);
+        m.compliance_m_per_n[i * n + i] = 1.0 / k[i];
+    }
+    tf::PartialSlipLoading l;
+    l.normal_force_n = 2.0 * std::numbers::pi / 3.0;  // p0 = 3P/(2π a²) = 1
+    l.friction_coefficient = 1.0;                     // F_i = w_i; μP_h = Σ w = 1
+    l.amplitudes_over_mu_p = {0.6, 0.9};
+    l.steps_per_branch = 7;
+    const tf::PartialSlipResult r = tf::run_partial_slip(m, l, 1.0, 0.25);
+    EXPECT_NEAR(r.mu_p_n, 1.0, 1e-12);
+    EXPECT_NEAR(r.no_slip_stiffness_n_m, 15.0, 1e-12);
+    for (const auto& c : r.cycles) {
+        // δ* from Q* = Σ min(k_i δ*, F_i), by bisection
+        double lo = 0.0, hi = 10.0;
+        for (int it = 0; it < 200; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            double q = 0.0;
+            for (std::size_t i = 0; i < n; ++i) q += std::min(k[i] * mid, w[i]);
+            (q < c.amplitude_n ? lo : hi) = mid;
+        }
+        const double ds = 0.5 * (lo + hi);
+        double W = 0.0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (k[i] * ds > w[i]) W += 4.0 * w[i] * (ds - w[i] / k[i]);
+        EXPECT_NEAR(c.displacement_at_amplitude_m, ds, 1e-12 * ds);
+        EXPECT_NEAR(c.frictional_work_j, W, 1e-12);
+        EXPECT_NEAR(c.closure_error_m, 0.0, 1e-12);
+    }
+}
+
+TEST(FemPartialSlip, RejectsEdgeRefinementAndQ2) {
+    auto p = slip_problem(1, 8.0);
+    p.edge_refinements = 1;
+    EXPECT_THROW(tf::compute_patch_compliance(p, tf::PatchCommunicator::self), std::invalid_argument);
+    p.edge_refinements = 0;
+    p.degree = 2;
+    EXPECT_THROW(tf::compute_patch_compliance(p, tf::PatchCommunicator::self), std::invalid_argument);
+    auto l = slip_loading({0.5, 0.4}, 4);  // not increasing
+    tf::PatchCompliance m;
+    m.radius_m = 1.0;
+    m.x_m = m.y_m = m.area_m2 = m.hertz_weight_m2 = {1.0};
+    m.compliance_m_per_n = {1.0};
+    EXPECT_THROW(tf::run_partial_slip(m, l, 1.0, 0.25), std::invalid_argument);
+    l.amplitudes_over_mu_p = {1.0};  // gross slip
+    EXPECT_THROW(tf::run_partial_slip(m, l, 1.0, 0.25), std::invalid_argument);
+}
+
+TEST(FemPartialSlip, CondensedNoSlipStiffnessIsTheDirectSolve) {
+    // all nodes stick: 1ᵀC⁻¹1 of the condensed model is the tangential "mixed" solve of
+    // solve_patch3d on the same mesh (u_x = δ on the patch, u_y, u_z free), to the CG tolerance
+    const auto p = slip_problem(1, 8.0);
+    const tf::PatchCompliance m = tf::compute_patch_compliance(p, tf::PatchCommunicator::self);
+    const tf::PartialSlipResult r = tf::run_partial_slip(m, slip_loading({0.5}, 2), p.youngs_modulus_pa, p.poisson_ratio);
+    const tf::Patch3dResult d = tf::solve_patch3d(p, tf::PatchCommunicator::self);
+    EXPECT_EQ(m.n_dofs, d.n_dofs);
+    EXPECT_NEAR(r.no_slip_stiffness_n_m / d.stiffness_n_m, 1.0, 1e-7);
+}
+
+TEST(FemPartialSlip, SmallMeshAgainstCattaneoMindlin) {
+    const auto p = slip_problem(kSlipTestLevel, kSlipTestBlock);
+    const tf::PatchCompliance m = tf::compute_patch_compliance(p, tf::PatchCommunicator::self);
+    const tf::PartialSlipResult r = tf::run_partial_slip(m, slip_loading({0.2, 0.4, 0.6, 0.8, 0.95}, 8), p.youngs_modulus_pa, p.poisson_ratio);
+    const double scale = r.no_slip_stiffness_n_m / r.closed_form_stiffness_n_m;
+    EXPECT_GT(scale, 1.0);  // the finite block and Q1 are stiffer than the half-space
+    EXPECT_LT(scale - 1.0, kSlipTestStiffness);
+    EXPECT_NEAR(r.normal_force_over_p, 1.0, kSlipTestNormalForce);
+    for (const auto& c : r.cycles) {
+        EXPECT_NEAR(scale * c.displacement_at_amplitude_m / c.closed_form_displacement_m, 1.0, kSlipTestDisplacement) << c.amplitude_over_mu_p;
+        EXPECT_NEAR((c.stick_radius_at_amplitude_m - c.closed_form_stick_radius_m) / p.radius_m, 0.0, kSlipTestStickRadius) << c.amplitude_over_mu_p;
+        EXPECT_GT(c.loop_area_j, 0.0) << c.amplitude_over_mu_p;
+        EXPECT_NEAR(c.loop_area_j / c.frictional_work_j, 1.0, kSlipTestWorkBalance) << c.amplitude_over_mu_p;
+        if (c.amplitude_over_mu_p >= kSlipTestResolvedAmplitude) {
+            EXPECT_NEAR(scale * c.loop_area_j / c.closed_form_dissipation_j, 1.0, kSlipTestDissipation) << c.amplitude_over_mu_p;
+        }
+    }
+}
+
+TEST(FemPatch3dMpi, PartialSlipSameAnswerOnAllRanksAndOnOneRank) {
+    // the condensed model on the world communicator and on each rank alone: another partition and
+    // node order, the same matrix to the CG tolerance, hence the same history
+    const auto p = slip_problem(1, 8.0);
+    const auto l = slip_loading({0.5, 0.9}, 6);
+    const tf::PatchCompliance all = tf::compute_patch_compliance(p, tf::PatchCommunicator::world);
+    const tf::PatchCompliance one = tf::compute_patch_compliance(p, tf::PatchCommunicator::self);
+    EXPECT_EQ(all.n_ranks, tf::MpiSession::world_size());
+    ASSERT_EQ(all.size(), one.size());
+    const tf::PartialSlipResult ra = tf::run_partial_slip(all, l, p.youngs_modulus_pa, p.poisson_ratio);
+    const tf::PartialSlipResult ro = tf::run_partial_slip(one, l, p.youngs_modulus_pa, p.poisson_ratio);
+    EXPECT_NEAR(ra.no_slip_stiffness_n_m / ro.no_slip_stiffness_n_m, 1.0, 1e-8);
+    ASSERT_EQ(ra.points.size(), ro.points.size());
+    for (std::size_t i = 0; i < ra.points.size(); ++i) {
+        EXPECT_NEAR(ra.points[i].displacement_m, ro.points[i].displacement_m, 1e-8 * std::abs(ro.cycles.back().displacement_at_amplitude_m));
+        EXPECT_EQ(ra.points[i].stick_nodes, ro.points[i].stick_nodes);
+    }
+    for (std::size_t c = 0; c < ra.cycles.size(); ++c) EXPECT_NEAR(ra.cycles[c].loop_area_j / ro.cycles[c].loop_area_j, 1.0, 1e-7);
 }
 
 int main(int argc, char** argv) {

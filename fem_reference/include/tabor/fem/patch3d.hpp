@@ -81,8 +81,9 @@ struct Patch3dProblem {
     PatchCondition condition = PatchCondition::mixed;
     double block_size_over_radius = 16.0;  ///< L/a: block depth and the mantle's half-diagonal
     int global_refinements = 0;            ///< uniform refinements of the coarse mesh
+    int patch_refinements = 0;             ///< refinements of the cells within edge_band cell diameters of the patch disk (uniform on the patch)
     int edge_refinements = 3;              ///< refinements of the cells within edge_band cell diameters of the patch edge
-    double edge_band = 1.0;
+    double edge_band = 1.0;                ///< in cell diameters, for the patch and the edge refinements
     int degree = 1;                        ///< Q1 or Q2 (isoparametric mapping of the same degree)
     double cg_relative_tolerance = 1e-10;  ///< on the residual, relative to the right-hand side
     int cg_max_iterations = 5000;
