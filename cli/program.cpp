@@ -317,6 +317,46 @@ int cmd_contact(const ContactOptions& o) {
 }
 
 #ifdef TABOR_HAVE_FEM
+/// `tabor fem` with `[patch] load = "partial_slip"`: the block condensed onto its patch nodes, then
+/// the Cattaneo–Mindlin / Mindlin–Deresiewicz history (fem_reference/.../partial_slip.hpp).
+int cmd_fem_partial_slip(const tabor::fem::Patch3dRun& run, const std::string& file, const std::filesystem::path& dir, bool quiet, bool root) {
+    namespace tf = tabor::fem;
+    tf::PatchCompliance model;
+    tf::PartialSlipResult result;
+    try {
+        const auto& c = *run.partial_slip;
+        model = tf::compute_patch_compliance(c.model);
+        if (!quiet && root)
+            eprint("tabor fem: partial slip: {} patch nodes, {} dofs, {} CG solves ({} iterations each at most), {:.1f} s on {} rank(s)\n",
+                   model.size(), model.n_dofs, model.size(), model.cg_iterations_max, model.wall_time_s, model.n_ranks);
+        result = tf::run_partial_slip(model, c.loading, c.model.youngs_modulus_pa, c.model.poisson_ratio);
+        if (!quiet && root) {
+            eprint("tabor fem: no-slip k = {:.6e} N/m, closed form 8Ga/(2-nu) = {:.6e} N/m ({:+.3f} %)\n", result.no_slip_stiffness_n_m,
+                   result.closed_form_stiffness_n_m, 100.0 * (result.no_slip_stiffness_n_m / result.closed_form_stiffness_n_m - 1.0));
+            for (const auto& y : result.cycles)
+                eprint("tabor fem: Q*/muP = {:.3f}: delta = {:.4e} m (CM {:.4e}), c/a = {:.3f} (CM {:.3f}), W = {:.4e} J (MD {:.4e})\n",
+                       y.amplitude_over_mu_p, y.displacement_at_amplitude_m, y.closed_form_displacement_m,
+                       y.stick_radius_at_amplitude_m / c.model.radius_m, y.closed_form_stick_radius_m / c.model.radius_m, y.loop_area_j,
+                       y.closed_form_dissipation_j);
+        }
+    } catch (const std::invalid_argument& e) {
+        eprint("tabor: bad input: {}: {}\n", file, e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        eprint("tabor fem: the FEM solve failed, nothing written: {}\n", e.what());
+        return 1;
+    }
+    if (!root) return 0;
+    try {
+        tf::write_partial_slip_outputs(run, model, result, dir);
+    } catch (const std::exception& e) {
+        eprint("tabor fem: the outputs in {} could not be written: {}\n", dir.string(), e.what());
+        return 1;
+    }
+    if (!quiet) eprint("tabor fem: results in {}\n", (dir / "fem_summary.json").string());
+    return 0;
+}
+
 /// `tabor fem` with `[problem] kind = "bonded_patch_3d"`: the 3-D elastic block under a rigid patch
 /// (fem_reference/.../patch3d.hpp). Under mpirun every rank solves its part; rank 0 writes.
 int cmd_fem_patch3d(const std::string& file, const std::vector<std::string>& sets, const std::string& out, bool quiet) {
@@ -326,6 +366,7 @@ int cmd_fem_patch3d(const std::string& file, const std::vector<std::string>& set
     const tf::MpiSession mpi;
     const bool root = tf::MpiSession::world_rank() == 0;
     const std::filesystem::path dir = out.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(out);
+    if (run.partial_slip) return cmd_fem_partial_slip(run, file, dir, quiet, root);
     std::vector<tf::Patch3dResult> results;
     try {
         for (const auto& c : run.cases) {

@@ -208,7 +208,12 @@ PartialSlipResult run_partial_slip(const PatchCompliance& M, const PartialSlipLo
         for (int k = 1; k <= ld.steps_per_branch; ++k) step(Q_start + (Q_end - Q_start) * k / ld.steps_per_branch, cycle, branch);
     };
 
-    R.points.push_back({});  // the unloaded start
+    {
+        PartialSlipPoint start;  // the unloaded start: every node sticks
+        start.stick_radius_m = a;
+        start.stick_nodes = static_cast<int>(n);
+        R.points.push_back(start);
+    }
     for (std::size_t k = 0; k < ld.amplitudes_over_mu_p.size(); ++k) {
         const double x = ld.amplitudes_over_mu_p[k], Qs = x * R.mu_p_n;
         const int cycle = static_cast<int>(k);

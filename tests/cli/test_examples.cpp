@@ -85,8 +85,15 @@ TEST(Examples, FemPresets) {
     for (const fs::path& f : example_files("fem")) {
         const bool patch3d = tabor::test::read_text(f).find("bonded_patch_3d") != std::string::npos;
         if (patch3d) {
-            // the 3-D patch problem has no path and its own mesh keys: 2 edge levels (~15k dofs)
-            expect_runs({"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "mesh.edge_refinements=2"}, f.string());
+            // the 3-D patch problem has no path and its own mesh keys: 2 edge levels (~15k dofs);
+            // partial slip (no edge levels there): 1 patch level on an L/a = 8 block, 4 steps a branch
+            const bool slip = tabor::test::read_text(f).find("partial_slip") != std::string::npos;
+            if (slip)
+                expect_runs({"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "mesh.patch_refinements=1", "--set",
+                             "mesh.block_size_over_radius=8", "--set", "partial_slip.steps_per_branch=4"},
+                            f.string());
+            else
+                expect_runs({"fem", f.string(), "--quiet", "--out", (out / f.stem()).string(), "--set", "mesh.edge_refinements=2"}, f.string());
             EXPECT_TRUE(fs::exists(out / f.stem() / "fem_summary.json")) << f;
             ++n;
             continue;
