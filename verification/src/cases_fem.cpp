@@ -16,6 +16,8 @@
 
 #include <fmt/format.h>
 
+#include "tabor/dem/contact_force.hpp"
+#include "tabor/fem/partial_slip.hpp"
 #include "tabor/fem/solver.hpp"
 #include "tabor/verification/analytic.hpp"
 #include "tabor/verification/harness.hpp"
@@ -342,6 +344,250 @@ CaseResult fem_adaptive_mesh(bool quick) {
     return r;
 }
 
+// ---- Cattaneo–Mindlin partial slip on the 3-D block (fem_reference/.../partial_slip.hpp) -------
+
+/// PA6 (E = 3.4 GPa, ν = 0.35) under a rigid indenter, a = 10 µm, P = 10 mN, μ_f = 0.5; block
+/// L/a = 16, Q1, the patch refined `patch_refinements` times; cycles at Q*/μP = 0.2 … 0.95.
+struct SlipRun {
+    tf::PatchCompliance model;
+    tf::PartialSlipResult result;
+};
+constexpr double kSlipE = 3.4e9, kSlipNu = 0.35, kSlipRadius = 1e-5, kSlipP = 1e-2, kSlipMu = 0.5, kSlipL = 16.0;
+const std::vector<double> kSlipAmplitudes = {0.2, 0.4, 0.6, 0.8, 0.95};
+
+const SlipRun& cached_slip_run(int patch_refinements) {
+    // MPI (p4est, Trilinos): the session of run_verification (Case::needs_mpi)
+    static std::map<int, SlipRun> cache;
+    auto it = cache.find(patch_refinements);
+    if (it == cache.end()) {
+        tf::Patch3dProblem p;
+        p.youngs_modulus_pa = kSlipE;
+        p.poisson_ratio = kSlipNu;
+        p.radius_m = kSlipRadius;
+        p.load = tf::PatchLoad::tangential;
+        p.block_size_over_radius = kSlipL;
+        p.patch_refinements = patch_refinements;
+        p.edge_refinements = 0;
+        SlipRun r;
+        r.model = tf::compute_patch_compliance(p, tf::PatchCommunicator::self);
+        tf::PartialSlipLoading l;
+        l.normal_force_n = kSlipP;
+        l.friction_coefficient = kSlipMu;
+        l.amplitudes_over_mu_p = kSlipAmplitudes;
+        l.steps_per_branch = 16;
+        r.result = tf::run_partial_slip(r.model, l, kSlipE, kSlipNu);
+        it = cache.emplace(patch_refinements, std::move(r)).first;
+    }
+    return it->second;
+}
+
+/// The Tabor DEM's tangential law (tabor::dem::tangential_slot: Mindlin spring S_t = 8G*a capped
+/// at μN, no damping) driven quasi-statically through δ: 0 → δ* → −δ* → δ*; returns ∮Q dδ over
+/// the cycle (J). One body on a rigid wall: G* = G/(2 − ν).
+double dem_tangential_loop_area(double delta_amplitude_m, double normal_force_n, double mu, double g_star_pa, double a) {
+    tabor::dem::PairCoefficients c;
+    c.in.sliding_friction = mu;
+    c.in.normal = tabor::dem::NormalModel::hertz;
+    c.g_star_pa = g_star_pa;
+    c.tangential_damping_ratio = 0.0;
+    tabor::dem::ContactInput q;
+    q.normal = {0.0, 0.0, 1.0};
+    tabor::dem::ContactState h;
+    const int n = 2000;  // steps per quarter of the path
+    double delta = 0.0, area = 0.0, Q_prev = 0.0;
+    auto move_to = [&](double target, bool record) {
+        const double d0 = delta;
+        for (int k = 1; k <= n; ++k) {
+            const double next = d0 + (target - d0) * k / n;
+            q.v_rel_increment = {next - delta, 0.0, 0.0};  // over dt = 1 s
+            const tabor::Vec3 ft = tabor::dem::tangential_slot(c, q, h, a, 0.0, 0.0, normal_force_n, 1.0);
+            const double Q = -ft.x;  // the force that holds the contact at δ
+            if (record) area += 0.5 * (Q + Q_prev) * (next - delta);
+            Q_prev = Q;
+            delta = next;
+        }
+    };
+    move_to(delta_amplitude_m, false);
+    move_to(-delta_amplitude_m, true);
+    move_to(delta_amplitude_m, true);
+    return area;
+}
+
+/// The checks of one partial-slip run against the closed forms. The tolerances are the measured
+/// errors of the mesh study (docs/fem_reference.md, "Partial slip": tabor_partial_slip_study 16 1 3,
+/// L/a = 16, 16 steps a branch) plus a margin of about a quarter of what one patch level changes:
+///                               level 2 (quick)        level 3 (full)
+///   no-slip k / k_closed − 1    +14.35 %               +11.65 %     (block c·a/L ≈ 6.5 %, then Q1)
+///   δ(Q*) own stiffness         +1.5 … +6.3 %          +2.1 … +3.9 %
+///   c/a − (1 − x)^{1/3}         −0.010 … +0.075        +0.024 … +0.032   (cells a/4, a/8)
+///   W own stiffness, x ≥ 0.6    +16.2 … +30.7 %        +9.2 … +11.4 %
+///   loop area / Σ f Δs − 1      −4.2e-3 … −6.7e-3      −2.4e-3 … −5.7e-3 (trapezoids)
+/// "own stiffness": the FEM value × k_FEM/k_closed, which takes out the block's and Q1's excess
+/// stiffness (measured by the no-slip check itself) and leaves the partial-slip shape. W is not
+/// checked at x = 0.2, 0.4: the slip annulus (0.07a, 0.16a) is within about one cell there
+/// (level 3: +73 %, +23 %; reported in `cycles`).
+struct SlipTolerances {
+    double no_slip_stiffness = 0.0;  ///< k_FEM vs 8Ga/(2−ν), relative
+    double displacement = 0.0;       ///< δ(Q*) × k_FEM/k_closed vs Cattaneo–Mindlin, relative
+    double stick_radius = 0.0;       ///< c(Q*)/a vs (1 − x)^{1/3}, absolute in c/a
+    double dissipation = 0.0;        ///< loop area × k_FEM/k_closed vs Mindlin–Deresiewicz, relative, x ≥ 0.6
+    double work_balance = 0.0;       ///< loop area vs Σ f Δs, relative
+};
+constexpr int kSlipQuickLevel = 2, kSlipFullLevel = 3;
+constexpr SlipTolerances kSlipQuick{0.16, 0.075, 0.10, 0.35, 0.01};
+constexpr SlipTolerances kSlipFull{0.13, 0.05, 0.05, 0.13, 0.008};
+constexpr double kSlipResolvedAmplitude = 0.6;
+/// Convergence: the change of an error on the last refinement over the change on the one before
+/// (levels 1 → 2 → 3). First order in the cell size gives 0.5; measured 0.27 (no-slip k), 0.52
+/// (δ at 0.95), 0.41 (W at 0.95). Bound 0.75: a series that stops converging fails.
+constexpr double kSlipContraction = 0.75;
+
+CaseResult partial_slip_checks(const std::string& name, int level, const SlipTolerances& tol) {
+    CaseResult r;
+    const SlipRun& run = cached_slip_run(level);
+    const tf::PartialSlipResult& R = run.result;
+    const double k_fem = R.no_slip_stiffness_n_m, k_cf = R.closed_form_stiffness_n_m, scale = k_fem / k_cf;
+    r.checks.push_back(make_check(name, "no_slip_stiffness_n_m", k_fem, k_cf, tol.no_slip_stiffness,
+                                  "formula: Mindlin no-slip k_t = 8 G a/(2 - nu) (Johnson 1985 §7.2; one body)", 0.0,
+                                  fmt::format("1ᵀC⁻¹1 of the condensed block, L/a = {:g}, Q1, patch_refinements {}; the finite block and Q1 are stiffer",
+                                              kSlipL, level)));
+    nlohmann::json table = nlohmann::json::array();
+    Curve cd{name, "dissipation_per_cycle", "Q*/(mu P)", "W / (mu^2 P^2/(G1* a))", {"fem_own_stiffness", "mindlin_deresiewicz", "dem_same_Q", "dem_same_delta"},
+             {}, {{}, {}, {}, {}}};
+    const double G1 = R.one_body_modulus_pa, a = kSlipRadius, muP = R.mu_p_n;
+    const double wscale = muP * muP / (G1 * a);
+    for (const auto& c : R.cycles) {
+        const double x = c.amplitude_over_mu_p;
+        const std::string tag = fmt::format("{:g}", x);
+        r.checks.push_back(make_check(name, "displacement_at_q_" + tag + "_own_stiffness_m", scale * c.displacement_at_amplitude_m,
+                                      c.closed_form_displacement_m, tol.displacement,
+                                      "formula: Cattaneo-Mindlin delta = 3 mu P/(16 G1 a)[1 - (1 - Q/mu P)^(2/3)], G1 = G/(2 - nu) (Johnson 1985 §7.2)",
+                                      0.0, fmt::format("FEM δ × k_FEM/k_closed ({:.4f}); raw δ error {:+.2f} %", scale,
+                                                       100 * (c.displacement_at_amplitude_m / c.closed_form_displacement_m - 1))));
+        r.checks.push_back(make_check_on_scale(name, "stick_radius_at_q_" + tag + "_over_a", c.stick_radius_at_amplitude_m / a,
+                                               c.closed_form_stick_radius_m / a, 1.0, tol.stick_radius,
+                                               "formula: Cattaneo-Mindlin c = a (1 - Q/mu P)^(1/3) (Johnson 1985 §7.2)", 0.0,
+                                               "c = a sqrt(A_stick/A_patch) from the nodal areas of the stick set; error in c/a"));
+        if (x >= kSlipResolvedAmplitude)
+            r.checks.push_back(make_check(name, "dissipation_at_q_" + tag + "_own_stiffness_j", scale * c.loop_area_j, c.closed_form_dissipation_j,
+                                      tol.dissipation,
+                                      "formula: Mindlin-Deresiewicz W = 9 mu^2 P^2/(10 a G1)[1 - (1-x)^(5/3) - (5x/6)(1 + (1-x)^(2/3))] (1953; Johnson 1985 §7.3)",
+                                      0.0, fmt::format("loop area ∮Q dδ × k_FEM/k_closed; raw error {:+.2f} %", 100 * (c.loop_area_j / c.closed_form_dissipation_j - 1))));
+        r.checks.push_back(make_check(name, "loop_area_vs_frictional_work_at_q_" + tag + "_j", c.loop_area_j, c.frictional_work_j, tol.work_balance,
+                                      "solver: the frictional work Σ μ f_i |Δs_i| of the same cycle (energy balance of a closed loop)", 0.0,
+                                      "the loop area is trapezoidal in 16 steps per half cycle"));
+        // the DEM: the same Q history (amplitude Q*/k_t, elastic) and the same δ amplitude as the FEM's
+        const double k_dem = tabor::contact::tangential_contact_stiffness(a, G1);
+        const double w_dem_q = dem_tangential_loop_area(c.amplitude_n / k_dem, kSlipP, kSlipMu, G1, a);
+        const double w_dem_d = dem_tangential_loop_area(c.closed_form_displacement_m, kSlipP, kSlipMu, G1, a);
+        r.checks.push_back(make_check_on_scale(name, "dem_dissipation_same_q_at_q_" + tag + "_j", w_dem_q, 0.0, c.closed_form_dissipation_j, 1e-9,
+                                               "formula: a linear spring below its Coulomb cap stores and returns all its work: W = 0", 0.0,
+                                               "tabor::dem::tangential_slot driven 0 → Q*/k_t → −Q*/k_t → Q*/k_t; scale: W_MD"));
+        table.push_back({{"amplitude_over_mu_p", x},
+                         {"fem_delta_m", c.displacement_at_amplitude_m},
+                         {"fem_delta_own_stiffness_m", scale * c.displacement_at_amplitude_m},
+                         {"cm_delta_m", c.closed_form_displacement_m},
+                         {"fem_stick_radius_over_a", c.stick_radius_at_amplitude_m / a},
+                         {"cm_stick_radius_over_a", c.closed_form_stick_radius_m / a},
+                         {"fem_loop_area_j", c.loop_area_j},
+                         {"fem_loop_area_own_stiffness_j", scale * c.loop_area_j},
+                         {"fem_frictional_work_j", c.frictional_work_j},
+                         {"md_dissipation_j", c.closed_form_dissipation_j},
+                         {"dem_dissipation_same_q_j", w_dem_q},
+                         {"dem_dissipation_same_delta_j", w_dem_d},
+                         {"ratio_dem_same_q_over_md", w_dem_q / c.closed_form_dissipation_j},
+                         {"ratio_dem_same_delta_over_md", w_dem_d / c.closed_form_dissipation_j},
+                         {"ratio_fem_own_stiffness_over_md", scale * c.loop_area_j / c.closed_form_dissipation_j},
+                         {"closure_error_m", c.closure_error_m}});
+        cd.x.push_back(x);
+        cd.y[0].push_back(scale * c.loop_area_j / wscale);
+        cd.y[1].push_back(c.closed_form_dissipation_j / wscale);
+        cd.y[2].push_back(w_dem_q / wscale);
+        cd.y[3].push_back(w_dem_d / wscale);
+    }
+    // the Q–δ history of the largest cycle beside Mindlin–Deresiewicz (Q/μP, δ/δ_CM(μP))
+    Curve cl{name, "q_delta_loop", "Q/(mu P)", "delta 8 G1* a/(mu P)", {"fem_own_stiffness", "cattaneo_mindlin_md"}, {}, {{}, {}}};
+    const int last = static_cast<int>(R.cycles.size()) - 1;
+    const double xs = R.cycles.back().amplitude_over_mu_p;
+    for (const auto& pt : R.points) {
+        if (pt.cycle != last || pt.branch == 0) continue;
+        const double x = pt.tangential_force_n / muP;
+        const double ref = pt.branch == 1 ? tf::mindlin_deresiewicz_unloading_displacement(muP, G1, a, xs, x)
+                                          : -tf::mindlin_deresiewicz_unloading_displacement(muP, G1, a, xs, -x);
+        cl.x.push_back(x);
+        cl.y[0].push_back(scale * pt.displacement_m * k_cf / muP);
+        cl.y[1].push_back(ref * k_cf / muP);
+    }
+    r.curves.push_back(cd);
+    r.curves.push_back(cl);
+    r.extra["cycles"] = table;
+    r.extra["model"] = {{"patch_refinements", level},
+                        {"block_size_over_radius", kSlipL},
+                        {"patch_nodes", run.model.size()},
+                        {"dofs", run.model.n_dofs},
+                        {"cells", run.model.n_cells},
+                        {"cg_iterations_total", run.model.cg_iterations_total},
+                        {"cg_iterations_max", run.model.cg_iterations_max},
+                        {"compliance_wall_time_s", run.model.wall_time_s},
+                        {"history_time_s", R.history_time_s},
+                        {"active_set_iterations_total", R.active_set_iterations_total},
+                        {"normal_force_discrete_over_p", R.normal_force_over_p},
+                        {"no_slip_stiffness_relative_error", k_fem / k_cf - 1.0}};
+    return r;
+}
+
+CaseResult fem_partial_slip(bool quick) { return partial_slip_checks("fem_partial_slip", quick ? kSlipQuickLevel : kSlipFullLevel, quick ? kSlipQuick : kSlipFull); }
+
+/// Mesh convergence of the partial-slip quantities (patch_refinements 1, 2, 3): the change on the
+/// last refinement against the previous one.
+CaseResult fem_partial_slip_convergence(bool /*quick*/) {
+    CaseResult r;
+    const std::vector<int> levels = {1, 2, 3};
+    nlohmann::json table = nlohmann::json::array();
+    std::vector<double> h, k, d95, w95, c60, w20;  // errors per level (relative; c60 absolute in c/a)
+    for (int l : levels) {
+        const SlipRun& s = cached_slip_run(l);
+        const auto& R = s.result;
+        const double scale = R.no_slip_stiffness_n_m / R.closed_form_stiffness_n_m;
+        auto cyc = [&](double x) -> const tf::PartialSlipCycle& {
+            for (const auto& c : R.cycles)
+                if (std::abs(c.amplitude_over_mu_p - x) < 1e-12) return c;
+            return R.cycles.back();
+        };
+        h.push_back(s.model.smallest_cell_m);
+        k.push_back(R.no_slip_stiffness_n_m / R.closed_form_stiffness_n_m - 1.0);
+        d95.push_back(scale * cyc(0.95).displacement_at_amplitude_m / cyc(0.95).closed_form_displacement_m - 1.0);
+        w95.push_back(scale * cyc(0.95).loop_area_j / cyc(0.95).closed_form_dissipation_j - 1.0);
+        w20.push_back(scale * cyc(0.2).loop_area_j / cyc(0.2).closed_form_dissipation_j - 1.0);
+        c60.push_back(cyc(0.6).stick_radius_at_amplitude_m / kSlipRadius - cyc(0.6).closed_form_stick_radius_m / kSlipRadius);
+        table.push_back({{"patch_refinements", l}, {"patch_nodes", s.model.size()}, {"dofs", s.model.n_dofs}, {"smallest_cell_m", s.model.smallest_cell_m},
+                         {"no_slip_stiffness_error", k.back()}, {"delta_095_error_own_stiffness", d95.back()},
+                         {"dissipation_095_error_own_stiffness", w95.back()}, {"dissipation_020_error_own_stiffness", w20.back()},
+                         {"stick_radius_060_error_over_a", c60.back()}, {"compliance_wall_time_s", s.model.wall_time_s},
+                         {"cg_iterations_max", s.model.cg_iterations_max}});
+    }
+    // contraction: |e3 − e2| / |e2 − e1| for each series
+    auto contraction = [](const std::vector<double>& e) { return std::abs(e[2] - e[1]) / std::abs(e[1] - e[0]); };
+    const std::vector<std::pair<std::string, const std::vector<double>*>> series = {
+        {"no_slip_stiffness_error", &k}, {"delta_095_own_stiffness_error", &d95}, {"dissipation_095_own_stiffness_error", &w95}};
+    for (const auto& [label, e] : series)
+        r.checks.push_back(make_check_on_scale("fem_partial_slip_convergence", label + "_contraction", contraction(*e), 0.0, 1.0, kSlipContraction,
+                                               "solver: the same FEM on patch_refinements 1, 2, 3 (self-convergence, no independent reference)", 0.0,
+                                               fmt::format("|e3 − e2|/|e2 − e1| with e = {:+.4f}, {:+.4f}, {:+.4f}; first order in h gives 0.5",
+                                                           (*e)[0], (*e)[1], (*e)[2])));
+    // Richardson estimate of the limit (geometric series of the changes), reported only
+    for (const auto& [label, e] : series) {
+        const double q = contraction(*e);
+        r.extra["extrapolated"][label] = q < 1.0 ? (*e)[2] + ((*e)[2] - (*e)[1]) * q / (1.0 - q) : std::nan("");
+    }
+    r.extra["study"] = table;
+    Curve c{"fem_partial_slip_convergence", "errors_vs_cell", "smallest cell (m)", "relative error",
+            {"no_slip_stiffness", "delta_095_own_stiffness", "dissipation_095_own_stiffness", "dissipation_020_own_stiffness"}, h, {k, d95, w95, w20}};
+    c.log_x = true;
+    r.curves.push_back(c);
+    return r;
+}
+
 }  // namespace
 
 std::vector<Case> fem_cases() {
@@ -355,6 +601,10 @@ std::vector<Case> fem_cases() {
         {"fem_mesh_convergence", "deal.II FEM, μ = 1: pull-off under mesh refinement", false, fem_mesh_convergence},
         {"fem_adaptive_mesh", "deal.II FEM, μ = 1, adaptive refinement at the contact edge: its mesh study and the a-priori pull-off", false,
          fem_adaptive_mesh},
+        {"fem_partial_slip", "deal.II 3-D block, Cattaneo–Mindlin partial slip: δ(Q), c(Q), loss per cycle vs Mindlin–Deresiewicz; the DEM's capped spring",
+         true, fem_partial_slip, nullptr, true},
+        {"fem_partial_slip_convergence", "deal.II 3-D block, partial slip under patch refinement (1, 2, 3 levels)", false,
+         fem_partial_slip_convergence, nullptr, true},
     };
 }
 

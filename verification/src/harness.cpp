@@ -1,15 +1,20 @@
 #include "tabor/verification/harness.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "tabor/core/files.hpp"
+#ifdef TABOR_HAVE_FEM
+#include "tabor/fem/patch3d.hpp"
+#endif
 
 namespace tabor::verification {
 
@@ -81,6 +86,13 @@ int run_verification(const VerifyOptions& opt) {
             selected.push_back(found);
         }
     }
+#ifdef TABOR_HAVE_FEM
+    // One MPI session for the cases that need it, ended when this function returns: before the
+    // caller starts the report renderer (no fork inside MPI) and before static destruction (deal.II's
+    // vector pools must still exist when MPI_InitFinalize releases them).
+    std::optional<tabor::fem::MpiSession> mpi;
+    if (std::any_of(selected.begin(), selected.end(), [](const Case* c) { return c->needs_mpi; })) mpi.emplace();
+#endif
     nlohmann::json checks = nlohmann::json::array(), curves = nlohmann::json::array(), cases_json = nlohmann::json::array();
     int failed = 0, total = 0;
     std::filesystem::create_directories(opt.out_dir);
