@@ -561,7 +561,11 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
         eprint("  {}. {:28s} score gain {:+.3g} ± {:.2g}, misfit {:.3g} -> {:.3g}{}\n", e["rank"].get<int>(), e["name"].get<std::string>(),
                e["score_gain"].is_number() ? e["score_gain"].get<double>() : -INFINITY, e["score_gain_se"].is_number() ? e["score_gain_se"].get<double>() : NAN,
                e["misfit_before"].is_number() ? e["misfit_before"].get<double>() : NAN, e["misfit_after"].is_number() ? e["misfit_after"].get<double>() : NAN,
-               e["needed"].get<bool>() ? "  NEEDED" : "");
+               !e["needed"].get<bool>() ? std::string()
+               : e["needed_confirmed"].get<bool>()
+                   ? std::string("  NEEDED")
+                   : "  NEEDED, unconfirmed: emulators less sure than the measurement at the match (" + e["unsure_at_argmin"].dump() +
+                         "); a refocusing wave tests it");
     for (const auto& e : d["effects_failed"]) eprint("  {}: not evaluated: {}\n", e["name"].get<std::string>(), e["reason"].get<std::string>());
     for (const auto& e : d["effects_skipped"]) eprint("  {}: {}\n", e["name"].get<std::string>(), e["reason"].get<std::string>());
     eprint("tabor diagnose: results in {}\n", (opt.out_dir / "diagnosis.json").string());

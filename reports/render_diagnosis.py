@@ -192,7 +192,11 @@ def verdict(J, W, effects):
                                              f"{fmt(num(dct(p).get('min_implausibility')), 3)})" for p in conf) + "."
           if conf else " No pair of observables conflicts on its own: only all of them together do not match.")
     need = [str(n) for n in lst(V.get("needed"))]
+    unconf = {str(n) for n in lst(V.get("needed_unconfirmed"))}
     s += f" Effects needed: {', '.join(need)}." if need else " No candidate effect is needed by the criterion."
+    if unconf:
+        s += (f" Not confirmed: {', '.join(sorted(unconf))}, whose match lies where an emulator is less sure than the "
+              "measurement (a refocusing wave there tests it).")
     return "bad", s + top_text
 
 def section_where(W):
@@ -245,12 +249,14 @@ def section_effects(J, F, effects):
                                     f"{' (log)' if q.get('scale') == 'log' else ''}, at least misfit "
                                     f"{fmt(num(q.get('at_least_misfit')))}" for q in map(dct, lst(e.get("extra_parameters")))) or "–"
         out.append(table(["rank", "effect", "category", "description", "score gain ± se", "misfit before → after", "shrink",
-                          "gap closed", "penalty p_loo", "elpd_loo", "needed", "emulators trusted", "extra parameters"],
+                          "gap closed", "penalty p_loo", "elpd_loo", "needed", "unsure at the match", "emulators trusted",
+                          "extra parameters"],
                          [(e.get("rank"), e["name"], e.get("category"), e.get("description"),
                            N(f"{fmt(num(e.get('score_gain')), 3)} ± {fmt(num(e.get('score_gain_se')), 2)}"),
                            N(f"{fmt(num(e.get('misfit_before')), 4)} → {fmt(num(e.get('misfit_after')), 4)}"),
                            cell(e.get("shrink_fraction"), 2), e.get("gap_closed"), cell(e.get("penalty"), 3),
-                           cell(e.get("elpd_loo"), 4), e.get("needed"), e.get("emulators_trusted"), extra(e)) for e in effects],
+                           cell(e.get("elpd_loo"), 4), e.get("needed"), ", ".join(map(str, lst(e.get("unsure_at_argmin")))) or "–",
+                           e.get("emulators_trusted"), extra(e)) for e in effects],
                          [e.get("emulators_trusted") is False for e in effects]))
         out.append("<p class='meta'>Red rows: an effect whose emulators failed their leave-one-out validation.</p>")
     else:

@@ -241,14 +241,23 @@ nlohmann::json model_json(const Model& m, std::size_t base_parameters, const std
         extra.push_back({{"name", c.parameters[k].name}, {"min", c.parameters[k].scale.lo}, {"max", c.parameters[k].scale.hi},
                          {"scale", c.parameters[k].scale.log ? "log" : "linear"}, {"at_least_misfit", c.parameters[k].scale.to_value(at[k])}});
     nlohmann::json emulated = nlohmann::json::object();
+    // the observables whose emulator is less sure at the least misfit than the measurement is
+    // (emulator sd above the measurement's combined sd, or above half the width of an interval): a misfit
+    // reached there rests on the emulators' doubt, and only runs there (a refocusing wave) test it
+    nlohmann::json unsure = nlohmann::json::array();
     for (std::size_t j = 0; j < c.observables.size(); ++j) {
         const Prediction& p = m.fit.preds[j][m.eval.argmin];
-        emulated[c.observables[j].name] = {{"mean", p.mean}, {"sd", std::sqrt(std::max(0.0, p.variance))}, {"ruled_out", m.fit.ruled_out[j][m.eval.argmin] != 0}};
+        const double sd = std::sqrt(std::max(0.0, p.variance));
+        emulated[c.observables[j].name] = {{"mean", p.mean}, {"sd", sd}, {"ruled_out", m.fit.ruled_out[j][m.eval.argmin] != 0}};
+        const Measurement& z = c.observables[j].measurement;
+        const double scale = z.interval ? 0.5 * (z.upper - z.lower) : std::hypot(z.sd, z.discrepancy_sd);
+        if (std::isfinite(scale) && sd > scale) unsure.push_back(c.observables[j].name);
     }
     const nlohmann::json& runs = m.calibration.at("runs");
     return {{"misfit", finite_or_null(m.eval.misfit)},
             {"argmin", parameter_values_json(c, at)},
             {"emulated_at_argmin", emulated},
+            {"unsure_at_argmin", unsure},
             {"joint_empty", m.calibration.at("joint").at("empty")},
             {"emulators_trusted", m.calibration.at("emulators_trusted")},
             {"elpd_loo", finite_or_null(m.eval.elpd)},
@@ -422,6 +431,8 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
         const bool helps = gap && std::isfinite(g.gain) && g.gain > campaign.diagnosis.min_score_gain;
         j["helps"] = helps;
         j["needed"] = helps && m.eval.misfit <= kImplausibilityCutoff;
+        // needed, and not by the emulators' doubt alone at its match (unsure_at_argmin empty)
+        j["needed_confirmed"] = j["needed"].get<bool>() && j["unsure_at_argmin"].empty();
         j["wall_time_s_this_invocation"] = m.wall_time_s;
         effects.push_back(std::move(j));
     }
@@ -430,10 +441,11 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
         const double gb = b["score_gain"].is_number() ? b["score_gain"].get<double>() : -kInf;
         return ga > gb;
     });
-    nlohmann::json needed = nlohmann::json::array();
+    nlohmann::json needed = nlohmann::json::array(), unconfirmed = nlohmann::json::array();
     for (std::size_t r = 0; r < effects.size(); ++r) {
         effects[r]["rank"] = r + 1;
         if (effects[r]["needed"].get<bool>()) needed.push_back(effects[r]["name"]);
+        if (effects[r]["needed"].get<bool>() && !effects[r]["needed_confirmed"].get<bool>()) unconfirmed.push_back(effects[r]["name"]);
     }
 
     nlohmann::json d;
@@ -454,7 +466,8 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
         {"penalty", "p_loo: the sum over observables of the in-sample minus the held-out log predictive density (effective number of parameters)"},
         {"ranking", fmt::format("effects ranked by score_gain = elpd_loo(effect) - elpd_loo(base), the log pseudo-Bayes factor (nats); an "
                                 "effect helps when the base model has a gap and score_gain > {:g} ([diagnosis] min_score_gain_nats), and is "
-                                "needed when it helps and its model closes the gap (misfit <= cut-off); score_gain_se (the spread of the "
+                                "needed when it helps and its model closes the gap (misfit <= cut-off), unconfirmed while some "
+                                "emulator at its least misfit is less sure than the measurement (unsure_at_argmin); score_gain_se (the spread of the "
                                 "per-observable gains) is reported, not used", campaign.diagnosis.min_score_gain)},
         {"min_score_gain_nats", campaign.diagnosis.min_score_gain}};
     d["where"] = where_json(base);
@@ -464,7 +477,7 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
     d["effects"] = effects;
     d["effects_failed"] = failed;
     d["effects_skipped"] = skipped;
-    d["verdict"] = {{"gap", gap}, {"needed", needed}, {"top", effects.empty() ? nlohmann::json(nullptr) : effects[0]["name"]}};
+    d["verdict"] = {{"gap", gap}, {"needed", needed}, {"needed_unconfirmed", unconfirmed}, {"top", effects.empty() ? nlohmann::json(nullptr) : effects[0]["name"]}};
     d["wall_time_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     d["cache_dir"] = cache.string();
     std::filesystem::create_directories(opt.out_dir);

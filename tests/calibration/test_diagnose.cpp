@@ -224,6 +224,11 @@ TEST(Diagnose, AnalyticGapIsLocatedAndTheRightEffectRankedFirst) {
     EXPECT_EQ(d["verdict"]["needed"], nlohmann::json::array({"offset"}));
     const auto& top = d["effects"][0];
     EXPECT_TRUE(top["gap_closed"].get<bool>()) << top.dump();
+    // its emulators (of functions linear in u and v, from 16 points) are far surer at the match
+    // than σ = 0.03: the match is confirmed, not the emulators' doubt
+    EXPECT_TRUE(top["unsure_at_argmin"].empty()) << top["emulated_at_argmin"].dump();
+    EXPECT_TRUE(top["needed_confirmed"].get<bool>());
+    EXPECT_TRUE(d["verdict"]["needed_unconfirmed"].empty());
     EXPECT_GT(top["shrink_fraction"].get<double>(), 0.5);
     EXPECT_NEAR(top["extra_parameters"][0]["at_least_misfit"].get<double>(), 1.0, 0.25);
     for (const auto& e : d["effects"])
