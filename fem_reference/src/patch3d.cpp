@@ -141,19 +141,8 @@ Patch3dResult solve_patch3d(const Patch3dProblem& P, PatchCommunicator which) {
         if (!cell->is_locally_owned()) continue;
         smallest = std::min(smallest, cell->diameter());
         fv.reinit(cell);
-        Ke = 0;
+        elasticity_cell_matrix(fv, lambda, mu, Ke, eps, div);
         fe_rhs = 0;
-        for (unsigned q = 0; q < nq; ++q) {
-            for (unsigned i = 0; i < n; ++i) {
-                eps[i] = fv[disp].symmetric_gradient(i, q);
-                div[i] = fv[disp].divergence(i, q);
-            }
-            const double w = fv.JxW(q);
-            for (unsigned i = 0; i < n; ++i)
-                for (unsigned j = 0; j <= i; ++j) Ke(i, j) += (lambda * div[i] * div[j] + 2.0 * mu * (eps[i] * eps[j])) * w;
-        }
-        for (unsigned i = 0; i < n; ++i)
-            for (unsigned j = i + 1; j < n; ++j) Ke(i, j) = Ke(j, i);
         cell->get_dof_indices(idx);
         constraints.distribute_local_to_global(Ke, fe_rhs, idx, K, rhs);  // the patch displacement enters rhs
     }

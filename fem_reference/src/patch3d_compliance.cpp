@@ -82,8 +82,7 @@ PatchCompliance compute_patch_compliance(const Patch3dProblem& P, PatchCommunica
     const double lambda = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), mu = E / (2.0 * (1.0 + nu));
     const QGauss<3> quad(2);
     FEValues<3> fv(mapping, fe, quad, update_gradients | update_JxW_values);
-    const FEValuesExtractors::Vector disp(0);
-    const unsigned nc = fe.n_dofs_per_cell(), nq = quad.size();
+    const unsigned nc = fe.n_dofs_per_cell();
     FullMatrix<double> Ke(nc, nc);
     std::vector<types::global_dof_index> idx(nc);
     std::vector<SymmetricTensor<2, 3>> eps(nc);
@@ -93,18 +92,7 @@ PatchCompliance compute_patch_compliance(const Patch3dProblem& P, PatchCommunica
         if (!cell->is_locally_owned()) continue;
         smallest = std::min(smallest, cell->diameter());
         fv.reinit(cell);
-        Ke = 0;
-        for (unsigned q = 0; q < nq; ++q) {
-            for (unsigned i = 0; i < nc; ++i) {
-                eps[i] = fv[disp].symmetric_gradient(i, q);
-                div[i] = fv[disp].divergence(i, q);
-            }
-            const double w = fv.JxW(q);
-            for (unsigned i = 0; i < nc; ++i)
-                for (unsigned j = 0; j <= i; ++j) Ke(i, j) += (lambda * div[i] * div[j] + 2.0 * mu * (eps[i] * eps[j])) * w;
-        }
-        for (unsigned i = 0; i < nc; ++i)
-            for (unsigned j = i + 1; j < nc; ++j) Ke(i, j) = Ke(j, i);
+        elasticity_cell_matrix(fv, lambda, mu, Ke, eps, div);
         cell->get_dof_indices(idx);
         constraints.distribute_local_to_global(Ke, idx, K);
     }

@@ -8,7 +8,10 @@
 #include <numbers>
 #include <vector>
 
+#include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/distributed/tria.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
@@ -23,6 +26,27 @@ using namespace dealii;
 // Boundary ids of the block (lengths in units of the patch radius a: the patch edge is r = 1).
 constexpr types::boundary_id kTopFree = 1, kBottom = 2, kMantle = 3, kPatch = 4;
 constexpr types::manifold_id kCylinder = 1, kCore = 2;
+
+/// The cell stiffness of isotropic linear elasticity, Ke_ij = ∫ (λ div φ_i div φ_j +
+/// 2μ ε(φ_i):ε(φ_j)) dV, on the cell `fv` was reinitialised on (Lamé λ, μ); eps and div are
+/// scratch of the cell's dof count.
+inline void elasticity_cell_matrix(const FEValues<3>& fv, double lambda, double mu, FullMatrix<double>& Ke,
+                                   std::vector<SymmetricTensor<2, 3>>& eps, std::vector<double>& div) {
+    const FEValuesExtractors::Vector disp(0);
+    const unsigned n = Ke.m(), nq = fv.n_quadrature_points;
+    Ke = 0;
+    for (unsigned q = 0; q < nq; ++q) {
+        for (unsigned i = 0; i < n; ++i) {
+            eps[i] = fv[disp].symmetric_gradient(i, q);
+            div[i] = fv[disp].divergence(i, q);
+        }
+        const double w = fv.JxW(q);
+        for (unsigned i = 0; i < n; ++i)
+            for (unsigned j = 0; j <= i; ++j) Ke(i, j) += (lambda * div[i] * div[j] + 2.0 * mu * (eps[i] * eps[j])) * w;
+    }
+    for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = i + 1; j < n; ++j) Ke(i, j) = Ke(j, i);
+}
 
 /// The coarse mesh in units of a: a 2-D disk of radius 1 (deal.II's 5-cell ball) surrounded by
 /// rings of 4 cells up to radius L (vertex radius: the outer rings are flat, so the mantle is a
