@@ -373,9 +373,16 @@ int cmd_fem_patch3d(const std::string& file, const std::vector<std::string>& set
             results.push_back(tf::solve_patch3d(c));
             const auto& r = results.back();
             if (!quiet && root)
-                eprint("tabor fem: {} load: k = {:.6e} N/m, closed form {:.6e} N/m ({:+.3f} %), {} dofs, {} CG iterations, {:.1f} s\n",
-                       c.load == tf::PatchLoad::normal ? "normal" : "tangential", r.stiffness_n_m, r.closed_form_n_m, 100.0 * r.relative_error,
-                       r.n_dofs, r.cg_iterations, r.wall_time_s);
+            {
+                const char* load = c.load == tf::PatchLoad::normal ? "normal" : c.load == tf::PatchLoad::tangential ? "tangential" : "hertz";
+                eprint("tabor fem: {} load: k = {:.6e} N/m, closed form {:.6e} N/m ({:+.3f} %), patch force {:.6e} N, {} dofs, {}, {:.1f} s\n", load,
+                       r.stiffness_n_m, r.closed_form_n_m, 100.0 * r.relative_error, r.patch_force_n, r.n_dofs,
+                       c.solver == tf::PatchSolver::direct ? std::string("direct solve") : fmt::format("{} CG iterations", r.cg_iterations),
+                       r.wall_time_s);
+                if (c.load == tf::PatchLoad::hertz)
+                    eprint("tabor fem: hertz: int p r^2 dA/(P a^2) = {:.4f} (Hertz 0.4), smallest gap outside the patch {:+.4f} delta\n",
+                           r.second_moment_over_force_a2, r.min_gap_outside_over_delta);
+            }
         }
     } catch (const std::invalid_argument& e) {
         eprint("tabor: bad input: {}: {}\n", file, e.what());

@@ -34,6 +34,7 @@
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -72,12 +73,31 @@ MpiSession::~MpiSession() { delete impl_; }
 int MpiSession::world_rank() { return static_cast<int>(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)); }
 int MpiSession::world_size() { return static_cast<int>(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)); }
 
+namespace {
+
+/// The Hertz load's patch data in mesh units (a = 1): u_z = −δ (1 − r²/2), the surface −δ + r²/(2R)
+/// of a rigid sphere of radius R = a²/δ = 1/δ; u_x, u_y are not prescribed (frictionless).
+class HertzPatchDisplacement : public Function<3> {
+public:
+    explicit HertzPatchDisplacement(double delta) : Function<3>(3), delta_(delta) {}
+    double value(const Point<3>& p, const unsigned int component) const override {
+        return component == 2 ? -delta_ * (1.0 - 0.5 * (p[0] * p[0] + p[1] * p[1])) : 0.0;
+    }
+
+private:
+    double delta_;
+};
+
+}  // namespace
+
 Patch3dResult solve_patch3d(const Patch3dProblem& P, PatchCommunicator which) {
     if (!(P.youngs_modulus_pa > 0) || !(P.poisson_ratio > -1.0 && P.poisson_ratio < 0.5))
         throw std::invalid_argument("patch3d: E > 0 and -1 < nu < 0.5 (compressible: the displacement formulation locks at 0.5)");
     if (!(P.radius_m > 0) || !(P.displacement_m > 0)) throw std::invalid_argument("patch3d: radius and displacement > 0");
     if (!(P.block_size_over_radius >= 2.0)) throw std::invalid_argument("patch3d: block size >= 2 a");
     if (P.degree < 1 || P.degree > 2) throw std::invalid_argument("patch3d: degree 1 or 2");
+    if (P.load == PatchLoad::hertz && P.condition != PatchCondition::mixed)
+        throw std::invalid_argument("patch3d: the Hertz load is frictionless (condition mixed)");
     const auto t0 = std::chrono::steady_clock::now();
     const MPI_Comm comm = which == PatchCommunicator::world ? MPI_COMM_WORLD : MPI_COMM_SELF;
 
@@ -103,18 +123,24 @@ Patch3dResult solve_patch3d(const Patch3dProblem& P, PatchCommunicator which) {
     IndexSet relevant;
     DoFTools::extract_locally_relevant_dofs(dof, relevant);
 
-    const unsigned loaded = P.load == PatchLoad::normal ? 2 : 0;
+    const unsigned loaded = P.load == PatchLoad::tangential ? 0 : 2;
     std::vector<double> patch_u(3, 0.0);
-    patch_u[loaded] = P.load == PatchLoad::normal ? -delta : delta;
+    patch_u[loaded] = P.load == PatchLoad::tangential ? delta : -delta;
     ComponentMask patch_mask(3, P.condition == PatchCondition::bonded);
     patch_mask.set(loaded, true);
+    const Functions::ConstantFunction<3> rigid_patch(patch_u);
+    const HertzPatchDisplacement hertz_patch(delta);
+    const Function<3>& patch_data = P.load == PatchLoad::hertz ? static_cast<const Function<3>&>(hertz_patch) : rigid_patch;
 
+    // the fixed faces and the hanging nodes only: what the reaction's test field must respect
+    AffineConstraints<double> fixed;
+    fixed.reinit(relevant);
+    add_fixed_face_constraints(mapping, dof, fixed);
+    fixed.close();
     AffineConstraints<double> constraints;
     constraints.reinit(relevant);
-    DoFTools::make_hanging_node_constraints(dof, constraints);
-    VectorTools::interpolate_boundary_values(mapping, dof, kBottom, Functions::ZeroFunction<3>(3), constraints);
-    VectorTools::interpolate_boundary_values(mapping, dof, kMantle, Functions::ZeroFunction<3>(3), constraints);
-    VectorTools::interpolate_boundary_values(mapping, dof, kPatch, Functions::ConstantFunction<3>(patch_u), constraints, patch_mask);
+    add_fixed_face_constraints(mapping, dof, constraints);
+    VectorTools::interpolate_boundary_values(mapping, dof, kPatch, patch_data, constraints, patch_mask);
     constraints.close();
 
     DynamicSparsityPattern dsp(relevant);
@@ -150,23 +176,23 @@ Patch3dResult solve_patch3d(const Patch3dProblem& P, PatchCommunicator which) {
     rhs.compress(VectorOperation::add);
 
     const auto t1 = std::chrono::steady_clock::now();
-    TrilinosWrappers::PreconditionAMG amg;
-    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
-    std::vector<std::vector<bool>> modes;
-    DoFTools::extract_constant_modes(dof, ComponentMask(), modes);
-    amg_data.constant_modes = modes;
-    amg_data.elliptic = true;
-    amg_data.higher_order_elements = P.degree > 1;
-    amg_data.smoother_sweeps = 2;
-    amg_data.aggregation_threshold = 0.02;
-    amg.initialize(K, amg_data);
     SolverControl control(P.cg_max_iterations, P.cg_relative_tolerance * rhs.l2_norm());
-    SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
-    try {
-        cg.solve(K, x, rhs, amg);
-    } catch (const SolverControl::NoConvergence& e) {
-        throw std::runtime_error("patch3d: CG did not converge in " + std::to_string(e.last_step) + " iterations (residual " +
-                                 std::to_string(e.last_residual) + ")");
+    if (P.solver == PatchSolver::direct) {
+        // Amesos KLU: the whole matrix is gathered and factorised on one process
+        TrilinosWrappers::SolverDirect::AdditionalData direct_data(false, "Amesos_Klu");
+        SolverControl direct_control(1, 0.0);
+        TrilinosWrappers::SolverDirect direct(direct_control, direct_data);
+        direct.solve(K, x, rhs);
+    } else {
+        TrilinosWrappers::PreconditionAMG amg;
+        initialize_elasticity_amg(amg, K, dof, P.degree > 1);
+        SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+        try {
+            cg.solve(K, x, rhs, amg);
+        } catch (const SolverControl::NoConvergence& e) {
+            throw std::runtime_error("patch3d: CG did not converge in " + std::to_string(e.last_step) + " iterations (residual " +
+                                     std::to_string(e.last_residual) + ")");
+        }
     }
     constraints.distribute(x);
     const auto t2 = std::chrono::steady_clock::now();
@@ -186,6 +212,71 @@ Patch3dResult solve_patch3d(const Patch3dProblem& P, PatchCommunicator which) {
         }
     }
     W = Utilities::MPI::sum(W, comm);
+
+    // The patch reaction F = a(u, v) and, for the Hertz load, its second moment a(u, v2): v is the
+    // unit load direction and v2 = (x² + y²) times it at every dof not held by the fixed faces
+    // (hanging dofs interpolated from their masters), so both equal the patch's own nodal reactions
+    // paired with 1 and with the interpolant of r² (u is in equilibrium against the difference).
+    TrilinosWrappers::MPI::Vector v_owned(owned, comm), v2_owned(owned, comm);
+    {
+        const std::vector<Point<3>>& unit = fe.get_unit_support_points();
+        for (const auto& cell : dof.active_cell_iterators()) {
+            if (!cell->is_locally_owned()) continue;
+            cell->get_dof_indices(idx);
+            for (unsigned i = 0; i < n; ++i) {
+                if (fe.system_to_component_index(i).first != loaded) continue;
+                if (!owned.is_element(idx[i]) || fixed.is_constrained(idx[i])) continue;
+                const Point<3> xq = mapping.transform_unit_to_real_cell(cell, unit[i]);
+                v_owned[idx[i]] = 1.0;
+                v2_owned[idx[i]] = xq[0] * xq[0] + xq[1] * xq[1];
+            }
+        }
+        v_owned.compress(VectorOperation::insert);
+        v2_owned.compress(VectorOperation::insert);
+        fixed.distribute(v_owned);
+        fixed.distribute(v2_owned);
+    }
+    TrilinosWrappers::MPI::Vector v(owned, relevant, comm), v2(owned, relevant, comm);
+    v = v_owned;
+    v2 = v2_owned;
+    double F = 0.0, M2 = 0.0;
+    {
+        Vector<double> ue(n), ve(n), v2e(n), Ku(n);
+        for (const auto& cell : dof.active_cell_iterators()) {
+            if (!cell->is_locally_owned()) continue;
+            fv.reinit(cell);
+            cell->get_dof_values(v, ve);
+            if (ve.linfty_norm() == 0.0) continue;
+            elasticity_cell_matrix(fv, lambda, mu, Ke, eps, div);
+            cell->get_dof_values(u, ue);
+            cell->get_dof_values(v2, v2e);
+            Ke.vmult(Ku, ue);
+            F += ve * Ku;
+            M2 += v2e * Ku;
+        }
+        F = Utilities::MPI::sum(F, comm);
+        M2 = Utilities::MPI::sum(M2, comm);
+    }
+
+    // Hertz: the smallest gap between the sphere (−δ + δ r²/2 in mesh units) and the free top face
+    // (u_z at its vertices, r > 1), over δ
+    double min_gap = std::numeric_limits<double>::infinity();
+    if (P.load == PatchLoad::hertz) {
+        for (const auto& cell : dof.active_cell_iterators()) {
+            if (!cell->is_locally_owned()) continue;
+            for (const auto f : cell->face_indices()) {
+                if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != kTopFree) continue;
+                for (const auto vtx : cell->face(f)->vertex_indices()) {
+                    const Point<3>& xv = cell->face(f)->vertex(vtx);
+                    const double r2 = xv[0] * xv[0] + xv[1] * xv[1];
+                    if (r2 <= 1.0 + 1e-9) continue;
+                    const double uz = u[cell->face(f)->vertex_dof_index(vtx, 2)];
+                    min_gap = std::min(min_gap, (delta * (0.5 * r2 - 1.0) - uz) / delta);
+                }
+            }
+        }
+        min_gap = Utilities::MPI::min(min_gap, comm);
+    }
 
     // geometry of the discrete domain (the mapping's cells): patch area over πa², volume over πL³
     double patch_area = 0.0, volume = 0.0;
@@ -211,15 +302,24 @@ Patch3dResult solve_patch3d(const Patch3dProblem& P, PatchCommunicator which) {
     const double a = P.radius_m;
     // W in Pa·a³ (strain energy density Pa over a volume in a³): W_SI = W a³; k = 2W/δ² with δ in m
     r.strain_energy_j = W * a * a * a;
-    r.stiffness_n_m = 2.0 * r.strain_energy_j / (P.displacement_m * P.displacement_m);
-    r.closed_form_n_m = P.load == PatchLoad::normal ? punch_normal_stiffness(E, nu, a) : patch_tangential_stiffness(E, nu, a);
+    // F in Pa·a²; the patch pushes the block down (normal, hertz: F < 0) or along +x
+    r.patch_force_n = (P.load == PatchLoad::tangential ? F : -F) * a * a;
+    if (P.load == PatchLoad::hertz) {
+        r.stiffness_n_m = r.patch_force_n / P.displacement_m;
+        r.closed_form_n_m = hertz_rigid_sphere_force(E, nu, a, P.displacement_m) / P.displacement_m;
+        r.second_moment_over_force_a2 = M2 / F;
+        r.min_gap_outside_over_delta = min_gap;
+    } else {
+        r.stiffness_n_m = 2.0 * r.strain_energy_j / (P.displacement_m * P.displacement_m);
+        r.closed_form_n_m = P.load == PatchLoad::normal ? punch_normal_stiffness(E, nu, a) : patch_tangential_stiffness(E, nu, a);
+    }
     r.relative_error = r.stiffness_n_m / r.closed_form_n_m - 1.0;
     r.patch_area_over_pi_a2 = patch_area / std::numbers::pi;
     r.volume_over_pi_l3 = volume / (std::numbers::pi * L * L * L);
     r.n_dofs = dof.n_dofs();
     r.n_cells = tria.n_global_active_cells();
     r.smallest_cell_m = Utilities::MPI::min(smallest, comm) * a;
-    r.cg_iterations = static_cast<int>(control.last_step());
+    r.cg_iterations = P.solver == PatchSolver::direct ? 0 : static_cast<int>(control.last_step());
     r.cg_residual = control.last_value();
     r.solve_time_s = std::chrono::duration<double>(t2 - t1).count();
     r.wall_time_s = Utilities::MPI::max(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), comm);

@@ -68,9 +68,7 @@ PatchCompliance compute_patch_compliance(const Patch3dProblem& P, PatchCommunica
     DoFTools::extract_locally_relevant_dofs(dof, relevant);
     AffineConstraints<double> constraints;
     constraints.reinit(relevant);
-    DoFTools::make_hanging_node_constraints(dof, constraints);
-    VectorTools::interpolate_boundary_values(mapping, dof, kBottom, Functions::ZeroFunction<3>(3), constraints);
-    VectorTools::interpolate_boundary_values(mapping, dof, kMantle, Functions::ZeroFunction<3>(3), constraints);
+    add_fixed_face_constraints(mapping, dof, constraints);
     constraints.close();
 
     DynamicSparsityPattern dsp(relevant);
@@ -174,14 +172,7 @@ PatchCompliance compute_patch_compliance(const Patch3dProblem& P, PatchCommunica
     // 3. One solve per node: a unit x-force there (Pa·a² in mesh units), the x-displacements of all
     //    patch nodes (units of a) form a column of C. One AMG hierarchy for all of them.
     TrilinosWrappers::PreconditionAMG amg;
-    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
-    std::vector<std::vector<bool>> modes;
-    DoFTools::extract_constant_modes(dof, ComponentMask(), modes);
-    amg_data.constant_modes = modes;
-    amg_data.elliptic = true;
-    amg_data.smoother_sweeps = 2;
-    amg_data.aggregation_threshold = 0.02;
-    amg.initialize(K, amg_data);
+    initialize_elasticity_amg(amg, K, dof, false);
     TrilinosWrappers::MPI::Vector rhs(owned, comm), x(owned, comm);
     std::vector<double> Cm(n * n, 0.0);  // mesh units; each rank fills the rows it owns
     for (std::size_t j = 0; j < n; ++j) {

@@ -48,11 +48,14 @@ Patch3dRun load_patch3d_input(const std::string& file, const std::vector<std::st
         const TableReader t = root.table("patch");
         p.radius_m = t.positive("radius_m");
         if (!(p.radius_m >= 1e-9 && p.radius_m <= 1.0)) t.fail("radius_m", "a patch radius in [1e-9, 1] m", fmt::format("{:g} m", p.radius_m));
-        const std::string load = t.choice("load", {"normal", "tangential", "both", "partial_slip"});
+        const std::string load = t.choice("load", {"normal", "tangential", "both", "hertz", "partial_slip"});
         partial_slip = load == "partial_slip";
         if (load == "normal" || load == "both") loads.push_back(PatchLoad::normal);
         if (load == "tangential" || load == "both") loads.push_back(PatchLoad::tangential);
+        if (load == "hertz") loads.push_back(PatchLoad::hertz);
         p.condition = t.choice("condition", {"mixed", "bonded"}, std::string("mixed")) == "bonded" ? PatchCondition::bonded : PatchCondition::mixed;
+        if (load == "hertz" && p.condition != PatchCondition::mixed)
+            t.fail("condition", "\"mixed\" with load = \"hertz\" (a frictionless sphere)", "\"bonded\"");
         if (partial_slip) {
             // Cattaneo–Mindlin: the patch's u_y, u_z are traction free; the history is in Q, not δ
             if (p.condition != PatchCondition::mixed) t.fail("condition", "\"mixed\" with load = \"partial_slip\"", "\"bonded\"");
@@ -120,6 +123,9 @@ Patch3dRun load_patch3d_input(const std::string& file, const std::vector<std::st
         const auto n = s->integer("cg_max_iterations", p.cg_max_iterations);
         if (n < 1 || n > 100000) s->fail("cg_max_iterations", "an integer in [1, 100000]", std::to_string(n));
         p.cg_max_iterations = static_cast<int>(n);
+        p.solver = s->choice("method", {"cg_amg", "direct"}, std::string("cg_amg")) == "direct" ? PatchSolver::direct : PatchSolver::cg_amg;
+        if (partial_slip && p.solver == PatchSolver::direct)
+            s->fail("method", "\"cg_amg\" with load = \"partial_slip\" (the condensation solves once per patch node)", "\"direct\"");
         s->finish();
     }
     root.finish();
@@ -140,8 +146,11 @@ nlohmann::json patch3d_summary_json(const Patch3dRun& run, const std::vector<Pat
     for (std::size_t i = 0; i < run.cases.size() && i < results.size(); ++i) {
         const Patch3dProblem& p = run.cases[i];
         const Patch3dResult& r = results[i];
-        const bool normal = p.load == PatchLoad::normal;
-        cases.push_back({{"load", normal ? "normal" : "tangential"},
+        const char* load = p.load == PatchLoad::normal ? "normal" : p.load == PatchLoad::tangential ? "tangential" : "hertz";
+        const char* closed_form = p.load == PatchLoad::normal       ? "2 a E/(1-nu^2) (Boussinesq rigid flat punch; Johnson 1985 ch. 3)"
+                                  : p.load == PatchLoad::tangential ? "8 G a/(2-nu) (Mindlin no-slip tangential; Johnson 1985 sec. 3.6, 7.2)"
+                                                                    : "P/delta = (4/3) a E/(1-nu^2) (Hertz, rigid frictionless sphere R = a^2/delta; Johnson 1985 ch. 4)";
+        nlohmann::json c = {{"load", load},
                          {"condition", p.condition == PatchCondition::bonded ? "bonded" : "mixed"},
                          {"youngs_modulus_pa", p.youngs_modulus_pa},
                          {"poisson_ratio", p.poisson_ratio},
@@ -149,9 +158,9 @@ nlohmann::json patch3d_summary_json(const Patch3dRun& run, const std::vector<Pat
                          {"displacement_m", p.displacement_m},
                          {"stiffness_n_m", r.stiffness_n_m},
                          {"closed_form_n_m", r.closed_form_n_m},
-                         {"closed_form", normal ? "2 a E/(1-nu^2) (Boussinesq rigid flat punch; Johnson 1985 ch. 3)"
-                                                : "8 G a/(2-nu) (Mindlin no-slip tangential; Johnson 1985 sec. 3.6, 7.2)"},
+                         {"closed_form", closed_form},
                          {"relative_error", r.relative_error},
+                         {"patch_force_n", r.patch_force_n},
                          {"strain_energy_j", r.strain_energy_j},
                          {"mesh",
                           {{"block_size_over_radius", p.block_size_over_radius},
@@ -163,12 +172,20 @@ nlohmann::json patch3d_summary_json(const Patch3dRun& run, const std::vector<Pat
                            {"cells", r.n_cells},
                            {"dofs", r.n_dofs},
                            {"smallest_cell_m", r.smallest_cell_m}}},
+                         {"solver", p.solver == PatchSolver::direct ? "direct (Amesos KLU)" : "cg_amg (CG, ML AMG)"},
                          {"cg_iterations", r.cg_iterations},
                          {"cg_residual", r.cg_residual},
                          {"cg_relative_tolerance", p.cg_relative_tolerance},
                          {"mpi_ranks", r.n_ranks},
                          {"solve_time_s", r.solve_time_s},
-                         {"wall_time_s", r.wall_time_s}});
+                         {"wall_time_s", r.wall_time_s}};
+        if (p.load == PatchLoad::hertz) {
+            c["sphere_radius_m"] = p.radius_m * p.radius_m / p.displacement_m;
+            c["second_moment_over_force_a2"] = r.second_moment_over_force_a2;
+            c["second_moment_over_force_a2_hertz"] = kHertzSecondMomentRatio;
+            c["min_gap_outside_over_delta"] = r.min_gap_outside_over_delta;
+        }
+        cases.push_back(c);
     }
     j["cases"] = cases;
     return j;

@@ -8,10 +8,18 @@
 #include <numbers>
 #include <vector>
 
+#include <deal.II/base/function.h>
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/mapping.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/numerics/vector_tools.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
@@ -46,6 +54,29 @@ inline void elasticity_cell_matrix(const FEValues<3>& fv, double lambda, double 
     }
     for (unsigned i = 0; i < n; ++i)
         for (unsigned j = i + 1; j < n; ++j) Ke(i, j) = Ke(j, i);
+}
+
+/// The hanging-node constraints and u = 0 on the bottom and the mantle, added to `c` (reinitialised
+/// on the locally relevant dofs by the caller, closed by the caller after any patch data).
+inline void add_fixed_face_constraints(const Mapping<3>& mapping, const DoFHandler<3>& dof, AffineConstraints<double>& c) {
+    DoFTools::make_hanging_node_constraints(dof, c);
+    VectorTools::interpolate_boundary_values(mapping, dof, kBottom, Functions::ZeroFunction<3>(3), c);
+    VectorTools::interpolate_boundary_values(mapping, dof, kMantle, Functions::ZeroFunction<3>(3), c);
+}
+
+/// ML algebraic multigrid for the elasticity matrix K of `dof`: the constant modes of the three
+/// components as near-null space (no rotations), 2 smoother sweeps, aggregation threshold 0.02.
+inline void initialize_elasticity_amg(TrilinosWrappers::PreconditionAMG& amg, const TrilinosWrappers::SparseMatrix& K, const DoFHandler<3>& dof,
+                                      bool higher_order) {
+    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+    std::vector<std::vector<bool>> modes;
+    DoFTools::extract_constant_modes(dof, ComponentMask(), modes);
+    amg_data.constant_modes = modes;
+    amg_data.elliptic = true;
+    amg_data.higher_order_elements = higher_order;
+    amg_data.smoother_sweeps = 2;
+    amg_data.aggregation_threshold = 0.02;
+    amg.initialize(K, amg_data);
 }
 
 /// The coarse mesh in units of a: a 2-D disk of radius 1 (deal.II's 5-cell ball) surrounded by

@@ -5,7 +5,7 @@
 //
 // Reference values: Johnson, Contact Mechanics (1985): rigid flat circular punch, Boussinesq,
 // k_n = 2aE/(1−ν²) (ch. 3); no-slip tangential displacement of a circle, Mindlin (1949),
-// k_t = 8Ga/(2−ν) (§3.6, §7.2). The tolerances come from the mesh and block-size study in
+// k_t = 8Ga/(2−ν) (§3.6, §7.2); Hertz, a rigid sphere, P = (4/3) a E/(1−ν²) δ (ch. 4). The tolerances come from the mesh and block-size study in
 // docs/fem_reference.md ("3-D patch stiffness").
 #include "tabor/fem/patch3d.hpp"
 
@@ -126,11 +126,72 @@ TEST(FemPatch3d, RejectsIncompressibleMaterial) {
     EXPECT_THROW(tf::solve_patch3d(p), std::invalid_argument);
 }
 
+TEST(FemPatch3d, PatchReactionIsTheEnergyStiffnessAndTheDirectSolveAgrees) {
+    // Two ways to the same discrete number: the patch reaction a(u, v) and the energy 2W/δ (for
+    // uniform patch data and the discrete equilibrium both equal k·δ; CG to 1e-10 leaves far less
+    // than 1e-8 between them). Amesos KLU on the same matrix gives the same k to that level.
+    for (const auto load : {tf::PatchLoad::normal, tf::PatchLoad::tangential}) {
+        auto p = small_problem(load);
+        p.edge_refinements = 2;
+        const tf::Patch3dResult cg = tf::solve_patch3d(p, tf::PatchCommunicator::self);
+        EXPECT_NEAR(cg.patch_force_n / (cg.stiffness_n_m * p.displacement_m), 1.0, 1e-8);
+        EXPECT_GT(cg.cg_iterations, 0);
+        if (load != tf::PatchLoad::normal) continue;  // one factorisation is enough (6 s on 14k dofs)
+        p.solver = tf::PatchSolver::direct;
+        const tf::Patch3dResult direct = tf::solve_patch3d(p, tf::PatchCommunicator::self);
+        EXPECT_NEAR(direct.stiffness_n_m / cg.stiffness_n_m, 1.0, 1e-8);
+        EXPECT_EQ(direct.cg_iterations, 0);
+    }
+}
+
+// Hertz on the small mesh (Q1, 2 edge levels) at L/a = 16 and 32. The finite block's excess is
+// c·a/L (block-size study, docs/fem_reference.md "Normal Hertz in 3-D"; for a fixed approach it is
+// the same c as the flat punch's, since both see the far field of the same total force), so the
+// first-order extrapolation 2 P(32) − P(16) takes it out and leaves the Q1 error. Measured
+// (tabor_patch3d_study hertz mixed 16|32 2 2 1): P/P_Hertz − 1 = +12.15 % and +8.41 %, extrapolated
+// +4.67 % (the Q1 bulk error; Q2 on the same cells extrapolates to −0.14 %); ∫p r² dA/(P a²) =
+// 0.4339 and 0.4244, extrapolated 0.4149 (Hertz 0.4; uniform pressure 0.5, flat punch 2/3); the
+// smallest gap outside the patch +0.028 and +0.034 δ (the closed-form gap grows as
+// ≈ 1.2 (r/a − 1)^{3/2} δ from the edge: 0.028–0.038 δ at r/a = 1.08–1.10, where the first vertex
+// ring outside lies at this resolution). Bounds: the extrapolated force within
+// (0, 6 %): stiffer than Hertz (Q1) but by less than the Q1 error of the punch (4–6 %); the raw force
+// at L/a = 16 below +13 % (a lost edge level adds +0.45 points, an L/a of 8 about +7); the moment
+// within 0.4 ± 0.02; the gap within (−0.01, 0.06) δ, so a patch larger or smaller than the true
+// contact (a negative gap, or a wide one) fails.
+TEST(FemPatch3d, HertzSphereAgainstTheClosedFormWithTheBlockTermRemoved) {
+    auto p = small_problem(tf::PatchLoad::hertz);
+    p.edge_refinements = 2;
+    const tf::Patch3dResult r16 = tf::solve_patch3d(p, tf::PatchCommunicator::self);
+    p.block_size_over_radius = 32.0;
+    const tf::Patch3dResult r32 = tf::solve_patch3d(p, tf::PatchCommunicator::self);
+    const double P_hertz = tf::hertz_rigid_sphere_force(3.4e9, 0.35, 1e-5, 1e-8);
+    EXPECT_NEAR(r16.closed_form_n_m * 1e-8, P_hertz, 1e-12 * P_hertz);
+    const double e16 = r16.patch_force_n / P_hertz - 1.0, e32 = r32.patch_force_n / P_hertz - 1.0;
+    EXPECT_GT(e32, 0.0);
+    EXPECT_LT(e32, e16);  // the larger block is softer
+    EXPECT_LT(e16, 0.13);
+    const double e_inf = 2.0 * e32 - e16;
+    EXPECT_GT(e_inf, 0.0);
+    EXPECT_LT(e_inf, 0.06);
+    const double m_inf = 2.0 * r32.second_moment_over_force_a2 - r16.second_moment_over_force_a2;
+    EXPECT_NEAR(m_inf, tf::kHertzSecondMomentRatio, 0.02);
+    for (const auto* r : {&r16, &r32}) {
+        EXPECT_GT(r->min_gap_outside_over_delta, -0.01);
+        EXPECT_LT(r->min_gap_outside_over_delta, 0.06);
+    }
+}
+
+TEST(FemPatch3d, HertzLoadIsFrictionless) {
+    auto p = small_problem(tf::PatchLoad::hertz);
+    p.condition = tf::PatchCondition::bonded;
+    EXPECT_THROW(tf::solve_patch3d(p), std::invalid_argument);
+}
+
 TEST(FemPatch3dMpi, SameAnswerOnAllRanksAndOnOneRank) {
     // on the world communicator (1 rank under plain ctest, 2 under the mpirun test) and on each
     // rank alone: the same mesh and equations, a different partition and AMG hierarchy; CG to a
     // relative residual of 1e-10 leaves an energy difference far below 1e-8
-    for (const auto load : {tf::PatchLoad::normal, tf::PatchLoad::tangential}) {
+    for (const auto load : {tf::PatchLoad::normal, tf::PatchLoad::tangential, tf::PatchLoad::hertz}) {
         auto p = small_problem(load);
         p.edge_refinements = 2;
         const tf::Patch3dResult all = tf::solve_patch3d(p, tf::PatchCommunicator::world);

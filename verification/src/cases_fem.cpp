@@ -18,6 +18,7 @@
 
 #include "tabor/dem/contact_force.hpp"
 #include "tabor/fem/partial_slip.hpp"
+#include "tabor/fem/patch3d.hpp"
 #include "tabor/fem/solver.hpp"
 #include "tabor/verification/analytic.hpp"
 #include "tabor/verification/harness.hpp"
@@ -134,18 +135,26 @@ Curve maugis_curve(const std::string& cname, const std::string& name, const tf::
     return c;
 }
 
-CaseResult fem_hertz(bool quick) {
-    CaseResult r;
+/// Two PA6 d50 spheres against each other with the repulsive (Hertz) wall law, loaded in geometric
+/// steps from δ/R* = 1e-4 to `delta_max_over_r`.
+tf::FemProblem repulsive_hertz_problem(double delta_max_over_r, int steps, double cells_per_radius) {
     tf::FemProblem p;
     p.contact = tf::fem_contact_from_spheres({kRadius, kE, kNu, kRadius, kE, kNu});
     p.law = tf::SurfaceLaw::repulsive;
-    const double R = p.contact.effective_radius_m, E = p.contact.effective_modulus_pa;
+    const double R = p.contact.effective_radius_m;
     p.path.delta_start_m = 1e-4 * R;
-    p.path.delta_max_m = 1e-2 * R;
+    p.path.delta_max_m = delta_max_over_r * R;
     p.path.delta_end_m = p.path.delta_max_m;
     p.path.log_spacing = true;
-    p.path.steps_per_branch = quick ? 6 : 20;
-    p.mesh.cells_per_radius = quick ? 12 : 24;
+    p.path.steps_per_branch = steps;
+    p.mesh.cells_per_radius = cells_per_radius;
+    return p;
+}
+
+CaseResult fem_hertz(bool quick) {
+    CaseResult r;
+    const tf::FemProblem p = repulsive_hertz_problem(1e-2, quick ? 6 : 20, quick ? 12 : 24);
+    const double R = p.contact.effective_radius_m, E = p.contact.effective_modulus_pa;
     const tf::FemResult f = tf::solve_fem(p);
     double worst = 0, at = 0;
     Curve c{"fem_hertz", "force_overlap", "delta / R*", "F / F_Hertz - 1", {"fem"}, {}, {{}}};
@@ -341,6 +350,87 @@ CaseResult fem_adaptive_mesh(bool quick) {
     Curve c{"fem_adaptive_mesh", "pull_off_vs_edge_cell", "edge cell size (m)", "pull-off force (N)", {"fem"}, h, {P}};
     c.log_x = true;
     r.curves.push_back(c);
+    return r;
+}
+
+// ---- Normal Hertz on the 3-D block (fem_reference/.../patch3d.hpp, load = hertz) ---------------
+
+/// The 3-D block under the Hertz displacement of a rigid frictionless sphere (R = a²/δ, the patch
+/// r ≤ a its Hertz contact circle), at two block sizes: the finite block's excess is c·a/L (for a
+/// fixed approach the same c as the flat punch's: both feel the far field of the same total force),
+/// so 2 X(L/a = 32) − X(16) removes it to first order. Beside it, the 2-D axisymmetric solver
+/// (repulsive wall, an independent discretisation that finds its contact itself) at δ/R* = 1e-3.
+/// Tolerances: the measured errors (docs/fem_reference.md, "Normal Hertz in 3-D";
+/// tabor_patch3d_study hertz mixed 16|32 2 2 1|2) plus a margin:
+///                                   quick: Q1, 2 edge levels   full: Q2, 2 edge levels
+///   P extrapolated / P_Hertz − 1    +4.67 %  (Q1 bulk error)   −0.14 %
+///   ∫p r² dA/(P a²), extrapolated   0.4149                     0.4002        (Hertz 0.4)
+///   gap outside the patch, min/δ    +0.028, +0.034             +0.027, +0.034 (≥ 0: no penetration)
+/// The full tolerance (1 %) is the spread of c between the Q1 and Q2 block-size series of the
+/// flat punch (1.07–1.25, i.e. ±0.6 % at L/a = 32), with a margin.
+struct Hertz3dTolerances {
+    double force = 0.0;        ///< extrapolated P vs Hertz, relative
+    double moment = 0.0;       ///< extrapolated second moment vs 2/5, relative
+    double penetration = 0.0;  ///< max(0, −min gap)/δ
+    double cross = 0.0;        ///< extrapolated 3-D P/P_H vs the 2-D solver's F/F_H, absolute
+};
+constexpr Hertz3dTolerances kHertz3dQuick{0.06, 0.05, 0.01, 0.07};
+constexpr Hertz3dTolerances kHertz3dFull{0.01, 0.01, 0.01, 0.02};
+
+CaseResult fem_hertz_3d(bool quick) {
+    // MPI (p4est, Trilinos): the session of run_verification (Case::needs_mpi)
+    CaseResult r;
+    const Hertz3dTolerances& tol = quick ? kHertz3dQuick : kHertz3dFull;
+    tf::Patch3dProblem p;
+    p.youngs_modulus_pa = kE;
+    p.poisson_ratio = kNu;
+    p.radius_m = 1e-5;
+    p.displacement_m = 1e-8;  // R = a²/δ = 10 mm; the problem is linear: only P/P_H matters
+    p.load = tf::PatchLoad::hertz;
+    p.edge_refinements = 2;
+    p.degree = quick ? 1 : 2;
+    const double P_h = tf::hertz_rigid_sphere_force(kE, kNu, p.radius_m, p.displacement_m);
+    std::vector<tf::Patch3dResult> res;
+    std::vector<double> inv_l, err, mom;
+    nlohmann::json table = nlohmann::json::array();
+    for (const double L : {16.0, 32.0}) {
+        p.block_size_over_radius = L;
+        res.push_back(tf::solve_patch3d(p, tf::PatchCommunicator::self));
+        const auto& x = res.back();
+        inv_l.push_back(1.0 / L);
+        err.push_back(x.patch_force_n / P_h - 1.0);
+        mom.push_back(x.second_moment_over_force_a2);
+        table.push_back({{"block_size_over_radius", L}, {"force_n", x.patch_force_n}, {"hertz_force_n", P_h}, {"relative_error", err.back()},
+                         {"second_moment_over_force_a2", x.second_moment_over_force_a2}, {"min_gap_outside_over_delta", x.min_gap_outside_over_delta},
+                         {"dofs", x.n_dofs}, {"cells", x.n_cells}, {"cg_iterations", x.cg_iterations}, {"wall_time_s", x.wall_time_s}});
+    }
+    const double e_inf = 2.0 * err[1] - err[0], m_inf = 2.0 * mom[1] - mom[0];
+    const std::string mesh = fmt::format("Q{}, 2 edge levels, L/a = 16 and 32", p.degree);
+    r.checks.push_back(make_check("fem_hertz_3d", "force_block_extrapolated_n", P_h * (1.0 + e_inf), P_h, tol.force,
+                                  "formula: Hertz, rigid sphere R = a^2/delta: P = (4/3) a E/(1-nu^2) delta (Johnson 1985 ch. 4)", 0.0,
+                                  fmt::format("2 P(32) − P(16), {}; raw errors {:+.2f} %, {:+.2f} %", mesh, 100 * err[0], 100 * err[1])));
+    r.checks.push_back(make_check("fem_hertz_3d", "second_moment_block_extrapolated", m_inf, tf::kHertzSecondMomentRatio, tol.moment,
+                                  "formula: Hertz pressure p0 sqrt(1 - r^2/a^2): int p r^2 dA = (2/5) P a^2 (uniform 1/2, flat punch 2/3)", 0.0,
+                                  fmt::format("2 M(32) − M(16) of the patch reactions, {}; raw {:.4f}, {:.4f}", mesh, mom[0], mom[1])));
+    const double gap = std::min(res[0].min_gap_outside_over_delta, res[1].min_gap_outside_over_delta);
+    r.checks.push_back(make_check_on_scale("fem_hertz_3d", "penetration_outside_the_patch_over_delta", std::max(0.0, -gap), 0.0, 1.0, tol.penetration,
+                                           "formula: Hertz's surface outside r = a stays clear of the sphere (gap ≈ 1.2 (r/a − 1)^{3/2} δ)", 0.0,
+                                           fmt::format("smallest gap at the free top-face vertices {:+.4f} δ (both blocks)", gap)));
+    // the 2-D axisymmetric solver on the same law: repulsive wall, δ/R* from 1e-4 to 1e-3
+    const tf::FemProblem q = repulsive_hertz_problem(1e-3, 3, quick ? 12 : 24);
+    const double R = q.contact.effective_radius_m, Es = q.contact.effective_modulus_pa;
+    const tf::FemResult f = tf::solve_fem(q);
+    const auto& last = f.points.back();
+    const double e2d = f.completed ? last.force_n / (4.0 / 3.0 * Es * std::sqrt(R) * std::pow(last.delta_m, 1.5)) - 1.0 : 1.0;
+    r.checks.push_back(make_check_on_scale("fem_hertz_3d", "force_over_hertz_3d_vs_2d", 1.0 + e_inf, 1.0 + e2d, 1.0, tol.cross,
+                                           "solver: the 2-D axisymmetric FEM (repulsive wall, finds its own contact), F/F_Hertz at delta/R* = 1e-3", 0.0,
+                                           fmt::format("3-D (block term removed) {:+.2f} %, 2-D {:+.2f} % ({} surface cells per contact radius)", 100 * e_inf,
+                                                       100 * e2d, q.mesh.cells_per_radius)));
+    Curve c{"fem_hertz_3d", "force_error_vs_block", "a/L", "P / P_Hertz - 1", {"fem_3d"}, inv_l, {err}};
+    r.curves.push_back(c);
+    r.extra["blocks"] = table;
+    r.extra["extrapolated"] = {{"force_relative_error", e_inf}, {"second_moment_over_force_a2", m_inf}};
+    r.extra["fem_2d"] = {{"force_relative_error", e2d}, {"delta_over_r", last.delta_m / R}, {"cells", f.n_cells}, {"dofs", f.n_dofs}};
     return r;
 }
 
@@ -601,6 +691,8 @@ std::vector<Case> fem_cases() {
         {"fem_mesh_convergence", "deal.II FEM, μ = 1: pull-off under mesh refinement", false, fem_mesh_convergence},
         {"fem_adaptive_mesh", "deal.II FEM, μ = 1, adaptive refinement at the contact edge: its mesh study and the a-priori pull-off", false,
          fem_adaptive_mesh},
+        {"fem_hertz_3d", "deal.II 3-D block, normal Hertz (rigid sphere): force, pressure moment and gap vs Hertz, block term removed; vs the 2-D solver",
+         true, fem_hertz_3d, nullptr, true},
         {"fem_partial_slip", "deal.II 3-D block, Cattaneo–Mindlin partial slip: δ(Q), c(Q), loss per cycle vs Mindlin–Deresiewicz; the DEM's capped spring",
          true, fem_partial_slip, nullptr, true},
         {"fem_partial_slip_convergence", "deal.II 3-D block, partial slip under patch refinement (1, 2, 3 levels)", false,

@@ -6,16 +6,18 @@
 //   [problem]  kind = "bonded_patch_3d"
 //   [run]      name
 //   [material] youngs_modulus_pa, poisson_ratio (in (-1, 0.5): compressible)
-//   [patch]    radius_m, load = "normal" | "tangential" | "both" | "partial_slip",
-//              condition = "mixed" | "bonded", displacement_over_radius (δ/a, default 1e-3; the
-//              problem is linear); partial_slip only: normal_force_n (P), friction_coefficient (μ_f)
+//   [patch]    radius_m, load = "normal" | "tangential" | "both" | "hertz" | "partial_slip",
+//              condition = "mixed" | "bonded" (hertz: mixed), displacement_over_radius (δ/a, default
+//              1e-3; the problem is linear; hertz: the sphere radius is R = a²/δ, so δ/a = a/R);
+//              partial_slip only: normal_force_n (P), friction_coefficient (μ_f)
 //   [partial_slip] (load = "partial_slip" only) cycle_amplitudes_over_mu_p (increasing, in (0, 1)),
 //              steps_per_branch (default 16), max_active_set_iterations (default 2000)
 //   [mesh]     block_size_over_radius (L/a in [2, 1024], default 16), global_refinements [0, 3],
 //              patch_refinements [0, 6] (default 0; partial_slip: 2), edge_refinements [0, 8]
 //              (default 3; partial_slip: 0 and only 0), edge_band (cell diameters, default 1),
 //              degree (1 | 2; partial_slip: 1)
-//   [solver]   cg_relative_tolerance (default 1e-10), cg_max_iterations (default 5000)
+//   [solver]   cg_relative_tolerance (default 1e-10), cg_max_iterations (default 5000),
+//              method = "cg_amg" (default) | "direct" (Amesos KLU; not with partial_slip)
 #pragma once
 
 #include <filesystem>
