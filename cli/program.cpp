@@ -374,7 +374,7 @@ int cmd_fem_patch3d(const std::string& file, const std::vector<std::string>& set
             const auto& r = results.back();
             if (!quiet && root)
             {
-                const char* load = c.load == tf::PatchLoad::normal ? "normal" : c.load == tf::PatchLoad::tangential ? "tangential" : "hertz";
+                const char* load = tf::patch_load_name(c.load);
                 eprint("tabor fem: {} load: k = {:.6e} N/m, closed form {:.6e} N/m ({:+.3f} %), patch force {:.6e} N, {} dofs, {}, {:.1f} s\n", load,
                        r.stiffness_n_m, r.closed_form_n_m, 100.0 * r.relative_error, r.patch_force_n, r.n_dofs,
                        c.solver == tf::PatchSolver::direct ? std::string("direct solve") : fmt::format("{} CG iterations", r.cg_iterations),

@@ -146,7 +146,7 @@ nlohmann::json patch3d_summary_json(const Patch3dRun& run, const std::vector<Pat
     for (std::size_t i = 0; i < run.cases.size() && i < results.size(); ++i) {
         const Patch3dProblem& p = run.cases[i];
         const Patch3dResult& r = results[i];
-        const char* load = p.load == PatchLoad::normal ? "normal" : p.load == PatchLoad::tangential ? "tangential" : "hertz";
+        const char* load = patch_load_name(p.load);
         const char* closed_form = p.load == PatchLoad::normal       ? "2 a E/(1-nu^2) (Boussinesq rigid flat punch; Johnson 1985 ch. 3)"
                                   : p.load == PatchLoad::tangential ? "8 G a/(2-nu) (Mindlin no-slip tangential; Johnson 1985 sec. 3.6, 7.2)"
                                                                     : "P/delta = (4/3) a E/(1-nu^2) (Hertz, rigid frictionless sphere R = a^2/delta; Johnson 1985 ch. 4)";

@@ -20,6 +20,7 @@
 #include "tabor/fem/partial_slip.hpp"
 #include "tabor/fem/patch3d.hpp"
 #include "tabor/fem/solver.hpp"
+#include "tabor/laws/contact_laws.hpp"
 #include "tabor/verification/analytic.hpp"
 #include "tabor/verification/harness.hpp"
 
@@ -378,7 +379,7 @@ constexpr Hertz3dTolerances kHertz3dQuick{0.06, 0.05, 0.01, 0.07};
 constexpr Hertz3dTolerances kHertz3dFull{0.01, 0.01, 0.01, 0.02};
 
 CaseResult fem_hertz_3d(bool quick) {
-    // MPI (p4est, Trilinos): the session of run_verification (Case::needs_mpi)
+    // MPI (p4est, Trilinos) is initialised by run_verification (Case::needs_mpi)
     CaseResult r;
     const Hertz3dTolerances& tol = quick ? kHertz3dQuick : kHertz3dFull;
     tf::Patch3dProblem p;
@@ -421,7 +422,7 @@ CaseResult fem_hertz_3d(bool quick) {
     const double R = q.contact.effective_radius_m, Es = q.contact.effective_modulus_pa;
     const tf::FemResult f = tf::solve_fem(q);
     const auto& last = f.points.back();
-    const double e2d = f.completed ? last.force_n / (4.0 / 3.0 * Es * std::sqrt(R) * std::pow(last.delta_m, 1.5)) - 1.0 : 1.0;
+    const double e2d = f.completed ? last.force_n / tabor::contact::hertz_force(last.delta_m, Es, R) - 1.0 : 1.0;
     r.checks.push_back(make_check_on_scale("fem_hertz_3d", "force_over_hertz_3d_vs_2d", 1.0 + e_inf, 1.0 + e2d, 1.0, tol.cross,
                                            "solver: the 2-D axisymmetric FEM (repulsive wall, finds its own contact), F/F_Hertz at delta/R* = 1e-3", 0.0,
                                            fmt::format("3-D (block term removed) {:+.2f} %, 2-D {:+.2f} % ({} surface cells per contact radius)", 100 * e_inf,
@@ -446,7 +447,7 @@ constexpr double kSlipE = 3.4e9, kSlipNu = 0.35, kSlipRadius = 1e-5, kSlipP = 1e
 const std::vector<double> kSlipAmplitudes = {0.2, 0.4, 0.6, 0.8, 0.95};
 
 const SlipRun& cached_slip_run(int patch_refinements) {
-    // MPI (p4est, Trilinos): the session of run_verification (Case::needs_mpi)
+    // MPI (p4est, Trilinos) is initialised by run_verification (Case::needs_mpi)
     static std::map<int, SlipRun> cache;
     auto it = cache.find(patch_refinements);
     if (it == cache.end()) {

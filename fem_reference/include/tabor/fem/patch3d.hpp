@@ -91,6 +91,10 @@ inline double patch_tangential_stiffness(double youngs_modulus_pa, double poisso
 // ---------------------------------------------------------------------------------------------
 
 enum class PatchLoad { normal, tangential, hertz };
+/// The input's and the summary's name of a load: "normal", "tangential", "hertz".
+inline const char* patch_load_name(PatchLoad load) {
+    return load == PatchLoad::normal ? "normal" : load == PatchLoad::tangential ? "tangential" : "hertz";
+}
 /// What holds the patch components that are not loaded: free (zero traction: the closed forms'
 /// condition) or held at zero displacement (bonded, rigid patch).
 enum class PatchCondition { mixed, bonded };
