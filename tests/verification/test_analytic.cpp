@@ -118,3 +118,49 @@ TEST(Analytic, ChungOoiGrossSliding) {
     EXPECT_DOUBLE_EQ(g.vt_out, 3.0 - 0.1 * 1.9);
     EXPECT_DOUBLE_EQ(g.omega_out, 5.0 * 0.1 * 1.9 / (2.0 * 0.0025));
 }
+
+TEST(Analytic, SavkoorBriggsAtZeroTangentialForceIsJkrAndHertz) {
+    // T = 0: the balance is JKR's (contact_laws.hpp: F(a) = 4E*a³/(3R*) − √(8πwE*a³), an
+    // independent coding of [JKR]); w = 0 in addition: Hertz, a³ = 3PR*/(4E*).
+    const double E = ct::effective_modulus(3.4e9, 0.35, 3.4e9, 0.35), G = ct::effective_shear_modulus(3.4e9, 0.35, 3.4e9, 0.35);
+    const double R = 13.75e-6, w = 0.02;
+    const AdhesivePatchCoefficients c = savkoor_briggs_coefficients(E, G);
+    const double fc = ct::jkr_pull_off_force(w, R);
+    for (double P_over_fc : {-0.99, -0.5, 0.0, 1.0, 10.0, 1000.0}) {
+        const double P = P_over_fc * fc;
+        const double a = adhesive_patch_contact_radius(P, 0.0, w, R, c);
+        EXPECT_NEAR(ct::jkr_force(a, w, E, R) / fc, P_over_fc, 1e-10) << P_over_fc;
+        // the stable branch: larger than the radius at pull-off, a0/4^{1/3} [JKR]
+        EXPECT_GT(a, ct::jkr_zero_load_contact_radius(w, E, R) / std::cbrt(4.0)) << P_over_fc;
+    }
+    EXPECT_NEAR(adhesive_patch_contact_radius(0.0, 0.0, w, R, c) / ct::jkr_zero_load_contact_radius(w, E, R), 1.0, 1e-14);
+    EXPECT_NEAR(adhesive_patch_contact_radius(1e-3, 0.0, 0.0, R, c) / std::cbrt(3.0 * 1e-3 * R / (4.0 * E)), 1.0, 1e-14);
+    EXPECT_TRUE(std::isnan(adhesive_patch_contact_radius(-1.01 * fc, 0.0, w, R, c)));  // below the pull-off load
+}
+
+TEST(Analytic, SavkoorBriggsUnderTangentialForceIsTheirPublishedForm) {
+    // [SB77], as Johnson writes it [J97 §2]: 4E*a³/(3R*) = P + 3πwR* + √(6πwR*P + (3πwR*)² − T²E*/(4G*)),
+    // written out here apart from analytic.cpp's quadratic in coefficients.
+    const double E = 1.3e9, G = 0.4e9, R = 7e-6, w = 0.05;
+    const AdhesivePatchCoefficients c = savkoor_briggs_coefficients(E, G);
+    const double fc = 1.5 * pi * w * R;
+    for (double P_over_fc : {-0.9, 0.0, 2.0, 20.0}) {
+        const double P = P_over_fc * fc;
+        const double tc = adhesive_patch_peel_force(P, w, R, c);
+        // the peel force where the root vanishes: T_c² = (4G*/E*)(6πwR*P + (3πwR*)²)
+        EXPECT_NEAR(tc / std::sqrt(4.0 * G / E * (6.0 * pi * w * R * P + std::pow(3.0 * pi * w * R, 2))), 1.0, 1e-13);
+        for (double t : {0.0, 0.3, 0.7, 0.99}) {
+            const double T = t * tc;
+            const double a = adhesive_patch_contact_radius(P, T, w, R, c);
+            const double sb = P + 3.0 * pi * w * R + std::sqrt(6.0 * pi * w * R * P + std::pow(3.0 * pi * w * R, 2) - T * T * E / (4.0 * G));
+            EXPECT_NEAR(4.0 * E * a * a * a / (3.0 * R) / sb, 1.0, 1e-12) << P_over_fc << " " << t;
+        }
+        EXPECT_TRUE(std::isnan(adhesive_patch_contact_radius(P, 1.001 * tc, w, R, c)));
+    }
+    // P = 0: T_c = 6πwR*√(G*/E*), and the radius just below it is a0/2^{1/3} (x = b'/2 at a zero
+    // discriminant: half of a0³)
+    const double a0 = ct::jkr_zero_load_contact_radius(w, E, R);
+    EXPECT_NEAR(adhesive_patch_peel_force(0.0, w, R, c) / (6.0 * pi * w * R * std::sqrt(G / E)), 1.0, 1e-13);
+    EXPECT_NEAR(adhesive_patch_contact_radius(0.0, (1.0 - 1e-12) * adhesive_patch_peel_force(0.0, w, R, c), w, R, c) / (a0 / std::cbrt(2.0)), 1.0, 1e-5);
+    EXPECT_EQ(adhesive_patch_peel_force(-fc, w, R, c), 0.0);  // no tangential force is carried at the pull-off load
+}

@@ -92,6 +92,29 @@ double thornton_ning_restitution(double v, double v_s) {
 
 double dmt_pull_off(double w, double Rstar) { return 2.0 * pi * w * Rstar; }
 
+AdhesivePatchCoefficients savkoor_briggs_coefficients(double Estar, double Gstar) {
+    return {2.0 * Estar, 8.0 * Gstar, 4.0 * Estar / 3.0};
+}
+
+double adhesive_patch_contact_radius(double P, double T, double w, double Rstar, const AdhesivePatchCoefficients& c) {
+    // (c_h/R)² x² − b x + q = 0 with b = 2P c_h/R + 4πw c_n, q = P² + T² c_n/c_t. Written in the
+    // Hertz load P_H = (c_h/R) x it reads P_H² − b' P_H + q = 0, b' = 2P + 4πw c_n R/c_h.
+    // s = πw c_n R*/c_h is the pull-off load magnitude ((3/2)πwR* with the closed forms)
+    const double s = pi * w * c.normal * Rstar / c.hertz;
+    const double b = 2.0 * P + 4.0 * s;                                       // b' above
+    const double disc = 4.0 * s * (P + s) - T * T * c.normal / c.tangential;  // (b'² − 4q)/4
+    if (!(disc >= 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    const double p_hertz = 0.5 * b + std::sqrt(disc);
+    if (!(p_hertz > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    return std::cbrt(p_hertz * Rstar / c.hertz);
+}
+
+double adhesive_patch_peel_force(double P, double w, double Rstar, const AdhesivePatchCoefficients& c) {
+    const double s = pi * w * c.normal * Rstar / c.hertz;
+    const double t2 = 4.0 * s * (P + s) * c.tangential / c.normal;
+    return t2 > 0.0 ? std::sqrt(t2) : 0.0;
+}
+
 double maugis_lambda(double sigma0, double w, double Estar, double Rstar) {
     return sigma0 * std::cbrt(9.0 * Rstar / (2.0 * pi * w * Estar * Estar));
 }

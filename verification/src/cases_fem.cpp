@@ -378,25 +378,41 @@ struct Hertz3dTolerances {
 constexpr Hertz3dTolerances kHertz3dQuick{0.06, 0.05, 0.01, 0.07};
 constexpr Hertz3dTolerances kHertz3dFull{0.01, 0.01, 0.01, 0.02};
 
+/// The block of the 3-D cases: PA6 (E = 3.4 GPa, ν = 0.35), patch a = 10 µm, mixed conditions,
+/// 2 edge levels, Q1 (quick) or Q2 (full), L/a = 16 or 32; δ = 1e-8 m (for the Hertz load R = a²/δ
+/// = 10 mm; the problem is linear, only ratios matter). Each solve is kept for the process: the
+/// Hertz runs serve fem_hertz_3d and fem_adhesive_patch_3d.
+constexpr double kPatchRadius = 1e-5, kPatchDisplacement = 1e-8;
+const tf::Patch3dResult& cached_block_run(tf::PatchLoad load, double block_size_over_radius, bool quick) {
+    static std::map<std::tuple<int, double, bool>, tf::Patch3dResult> cache;
+    const auto key = std::make_tuple(static_cast<int>(load), block_size_over_radius, quick);
+    auto it = cache.find(key);
+    if (it == cache.end()) {
+        tf::Patch3dProblem p;
+        p.youngs_modulus_pa = kE;
+        p.poisson_ratio = kNu;
+        p.radius_m = kPatchRadius;
+        p.displacement_m = kPatchDisplacement;
+        p.load = load;
+        p.edge_refinements = 2;
+        p.degree = quick ? 1 : 2;
+        p.block_size_over_radius = block_size_over_radius;
+        it = cache.emplace(key, tf::solve_patch3d(p, tf::PatchCommunicator::self)).first;
+    }
+    return it->second;
+}
+
 CaseResult fem_hertz_3d(bool quick) {
     // MPI (p4est, Trilinos) is initialised by run_verification (Case::needs_mpi)
     CaseResult r;
     const Hertz3dTolerances& tol = quick ? kHertz3dQuick : kHertz3dFull;
-    tf::Patch3dProblem p;
-    p.youngs_modulus_pa = kE;
-    p.poisson_ratio = kNu;
-    p.radius_m = 1e-5;
-    p.displacement_m = 1e-8;  // R = a²/δ = 10 mm; the problem is linear: only P/P_H matters
-    p.load = tf::PatchLoad::hertz;
-    p.edge_refinements = 2;
-    p.degree = quick ? 1 : 2;
-    const double P_h = tf::hertz_rigid_sphere_force(kE, kNu, p.radius_m, p.displacement_m);
+    const int degree = quick ? 1 : 2;
+    const double P_h = tf::hertz_rigid_sphere_force(kE, kNu, kPatchRadius, kPatchDisplacement);
     std::vector<tf::Patch3dResult> res;
     std::vector<double> inv_l, err, mom;
     nlohmann::json table = nlohmann::json::array();
     for (const double L : {16.0, 32.0}) {
-        p.block_size_over_radius = L;
-        res.push_back(tf::solve_patch3d(p, tf::PatchCommunicator::self));
+        res.push_back(cached_block_run(tf::PatchLoad::hertz, L, quick));
         const auto& x = res.back();
         inv_l.push_back(1.0 / L);
         err.push_back(x.patch_force_n / P_h - 1.0);
@@ -406,7 +422,7 @@ CaseResult fem_hertz_3d(bool quick) {
                          {"dofs", x.n_dofs}, {"cells", x.n_cells}, {"cg_iterations", x.cg_iterations}, {"wall_time_s", x.wall_time_s}});
     }
     const double e_inf = 2.0 * err[1] - err[0], m_inf = 2.0 * mom[1] - mom[0];
-    const std::string mesh = fmt::format("Q{}, 2 edge levels, L/a = 16 and 32", p.degree);
+    const std::string mesh = fmt::format("Q{}, 2 edge levels, L/a = 16 and 32", degree);
     r.checks.push_back(make_check("fem_hertz_3d", "force_block_extrapolated_n", P_h * (1.0 + e_inf), P_h, tol.force,
                                   "formula: Hertz, rigid sphere R = a^2/delta: P = (4/3) a E/(1-nu^2) delta (Johnson 1985 ch. 4)", 0.0,
                                   fmt::format("2 P(32) − P(16), {}; raw errors {:+.2f} %, {:+.2f} %", mesh, 100 * err[0], 100 * err[1])));
@@ -432,6 +448,130 @@ CaseResult fem_hertz_3d(bool quick) {
     r.extra["blocks"] = table;
     r.extra["extrapolated"] = {{"force_relative_error", e_inf}, {"second_moment_over_force_a2", m_inf}};
     r.extra["fem_2d"] = {{"force_relative_error", e2d}, {"delta_over_r", last.delta_m / R}, {"cells", f.n_cells}, {"dofs", f.n_dofs}};
+    return r;
+}
+
+// ---- Adhesion on the 3-D block: the Savkoor–Briggs balance with the FEM's stiffnesses ---------
+
+/// The adhesive contact under a tangential force, as far as the bonded-patch model reaches. The
+/// balance G = w at the edge of a contact of radius a (analytic.hpp, adhesive_patch_contact_radius)
+/// needs three stiffnesses of a circular contact: the frictionless flat punch k_n/a, the no-slip
+/// tangential patch k_t/a (zero normal traction) and the Hertz force P_H R/a³. The block measures
+/// all three (the normal, tangential and hertz loads), the block term removed from two sizes
+/// (2X(32) − X(16), as fem_hertz_3d). For the pair of identical spheres each is half of one body's
+/// (the two compliances add; with equal elastic constants the normal–tangential coupling cancels,
+/// Dundurs' β = 0). On a half-space k ∝ a, so the block's ratios hold at any radius.
+/// Then, for the PA6 pair of the DEM (d50 spheres, R* = 13.75 µm, w = 0.02 J/m², EDEM Γ = 0.01):
+///   - the tangential stiffness at the JKR zero-load radius a0 against the DEM's 8G*a0;
+///   - a0 itself from the FEM's balance against JKR's (9πwR*²/(2E*))^{1/3};
+///   - the peel force at zero load against Savkoor–Briggs' 6πwR*√(G*/E*);
+///   - the contact radius at zero load under the DEM's Coulomb cap μ·2F_c (μ = 0.57, the measured
+///     particle friction of data/pa6_sls_powder.toml) against Savkoor–Briggs.
+/// Reported, not checked (the findings a DEM user needs): the DEM keeps a = a_JKR(P) under any
+/// tangential force up to its cap μ(P + 2F_c), so its k_t overstates the balance's by
+/// a_JKR(P)/a_SB(P, T); and where the cap exceeds the peel force (the adhesive contact of the
+/// balance peels before the DEM's slides), |P/N| > √(1 − μ² c_n/c_t), N = P + 2F_c.
+/// Tolerances from the measured coefficient errors (tabor_patch3d_study normal|tangential|hertz mixed
+/// 16|32 2 2 1|2, block term removed): Q1 +8.3 % (k_n), +7.1 % (k_t), +4.7 % (P_H); Q2 +1.0 %,
+/// +1.2 %, −0.1 %. Through the balance a0 ∝ (c_n/c_h²)^{1/3} and T_c ∝ (c_t c_n)^{1/2}/c_h: quick
+/// −0.4 % and +2.9 %, full +0.5 % and +1.4 %; k_t at a0 carries c_t's error and a0's. The bounds
+/// add a margin to those.
+struct AdhesivePatchTolerances {
+    double stiffness = 0.0;  ///< k_t(a0), relative
+    double radius = 0.0;     ///< a0, and a under the DEM's cap, relative
+    double peel = 0.0;       ///< T_c at zero load, relative
+};
+constexpr AdhesivePatchTolerances kAdhesivePatchQuick{0.10, 0.02, 0.05};
+constexpr AdhesivePatchTolerances kAdhesivePatchFull{0.025, 0.01, 0.025};
+constexpr double kPa6ParticleFriction = 0.57;  // data/pa6_sls_powder.toml, [particle] sliding_friction (measured)
+
+CaseResult fem_adhesive_patch_3d(bool quick) {
+    CaseResult r;
+    const AdhesivePatchTolerances& tol = quick ? kAdhesivePatchQuick : kAdhesivePatchFull;
+    const std::string mesh = fmt::format("Q{}, 2 edge levels, L/a = 16 and 32, block term removed", quick ? 1 : 2);
+    // one body's coefficient from the block: its ratio to the closed form, extrapolated in a/L
+    auto extrapolated_ratio = [&](tf::PatchLoad load) {
+        const double e16 = cached_block_run(load, 16.0, quick).relative_error, e32 = cached_block_run(load, 32.0, quick).relative_error;
+        return 1.0 + 2.0 * e32 - e16;
+    };
+    const double rn = extrapolated_ratio(tf::PatchLoad::normal), rt = extrapolated_ratio(tf::PatchLoad::tangential),
+                 rh = extrapolated_ratio(tf::PatchLoad::hertz);
+    // the pair of identical spheres (contact_laws.hpp): E* = E/(2(1−ν²)), G* = G/(2(2−ν)), R* = R/2
+    const double E = tabor::contact::effective_modulus(kE, kNu, kE, kNu), G = tabor::contact::effective_shear_modulus(kE, kNu, kE, kNu);
+    const double R = tabor::contact::effective_radius(kRadius, kRadius), w = kW;
+    const AdhesivePatchCoefficients sb = savkoor_briggs_coefficients(E, G);
+    // one body's closed forms are twice the pair's (2E' = 2·2E*, 8G/(2−ν) = 2·8G*, (4/3)E' = 2·(4/3)E*),
+    // so the pair's measured coefficient is the closed pair value times the body's measured ratio
+    const AdhesivePatchCoefficients fem{sb.normal * rn, sb.tangential * rt, sb.hertz * rh};
+    const double fc = tabor::contact::jkr_pull_off_force(w, R);
+    const double a0 = tabor::contact::jkr_zero_load_contact_radius(w, E, R);
+    const double a0_fem = adhesive_patch_contact_radius(0.0, 0.0, w, R, fem);
+    const double kt_dem = tabor::contact::tangential_contact_stiffness(a0, G);
+    const double kt_fem = fem.tangential * a0_fem;
+    r.checks.push_back(make_check("fem_adhesive_patch_3d", "tangential_stiffness_at_jkr_zero_load_radius_n_m", kt_fem, kt_dem, tol.stiffness,
+                                  "formula: the DEM's Mindlin no-slip 8 G* a at the JKR zero-load radius a0 = (9 pi w R*^2/(2 E*))^{1/3} (Mindlin 1949; JKR 1971)",
+                                  0.0,
+                                  fmt::format("FEM k_t/a × the FEM's own a0; {}; k_t/a {:+.2f} %, a0 {:+.2f} %", mesh, 100 * (rt - 1), 100 * (a0_fem / a0 - 1))));
+    r.checks.push_back(make_check("fem_adhesive_patch_3d", "zero_load_contact_radius_m", a0_fem, a0, tol.radius,
+                                  "formula: JKR a0 = (9 pi w R*^2/(2 E*))^{1/3} (Johnson, Kendall, Roberts 1971)", 0.0,
+                                  fmt::format("G = w with the FEM's k_n/a ({:+.2f} %) and P_H R/a^3 ({:+.2f} %); {}", 100 * (rn - 1), 100 * (rh - 1), mesh)));
+    const double tc_sb = adhesive_patch_peel_force(0.0, w, R, sb), tc_fem = adhesive_patch_peel_force(0.0, w, R, fem);
+    r.checks.push_back(make_check("fem_adhesive_patch_3d", "peel_force_at_zero_load_n", tc_fem, 6.0 * pi * w * R * std::sqrt(G / E), tol.peel,
+                                  "formula: Savkoor & Briggs 1977 peel force at P = 0, T_c = 6 pi w R* sqrt(G*/E*)", 0.0,
+                                  fmt::format("the FEM's balance loses its root; k_t/a {:+.2f} %; {}", 100 * (rt - 1), mesh)));
+    const double mu = kPa6ParticleFriction;
+    const double t_cap0 = mu * 2.0 * fc;  // the DEM's Coulomb load at P = 0 is 2F_c = 3πwR* (contact_force.hpp)
+    const double a_cap_sb = adhesive_patch_contact_radius(0.0, t_cap0, w, R, sb), a_cap_fem = adhesive_patch_contact_radius(0.0, t_cap0, w, R, fem);
+    r.checks.push_back(make_check("fem_adhesive_patch_3d", "contact_radius_at_zero_load_under_the_dem_cap_m", a_cap_fem, a_cap_sb, tol.radius,
+                                  "formula: Savkoor & Briggs 1977, 4E*a^3/(3R*) = 3 pi w R* + sqrt((3 pi w R*)^2 - T^2 E*/(4 G*)) at T = mu 3 pi w R*",
+                                  0.0,
+                                  fmt::format("T = {:.3g} N (mu = {}, T/T_c = {:.3f}); the DEM keeps a0 = {:.4g} m: a0/a = {:.4f}", t_cap0, mu,
+                                              t_cap0 / tc_sb, a0, a0 / a_cap_sb)));
+    // the findings: the DEM's cap against the peel force over the normal load, and its stiffness excess
+    nlohmann::json table = nlohmann::json::array();
+    std::vector<double> px, ratio_sb, ratio_fem, excess;
+    for (double p_over_fc : {-0.95, -0.9, -0.8, -0.5, 0.0, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 20.0}) {
+        const double P = p_over_fc * fc;
+        const double cap = mu * (P + 2.0 * fc);
+        const double tc = adhesive_patch_peel_force(P, w, R, sb), tcf = adhesive_patch_peel_force(P, w, R, fem);
+        const double a_jkr = adhesive_patch_contact_radius(P, 0.0, w, R, sb);
+        const double a_sb = cap < tc ? adhesive_patch_contact_radius(P, cap, w, R, sb) : std::nan("");
+        px.push_back(p_over_fc);
+        ratio_sb.push_back(cap / tc);
+        ratio_fem.push_back(cap / tcf);
+        excess.push_back(cap < tc ? a_jkr / a_sb - 1.0 : std::nan(""));
+        table.push_back({{"normal_load_over_pull_off", p_over_fc}, {"dem_coulomb_cap_n", cap}, {"peel_force_sb_n", tc}, {"peel_force_fem_n", tcf},
+                         {"cap_over_peel_force_sb", cap / tc}, {"cap_over_peel_force_fem", cap / tcf}, {"contact_radius_jkr_m", a_jkr},
+                         {"contact_radius_sb_at_cap_m", cap < tc ? nlohmann::json(a_sb) : nlohmann::json(nullptr)},
+                         {"dem_tangential_stiffness_excess_at_cap", cap < tc ? nlohmann::json(a_jkr / a_sb - 1.0) : nlohmann::json(nullptr)}});
+    }
+    // where the cap meets the peel force: (P/N)² = 1 − μ² c_n/c_t, N = P + 2F_c
+    auto crossings = [&](const AdhesivePatchCoefficients& c) -> nlohmann::json {
+        const double q = 1.0 - mu * mu * c.normal / c.tangential;
+        if (q <= 0.0) return {{"cap_exceeds_peel_force_at_every_load", true}};
+        const double s = std::sqrt(q);  // P = ±s (P + 2F_c)
+        return {{"tensile_over_pull_off", -2.0 * s / (1.0 + s)}, {"compressive_over_pull_off", 2.0 * s / (1.0 - s)}};
+    };
+    r.extra["pair"] = {{"effective_radius_m", R}, {"work_of_adhesion_j_m2", w}, {"effective_modulus_pa", E}, {"effective_shear_modulus_pa", G},
+                       {"particle_friction", mu}, {"pull_off_force_n", fc}, {"zero_load_contact_radius_m", a0}};
+    r.extra["fem_over_closed_form"] = {{"normal_punch", rn}, {"tangential_patch", rt}, {"hertz", rh}};
+    r.extra["cap_against_peel_force"] = table;
+    r.extra["cap_equals_peel_force"] = {{"savkoor_briggs", crossings(sb)}, {"fem", crossings(fem)}};
+    Curve c1{"fem_adhesive_patch_3d", "dem_cap_over_peel_force", "P / F_c", "DEM cap mu(P + 2F_c) / peel force T_c", {"savkoor_briggs", "fem_3d"},
+             px, {ratio_sb, ratio_fem}};
+    r.curves.push_back(c1);
+    // the contact radius at zero load under a growing tangential force: the balance (closed form, FEM) and the DEM
+    std::vector<double> tx, a_sb, a_fem, a_dem;
+    for (int k = 0; k <= 40; ++k) {
+        const double T = tc_sb * k / 40.0;
+        tx.push_back(T / fc);
+        a_sb.push_back(adhesive_patch_contact_radius(0.0, T, w, R, sb) / a0);
+        a_fem.push_back(adhesive_patch_contact_radius(0.0, T, w, R, fem) / a0);
+        a_dem.push_back(T <= t_cap0 ? 1.0 : std::nan(""));
+    }
+    Curve c2{"fem_adhesive_patch_3d", "zero_load_contact_radius_under_tangential_force", "T / F_c", "a / a0 (JKR)",
+             {"savkoor_briggs", "fem_3d", "dem (to its cap)"}, tx, {a_sb, a_fem, a_dem}};
+    r.curves.push_back(c2);
     return r;
 }
 
@@ -694,6 +834,9 @@ std::vector<Case> fem_cases() {
          fem_adaptive_mesh},
         {"fem_hertz_3d", "deal.II 3-D block, normal Hertz (rigid sphere): force, pressure moment and gap vs Hertz, block term removed; vs the 2-D solver",
          true, fem_hertz_3d, nullptr, true},
+        {"fem_adhesive_patch_3d",
+         "deal.II 3-D block, adhesion under a tangential force: k_t at the JKR radius, a0 and the Savkoor–Briggs peel force from the FEM's stiffnesses; the DEM's cap",
+         true, fem_adhesive_patch_3d, nullptr, true},
         {"fem_partial_slip", "deal.II 3-D block, Cattaneo–Mindlin partial slip: δ(Q), c(Q), loss per cycle vs Mindlin–Deresiewicz; the DEM's capped spring",
          true, fem_partial_slip, nullptr, true},
         {"fem_partial_slip_convergence", "deal.II 3-D block, partial slip under patch refinement (1, 2, 3 levels)", false,

@@ -13,6 +13,10 @@
 //          the same three MD equations written in Ā, m, λ).
 //   [TN98] C. Thornton, Z. Ning, Powder Technol. 99 (1998) 154 (JKR impact: W, v_s, e(v)).
 //   [CO11] Y.C. Chung, J.Y. Ooi, Granular Matter 13 (2011) 643 (gross-sliding formulas).
+//   [SB77] A.R. Savkoor, G.A.D. Briggs, Proc. R. Soc. Lond. A 356 (1977) 103 (the effect of a
+//          tangential force on the contact of elastic solids in adhesion).
+//   [J97]  K.L. Johnson, Proc. R. Soc. Lond. A 453 (1997) 163 (adhesion and friction of a smooth
+//          elastic sphere on a plane: the Savkoor–Briggs balance and its limits).
 #pragma once
 
 #include <vector>
@@ -134,6 +138,48 @@ double maugis_dugdale_pull_off(double lambda, double* A_at_min = nullptr);
 /// Ā = 6^{-1/3}, i.e. δ_c = −(3/4)(π²w²R*/E*²)^{1/3} [M92]; DMT limit (λ → 0): Δ̄ → −∞ (the
 /// Dugdale zone reaches out without bound), so only moderate λ are meaningful.
 MaugisPoint maugis_dugdale_min_approach(double lambda);
+
+// ---------------------------------------------------------------------------------------------
+// Adhesive contact under a tangential force: the Savkoor–Briggs energy balance
+// ---------------------------------------------------------------------------------------------
+
+/// The three stiffness coefficients of a circular contact of radius a that the energy balance
+/// needs, each a ratio that is independent of a on a half-space (self-similarity):
+///   normal     = k_n/a       the flat punch (frictionless, bonded edge): 2E*  [J85 ch. 3]
+///   tangential = k_t/a       the no-slip patch under a tangential force: 8G*  [Mindlin 1949]
+///   hertz      = P_H R*/a³   the Hertz force of a contact circle of radius a: 4E*/3  [J85 ch. 4]
+/// The closed forms give savkoor_briggs_coefficients(E*, G*); a resolved solid (the 3-D FEM
+/// block) gives its own measured values, and the same balance then says what that solid predicts.
+struct AdhesivePatchCoefficients {
+    double normal = 0.0;      ///< k_n/a (Pa)
+    double tangential = 0.0;  ///< k_t/a (Pa)
+    double hertz = 0.0;       ///< P_H R*/a³ (Pa)
+};
+
+/// The closed-form coefficients {2E*, 8G*, 4E*/3} (E*, G* of the pair, contact_laws.hpp).
+AdhesivePatchCoefficients savkoor_briggs_coefficients(double Estar, double Gstar);
+
+/// Contact radius of an adhesive sphere contact under a normal load P (compressive positive) and
+/// a tangential force T, the interface bonded (no slip), from Griffith's balance G = w at the edge
+/// [SB77; J97 §2]. The contact is the Hertz field of radius a plus a flat punch that carries
+/// P_p = P_H(a) − P; with the compliance method (at fixed loads, dA = 2πa da, k ∝ a):
+///   G = P_p²/(4π c_n a³) + T²/(4π c_t a³)   (c_n = k_n/a, c_t = k_t/a; the punch edge is singular,
+///                                            the Hertz part is not and adds no energy release)
+/// so with x = a³ and P_H = c_h x/R*:
+///   (c_h/R*)² x² − (2P c_h/R* + 4πw c_n) x + P² + T² c_n/c_t = 0,
+/// whose larger root is the stable contact. With the closed forms this is Savkoor and Briggs'
+///   4E*a³/(3R*) = P + 3πwR* + √(6πwR*P + (3πwR*)² − T² E*/(4G*)),
+/// and T = 0 is JKR. Returns NaN when no root exists: T above the peel force
+/// (adhesive_patch_peel_force) or P below the JKR pull-off −(πw c_n R*/c_h) (= −(3/2)πwR*).
+/// Preconditions: w ≥ 0, R* > 0, all coefficients > 0.
+double adhesive_patch_contact_radius(double P, double T, double w, double Rstar, const AdhesivePatchCoefficients& c);
+
+/// The tangential force at which the balance above loses its root (the discriminant vanishes) and
+/// the adhesive contact "peels" [SB77]:
+///   T_c² = 4πw c_t (P R*/c_h + πw c_n R*²/c_h²)  = (4G*/E*)(6πwR*P + (3πwR*)²)  (closed forms),
+/// so T_c = 6πwR* √(G*/E*) at P = 0; there a³ = a0³/2 whatever the coefficients. Returns 0 for
+/// P at or below the pull-off load. Preconditions as above.
+double adhesive_patch_peel_force(double P, double w, double Rstar, const AdhesivePatchCoefficients& c);
 
 // ---------------------------------------------------------------------------------------------
 // Chung & Ooi gross sliding, rolling on a plane
