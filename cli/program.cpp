@@ -537,6 +537,13 @@ int cmd_calibrate(const std::string& file, const std::vector<std::string>& sets,
 
 
 
+/// "joint implausibility X (the cut-off 3)" of an effect's best run, from diagnosis.json's run_match.
+std::string run_match_text(const nlohmann::json& e) {
+    const nlohmann::json& r = e.value("run_match", nlohmann::json::object());
+    const nlohmann::json& v = r.value("least_joint_implausibility", nlohmann::json(nullptr));
+    return v.is_number() ? fmt::format("joint implausibility {:.3g} (cut-off 3)", v.get<double>()) : std::string("no run with every readout");
+}
+
 int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, const std::string& out, int jobs, const std::string& cache,
                  const std::vector<std::string>& effects, bool cached_only, bool quiet) {
     namespace tc = tabor::calibration;
@@ -572,7 +579,7 @@ int cmd_diagnose(const std::string& file, const std::vector<std::string>& sets, 
                : e["needed_confirmed"].get<bool>()
                    ? std::string("  NEEDED")
                    : "  NEEDED, unconfirmed: emulators less sure than the measurement at the match (" + e["unsure_at_argmin"].dump() +
-                         "); a refocusing wave tests it");
+                         "); its best run: " + run_match_text(e) + "; a refocusing wave tests it");
     for (const auto& e : d["effects_failed"]) eprint("  {}: not evaluated: {}\n", e["name"].get<std::string>(), e["reason"].get<std::string>());
     for (const auto& e : d["effects_skipped"]) eprint("  {}: {}\n", e["name"].get<std::string>(), e["reason"].get<std::string>());
     eprint("tabor diagnose: results in {}\n", (opt.out_dir / "diagnosis.json").string());

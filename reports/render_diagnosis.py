@@ -249,16 +249,20 @@ def section_effects(J, F, effects):
                                     f"{' (log)' if q.get('scale') == 'log' else ''}, at least misfit "
                                     f"{fmt(num(q.get('at_least_misfit')))}" for q in map(dct, lst(e.get("extra_parameters")))) or "–"
         out.append(table(["rank", "effect", "category", "description", "score gain ± se", "misfit before → after", "shrink",
-                          "gap closed", "penalty p_loo", "elpd_loo", "needed", "unsure at the match", "emulators trusted",
-                          "extra parameters"],
+                          "gap closed", "penalty p_loo", "elpd_loo", "needed", "unsure at the match", "best run (no emulator)",
+                          "emulators trusted", "extra parameters"],
                          [(e.get("rank"), e["name"], e.get("category"), e.get("description"),
                            N(f"{fmt(num(e.get('score_gain')), 3)} ± {fmt(num(e.get('score_gain_se')), 2)}"),
                            N(f"{fmt(num(e.get('misfit_before')), 4)} → {fmt(num(e.get('misfit_after')), 4)}"),
                            cell(e.get("shrink_fraction"), 2), e.get("gap_closed"), cell(e.get("penalty"), 3),
                            cell(e.get("elpd_loo"), 4), e.get("needed"), ", ".join(map(str, lst(e.get("unsure_at_argmin")))) or "–",
+                           cell(dct(e.get("run_match")).get("least_joint_implausibility"), 3) if dct(e.get("run_match")) else "–",
                            e.get("emulators_trusted"), extra(e)) for e in effects],
                          [e.get("emulators_trusted") is False for e in effects]))
-        out.append("<p class='meta'>Red rows: an effect whose emulators failed their leave-one-out validation.</p>")
+        out.append("<p class='meta'>Red rows: an effect whose emulators failed their leave-one-out validation. "
+                   "Best run: the least joint implausibility of the design points' own readouts (seed means, no "
+                   "emulator; a point without a readout is ruled out for it). A misfit within the cut-off whose best "
+                   "run is far outside it was emulated between runs, not run.</p>")
     else:
         out.append("<p>No effect was evaluated.</p>")
     failed = [dct(f) for f in lst(J.get("effects_failed"))]

@@ -138,6 +138,7 @@ DiagnosisSettings read_diagnosis(const TableReader& t, const DesignOptions& desi
     d.points_per_extra_parameter = count("points_per_extra_parameter", d.points_per_extra_parameter, 0, 100000);
     d.waves = count("waves", design.waves, 0, 100);
     d.points_per_wave = count("points_per_wave", design.points_per_wave, 1, 100000);
+    d.confirm_waves = count("confirm_waves", d.confirm_waves, 0, 100);
     d.refocus_when_empty = t.choice("refocus_when_empty", {"union", "least_conflict"}, std::string("least_conflict")) == "union"
                                ? DesignOptions::WhenEmpty::union_of_sets
                                : DesignOptions::WhenEmpty::least_conflict;

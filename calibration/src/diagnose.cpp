@@ -216,6 +216,45 @@ nlohmann::json at_point(const Model& m, const std::map<std::string, double>& val
     return {{"parameters", values}, {"joint_implausibility", finite_or_null(joint)}, {"observables", obs}};
 }
 
+/// The best match among the runs themselves, no emulator: each design point's readouts (the mean
+/// over its seeds, with the variance of that mean, 0 for one seed, in place of an emulator's)
+/// against the measurements, joined by the campaign's rule. A point without a readout of an
+/// observable (no heap, no strength plateau) is ruled out for it. Beside the emulated misfit it
+/// says whether a match was run or only emulated between runs.
+nlohmann::json run_match_json(const Model& m) {
+    const Campaign& c = m.campaign;
+    double best = kInf;
+    nlohmann::json at = nullptr, observed = nullptr;
+    std::size_t n_points = 0;
+    for (const auto& p : m.calibration.at("design_points")) {
+        ++n_points;
+        std::vector<double> per;
+        nlohmann::json obs = nlohmann::json::object();
+        for (const Observable& o : c.observables) {
+            const std::vector<double> v = p.at("observed").at(o.name).get<std::vector<double>>();
+            if (v.empty()) {
+                per.push_back(kInf);
+                obs[o.name] = nullptr;
+                continue;
+            }
+            double mean = 0.0, var = 0.0;
+            for (double x : v) mean += x / static_cast<double>(v.size());
+            for (double x : v) var += (x - mean) * (x - mean);
+            var = v.size() > 1 ? var / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()) : 0.0;
+            per.push_back(implausibility(o.measurement, {mean, var}));
+            obs[o.name] = {{"mean", mean}, {"implausibility", finite_or_null(per.back())}};
+        }
+        const double joint = joint_implausibility(per, c.design.joint_rule);
+        if (joint < best || at.is_null()) {
+            best = joint;
+            at = p.at("parameters");
+            observed = obs;
+        }
+    }
+    return {{"least_joint_implausibility", finite_or_null(best)}, {"at", at}, {"observed", observed}, {"design_points", n_points},
+            {"matched", best <= kImplausibilityCutoff}};
+}
+
 nlohmann::json model_json(const Model& m, std::size_t base_parameters, const std::map<std::string, double>& truth) {
     const Campaign& c = m.campaign;
     nlohmann::json heldout = nlohmann::json::array();
@@ -256,6 +295,7 @@ nlohmann::json model_json(const Model& m, std::size_t base_parameters, const std
     const nlohmann::json& runs = m.calibration.at("runs");
     return {{"misfit", finite_or_null(m.eval.misfit)},
             {"argmin", parameter_values_json(c, at)},
+            {"run_match", run_match_json(m)},
             {"emulated_at_argmin", emulated},
             {"unsure_at_argmin", unsure},
             {"joint_empty", m.calibration.at("joint").at("empty")},
@@ -393,9 +433,15 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
     for (const Effect& e : campaign.effects) {
         if (!opt.only_effects.empty() && std::find(opt.only_effects.begin(), opt.only_effects.end(), e.name) == opt.only_effects.end()) continue;
         if (opt.progress) eprint("tabor diagnose: effect '{}'\n", e.name);
+        // the extended model with `extra` waves beyond its planned ones (the earlier waves come from the cache)
+        const auto calibrated = [&](int extra) {
+            Campaign ce = extend(campaign, e);
+            ce.design.waves += extra;
+            return calibrate_model(e.name, ce, opt.out_dir / "effects" / e.name, cache, opt);
+        };
         Model m;
         try {
-            m = calibrate_model(e.name, extend(campaign, e), opt.out_dir / "effects" / e.name, cache, opt);
+            m = calibrated(0);
         } catch (const NotCachedError& ex) {
             skipped.push_back({{"name", e.name}, {"reason", std::string("not run yet: ") + ex.what()}});
             continue;
@@ -408,32 +454,65 @@ nlohmann::json diagnose(const Campaign& campaign, const DiagnoseOptions& opt) {
             failed.push_back({{"name", e.name}, {"reason", ex.what()}});
             continue;
         }
-        nlohmann::json j = model_json(m, nbase, opt.truth);
-        const ScoreGain g = score_gain(m.eval, base.eval);
-        j["name"] = e.name;
-        j["category"] = e.category;
-        j["description"] = e.description;
-        j["switches"] = e.sets;
-        j["readouts"] = e.readouts;
-        j["misfit_before"] = finite_or_null(base.eval.misfit);
-        j["misfit_after"] = finite_or_null(m.eval.misfit);
-        j["shrink_fraction"] = std::isfinite(base.eval.misfit) && base.eval.misfit > 0.0 ? finite_or_null(1.0 - m.eval.misfit / base.eval.misfit) : nlohmann::json(nullptr);
-        j["gap_closed"] = m.eval.misfit <= kImplausibilityCutoff;
-        j["penalty"] = finite_or_null(m.eval.p_loo);
-        j["score_gain"] = finite_or_null(g.gain);
-        j["score_gain_se"] = finite_or_null(g.se);
-        // helps: the base model has a gap and the effect's held-out predictive density beats the
-        // base model's by more than the threshold (the gain is the log pseudo-Bayes factor; not
-        // judged by its se across observables, which with a handful of them measures how evenly
-        // the gain is spread: one observable carrying it gives gain/se = 1 for n = 4 whatever its
-        // size); needed: it helps and its model closes the gap (a flexible wrong model can help
-        // by widening its predictions without matching)
-        const bool helps = gap && std::isfinite(g.gain) && g.gain > campaign.diagnosis.min_score_gain;
-        j["helps"] = helps;
-        j["needed"] = helps && m.eval.misfit <= kImplausibilityCutoff;
-        // needed, and not by the emulators' doubt alone at its match (unsure_at_argmin empty)
-        j["needed_confirmed"] = j["needed"].get<bool>() && j["unsure_at_argmin"].empty();
-        j["wall_time_s_this_invocation"] = m.wall_time_s;
+        double wall_s = m.wall_time_s;
+        const auto judged = [&](const Model& mm) {
+            nlohmann::json j = model_json(mm, nbase, opt.truth);
+            const ScoreGain g = score_gain(mm.eval, base.eval);
+            j["name"] = e.name;
+            j["category"] = e.category;
+            j["description"] = e.description;
+            j["switches"] = e.sets;
+            j["readouts"] = e.readouts;
+            j["misfit_before"] = finite_or_null(base.eval.misfit);
+            j["misfit_after"] = finite_or_null(mm.eval.misfit);
+            j["shrink_fraction"] = std::isfinite(base.eval.misfit) && base.eval.misfit > 0.0 ? finite_or_null(1.0 - mm.eval.misfit / base.eval.misfit) : nlohmann::json(nullptr);
+            j["gap_closed"] = mm.eval.misfit <= kImplausibilityCutoff;
+            j["penalty"] = finite_or_null(mm.eval.p_loo);
+            j["score_gain"] = finite_or_null(g.gain);
+            j["score_gain_se"] = finite_or_null(g.se);
+            // helps: the base model has a gap and the effect's held-out predictive density beats the
+            // base model's by more than the threshold (the gain is the log pseudo-Bayes factor; not
+            // judged by its se across observables, which with a handful of them measures how evenly
+            // the gain is spread: one observable carrying it gives gain/se = 1 for n = 4 whatever its
+            // size); needed: it helps and its model closes the gap (a flexible wrong model can help
+            // by widening its predictions without matching)
+            const bool helps = gap && std::isfinite(g.gain) && g.gain > campaign.diagnosis.min_score_gain;
+            j["helps"] = helps;
+            j["needed"] = helps && mm.eval.misfit <= kImplausibilityCutoff;
+            // needed, and not by the emulators' doubt alone at its match (unsure_at_argmin empty)
+            j["needed_confirmed"] = j["needed"].get<bool>() && j["unsure_at_argmin"].empty();
+            return j;
+        };
+        nlohmann::json j = judged(m);
+        // confirmation waves: while needed but unconfirmed, one more wave where the conflict is least;
+        // a wave that is not cached (--cached-only) ends them, reported through waves_not_run, and so
+        // does a wave that adds no design point (every candidate where the conflict is least lies
+        // within the design's spacing of a point already run: another wave would add none either)
+        int confirm = 0;
+        std::size_t points = m.calibration.at("design_points").size();
+        while (j["needed"].get<bool>() && !j["needed_confirmed"].get<bool>() && confirm < campaign.diagnosis.confirm_waves &&
+               m.calibration.value("waves_not_run", nlohmann::json(nullptr)).is_null() && !j.contains("confirm_waves_stopped")) {
+            ++confirm;
+            if (opt.progress) eprint("tabor diagnose: effect '{}' needed but unconfirmed: confirmation wave {} of at most {}\n", e.name, confirm,
+                                     campaign.diagnosis.confirm_waves);
+            try {
+                m = calibrated(confirm);
+            } catch (const InterruptedError&) {
+                throw;
+            } catch (const std::exception& ex) {
+                // the earlier waves' judgement stands; the failure is reported with it
+                j["confirm_wave_failed"] = ex.what();
+                break;
+            }
+            wall_s += m.wall_time_s;
+            j = judged(m);
+            const std::size_t now = m.calibration.at("design_points").size();
+            if (now == points) j["confirm_waves_stopped"] = "the last confirmation wave added no design point";
+            points = now;
+        }
+        // the confirmation waves that ran (one that was not in the cache is not counted)
+        j["confirm_waves_run"] = std::max(0, j["waves_run"].get<int>() - extend(campaign, e).design.waves);
+        j["wall_time_s_this_invocation"] = wall_s;
         effects.push_back(std::move(j));
     }
     std::stable_sort(effects.begin(), effects.end(), [](const nlohmann::json& a, const nlohmann::json& b) {

@@ -236,6 +236,15 @@ TEST(Diagnose, AnalyticGapIsLocatedAndTheRightEffectRankedFirst) {
             EXPECT_FALSE(e["needed"].get<bool>()) << e["name"];
             EXPECT_FALSE(e["gap_closed"].get<bool>()) << e["name"];
         }
+    // the best run, no emulator: on the base model a = b = u, and the two seeds' ±0.005 average
+    // out, leaving a seed-mean variance of (2 · 0.005²)/2 = 2.5e-5; so the best point's joint
+    // implausibility is max(|u − 0.4|, |u − 0.7|)/√(0.03² + 2.5e-5), at least 0.15/0.0304 = 4.93
+    const auto& rm = d["base"]["run_match"];
+    const double u_best = rm["at"]["x"].get<double>();
+    EXPECT_NEAR(rm["least_joint_implausibility"].get<double>(), std::max(std::fabs(u_best - 0.4), std::fabs(u_best - 0.7)) / std::sqrt(9e-4 + 2.5e-5), 1e-9);
+    EXPECT_GE(rm["least_joint_implausibility"].get<double>(), 0.15 / std::sqrt(9e-4 + 2.5e-5) - 1e-12);
+    EXPECT_FALSE(rm["matched"].get<bool>());
+    EXPECT_EQ(rm["design_points"], 8);
     EXPECT_TRUE(fs::exists(out / "gap" / "diagnosis.json"));
     EXPECT_TRUE(fs::exists(out / "gap" / "effects" / "offset" / "calibration.json"));
     // --cached-only regenerates the same ranking from the cache without running anything; an
@@ -329,6 +338,90 @@ TEST(Diagnose, AnEffectsOwnWaveGoesWhereTheConflictIsLeastAndMayBeMissingFromThe
     const nlohmann::json da = tc::diagnose(c1, cached);
     EXPECT_EQ(da["effects"][0]["waves_run"], 1);
     EXPECT_DOUBLE_EQ(da["effects"][0]["score_gain"].get<double>(), e1["score_gain"].get<double>());
+    fs::remove_all(out);
+}
+
+// Confirmation waves, on the analytic simulator with the gap a = 0.4, b = 0.7. With σ = 0.001 the
+// measurements are sharper than the runs' own seed scatter (±0.005, which the emulators' nugget
+// keeps at every point), so "offset" (exact at u = 0.4, v = 1) stays needed but unconfirmed
+// whatever is run. One allowed confirmation wave runs and the limit stops it; with three allowed,
+// the second adds no point (its candidates lie within the design's spacing of the points run) and
+// that ends them. With σ = 0.03
+// (the test above) "offset" is confirmed on its first design and no wave runs. From a cache that
+// lacks the confirmation wave, --cached-only reports the first design and says the wave did not run.
+TEST(Diagnose, ConfirmationWavesRunWhileAnEffectIsNeededButUnconfirmedAndStopAtTheirLimit) {
+    const fs::path out = temp_dir("confirm");
+    const std::string fixture = tabor::test::fixture_path("calibration/analytic_diagnosis.toml").string();
+    const std::vector<std::string> sharp = {"observables.0.value=0.4", "observables.1.value=0.7", "observables.0.sd=0.001",
+                                            "observables.1.sd=0.001", "diagnosis.points_per_wave=4"};
+    tc::DiagnoseOptions o;
+    o.cache_dir = out / "cache";
+    o.run = analytic();
+    o.progress = false;
+    o.only_effects = {"offset"};
+    // without confirmation waves: needed, unconfirmed (the emulators' nugget exceeds σ at the match)
+    o.out_dir = out / "none";
+    const nlohmann::json d0 = tc::diagnose(tc::load_campaign(fixture, sharp), o);
+    ASSERT_EQ(d0["effects"].size(), 1u);
+    const auto& e0 = d0["effects"][0];
+    ASSERT_TRUE(e0["needed"].get<bool>()) << e0.dump();
+    ASSERT_FALSE(e0["needed_confirmed"].get<bool>()) << e0["emulated_at_argmin"].dump();
+    EXPECT_EQ(e0["confirm_waves_run"], 0);
+    EXPECT_EQ(e0["waves_run"], 0);
+    // from the cache of that run: the confirmation wave is not there
+    std::vector<std::string> confirm1 = sharp;
+    confirm1.push_back("diagnosis.confirm_waves=1");
+    tc::DiagnoseOptions cached = o;
+    cached.out_dir = out / "cached";
+    cached.cached_only = true;
+    cached.run = [](const tc::RunRequest&, const fs::path&) -> tc::RunRecord { throw std::logic_error("a run was started"); };
+    const nlohmann::json dc = tc::diagnose(tc::load_campaign(fixture, confirm1), cached);
+    const auto& ec = dc["effects"][0];
+    EXPECT_EQ(ec["waves_run"], 0);
+    ASSERT_TRUE(ec["waves_not_run"].is_object()) << ec.dump();
+    EXPECT_EQ(ec["waves_not_run"]["from_wave"], 1);
+    EXPECT_EQ(ec["confirm_waves_run"], 0);  // tried, not run
+    EXPECT_DOUBLE_EQ(ec["misfit_after"].get<double>(), e0["misfit_after"].get<double>());
+    // run with one confirmation wave: it runs (points where the conflict is least) and the limit stops
+    // it, the effect still unconfirmed
+    o.out_dir = out / "one";
+    const nlohmann::json d1 = tc::diagnose(tc::load_campaign(fixture, confirm1), o);
+    const auto& e1 = d1["effects"][0];
+    EXPECT_EQ(e1["confirm_waves_run"], 1);
+    EXPECT_EQ(e1["waves_run"], 1);
+    EXPECT_EQ(e1["waves_planned"], 1);
+    EXPECT_FALSE(e1["needed_confirmed"].get<bool>());
+    EXPECT_FALSE(e1.contains("confirm_waves_stopped"));
+    const auto points_per_wave = [&](const fs::path& dir) {
+        std::vector<int> n(4, 0);
+        const nlohmann::json cal = nlohmann::json::parse(std::ifstream(dir / "effects" / "offset" / "calibration.json"));
+        for (const auto& p : cal["design_points"]) ++n.at(p["wave"].get<std::size_t>());
+        return n;
+    };
+    const std::vector<int> n1 = points_per_wave(out / "one");
+    EXPECT_EQ(n1[0], 16);
+    EXPECT_GE(n1[1], 1);
+    EXPECT_LE(n1[1], 4);  // at most points_per_wave (fewer where the candidates lie closer than the design's spacing)
+    // with three allowed: the sharper emulators of the second wave leave its candidates within the
+    // spacing of the points already run; a wave that adds no point ends the confirmation waves
+    std::vector<std::string> confirm3 = sharp;
+    confirm3.push_back("diagnosis.confirm_waves=3");
+    o.out_dir = out / "three";
+    const nlohmann::json d3 = tc::diagnose(tc::load_campaign(fixture, confirm3), o);
+    const auto& e3 = d3["effects"][0];
+    const std::vector<int> n3 = points_per_wave(out / "three");
+    EXPECT_EQ(n3[1], n1[1]);  // the same first wave, from the cache
+    EXPECT_EQ(e3["confirm_waves_run"], 2);
+    EXPECT_EQ(n3[2], 0);
+    EXPECT_TRUE(e3.contains("confirm_waves_stopped")) << e3.dump();
+    EXPECT_FALSE(e3["needed_confirmed"].get<bool>());
+    // σ = 0.03: confirmed on the first design, no confirmation wave
+    std::vector<std::string> wide = {"observables.0.value=0.4", "observables.1.value=0.7", "diagnosis.confirm_waves=2"};
+    o.out_dir = out / "wide";
+    const nlohmann::json dw = tc::diagnose(tc::load_campaign(fixture, wide), o);
+    EXPECT_TRUE(dw["effects"][0]["needed_confirmed"].get<bool>());
+    EXPECT_EQ(dw["effects"][0]["confirm_waves_run"], 0);
+    EXPECT_EQ(dw["effects"][0]["waves_run"], 0);
     fs::remove_all(out);
 }
 

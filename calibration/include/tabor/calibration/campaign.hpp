@@ -89,6 +89,10 @@ struct DiagnosisSettings {
     int points_per_extra_parameter = 8;
     int waves = 0;
     int points_per_wave = 8;
+    /// While an effect is needed but unconfirmed (its match rests on the emulators' doubt) after
+    /// its planned waves, up to this many more refocusing waves run, one at a time, until it is
+    /// confirmed or no longer needed: a wave where the conflict is least tests the match itself.
+    int confirm_waves = 0;
     DesignOptions::WhenEmpty refocus_when_empty = DesignOptions::WhenEmpty::least_conflict;
     std::uint64_t noise_seed = 1;  ///< the self-check's measurement noise
     /// An effect helps when its score gain (the log pseudo-Bayes factor against the base model,
