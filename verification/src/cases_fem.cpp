@@ -402,6 +402,9 @@ const tf::Patch3dResult& cached_block_run(tf::PatchLoad load, double block_size_
     return it->second;
 }
 
+/// A block quantity with its first-order block term c·a/L taken out, from L/a = 16 and 32.
+double without_block_term(double at_16, double at_32) { return 2.0 * at_32 - at_16; }
+
 CaseResult fem_hertz_3d(bool quick) {
     // MPI (p4est, Trilinos) is initialised by run_verification (Case::needs_mpi)
     CaseResult r;
@@ -421,7 +424,7 @@ CaseResult fem_hertz_3d(bool quick) {
                          {"second_moment_over_force_a2", x.second_moment_over_force_a2}, {"min_gap_outside_over_delta", x.min_gap_outside_over_delta},
                          {"dofs", x.n_dofs}, {"cells", x.n_cells}, {"cg_iterations", x.cg_iterations}, {"wall_time_s", x.wall_time_s}});
     }
-    const double e_inf = 2.0 * err[1] - err[0], m_inf = 2.0 * mom[1] - mom[0];
+    const double e_inf = without_block_term(err[0], err[1]), m_inf = without_block_term(mom[0], mom[1]);
     const std::string mesh = fmt::format("Q{}, 2 edge levels, L/a = 16 and 32", degree);
     r.checks.push_back(make_check("fem_hertz_3d", "force_block_extrapolated_n", P_h * (1.0 + e_inf), P_h, tol.force,
                                   "formula: Hertz, rigid sphere R = a^2/delta: P = (4/3) a E/(1-nu^2) delta (Johnson 1985 ch. 4)", 0.0,
@@ -491,8 +494,7 @@ CaseResult fem_adhesive_patch_3d(bool quick) {
     const std::string mesh = fmt::format("Q{}, 2 edge levels, L/a = 16 and 32, block term removed", quick ? 1 : 2);
     // one body's coefficient from the block: its ratio to the closed form, extrapolated in a/L
     auto extrapolated_ratio = [&](tf::PatchLoad load) {
-        const double e16 = cached_block_run(load, 16.0, quick).relative_error, e32 = cached_block_run(load, 32.0, quick).relative_error;
-        return 1.0 + 2.0 * e32 - e16;
+        return 1.0 + without_block_term(cached_block_run(load, 16.0, quick).relative_error, cached_block_run(load, 32.0, quick).relative_error);
     };
     const double rn = extrapolated_ratio(tf::PatchLoad::normal), rt = extrapolated_ratio(tf::PatchLoad::tangential),
                  rh = extrapolated_ratio(tf::PatchLoad::hertz);
@@ -529,21 +531,20 @@ CaseResult fem_adhesive_patch_3d(bool quick) {
                                               t_cap0 / tc_sb, a0, a0 / a_cap_sb)));
     // the findings: the DEM's cap against the peel force over the normal load, and its stiffness excess
     nlohmann::json table = nlohmann::json::array();
-    std::vector<double> px, ratio_sb, ratio_fem, excess;
+    std::vector<double> px, ratio_sb, ratio_fem;
     for (double p_over_fc : {-0.95, -0.9, -0.8, -0.5, 0.0, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 20.0}) {
         const double P = p_over_fc * fc;
         const double cap = mu * (P + 2.0 * fc);
         const double tc = adhesive_patch_peel_force(P, w, R, sb), tcf = adhesive_patch_peel_force(P, w, R, fem);
         const double a_jkr = adhesive_patch_contact_radius(P, 0.0, w, R, sb);
-        const double a_sb = cap < tc ? adhesive_patch_contact_radius(P, cap, w, R, sb) : std::nan("");
+        const double a_cap = cap < tc ? adhesive_patch_contact_radius(P, cap, w, R, sb) : std::nan("");
         px.push_back(p_over_fc);
         ratio_sb.push_back(cap / tc);
         ratio_fem.push_back(cap / tcf);
-        excess.push_back(cap < tc ? a_jkr / a_sb - 1.0 : std::nan(""));
         table.push_back({{"normal_load_over_pull_off", p_over_fc}, {"dem_coulomb_cap_n", cap}, {"peel_force_sb_n", tc}, {"peel_force_fem_n", tcf},
                          {"cap_over_peel_force_sb", cap / tc}, {"cap_over_peel_force_fem", cap / tcf}, {"contact_radius_jkr_m", a_jkr},
-                         {"contact_radius_sb_at_cap_m", cap < tc ? nlohmann::json(a_sb) : nlohmann::json(nullptr)},
-                         {"dem_tangential_stiffness_excess_at_cap", cap < tc ? nlohmann::json(a_jkr / a_sb - 1.0) : nlohmann::json(nullptr)}});
+                         {"contact_radius_sb_at_cap_m", cap < tc ? nlohmann::json(a_cap) : nlohmann::json(nullptr)},
+                         {"dem_tangential_stiffness_excess_at_cap", cap < tc ? nlohmann::json(a_jkr / a_cap - 1.0) : nlohmann::json(nullptr)}});
     }
     // where the cap meets the peel force: (P/N)² = 1 − μ² c_n/c_t, N = P + 2F_c
     auto crossings = [&](const AdhesivePatchCoefficients& c) -> nlohmann::json {

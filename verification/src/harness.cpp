@@ -87,7 +87,7 @@ int run_verification(const VerifyOptions& opt) {
         }
     }
 #ifdef TABOR_HAVE_FEM
-    // One MPI session for the cases that need it, ended when this function returns: before the
+    // MPI initialised once for the cases that need it, finalised when this function returns: before the
     // caller starts the report renderer (no fork inside MPI) and before static destruction (deal.II's
     // vector pools must still exist when MPI_InitFinalize releases them).
     std::optional<tabor::fem::MpiSession> mpi;

@@ -51,8 +51,8 @@ struct Case {
     /// Instead of `run`, for a case that keeps work between invocations (a run cache) under the
     /// output directory of `tabor verify`.
     std::function<CaseResult(bool quick, const std::filesystem::path& out_dir)> run_in_dir = nullptr;
-    /// The case solves with MPI (the 3-D FEM: p4est, Trilinos): run_verification holds an MPI
-    /// session while the selected cases run, ended before the report is rendered.
+    /// The case solves with MPI (the 3-D FEM: p4est, Trilinos): run_verification keeps MPI
+    /// initialised while the selected cases run and finalises it before the report is rendered.
     bool needs_mpi = false;
 };
 
