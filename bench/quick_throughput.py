@@ -40,11 +40,9 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 # "Quick-preset throughput", has what each did to the readouts).
 CANDIDATES = {
     "heap": {
-        # 20 placement attempts a step instead of 2000: the pour's region is full, so the factory
-        # tries all of them on most steps (60 % of the pour's cost)
+        # 20 placement attempts a step instead of the shipped 200: the pour's region is full, so the
+        # factory tries all of them on most steps; 20 are too few (the pour lasts 11 % longer)
         "attempts20": ["factories.1.max_attempts=20"],
-        # 200: the same pour time as 2000 (within the seed scatter), a tenth of the attempts
-        "attempts200": ["factories.1.max_attempts=200"],
         # a fixed 12 ms landing stage (the ballistic time of the last particle to the floor), then
         # rest when 95 % of the particles are slower than 1 mm/s (the rollers on the floor keep the
         # shipped energy and top-speed criteria from firing, so both stages run to their guards)
@@ -54,10 +52,19 @@ CANDIDATES = {
     },
     "uniaxial": {},
 }
+
 CANDIDATES["heap"]["attempts20_quantile_rest"] = CANDIDATES["heap"]["attempts20"] + CANDIDATES["heap"]["quantile_rest"]
 
 # The protocol each preset replaced, as overrides on today's file (empty: no change adopted yet).
-PREVIOUS = {"heap": [], "uniaxial": []}
+PREVIOUS = {
+    # the default 2 000 placement attempts a step of the pour factory (the protocol of the PA6
+    # campaign's run cache, examples/calibration/pa6_heap_quick.toml)
+    "heap": ["factories.1.max_attempts=2000"],
+    # the lid at 20 mm/s in compaction and 5 mm/s in the unconfined test (the protocol of the PA6
+    # campaign's run cache, examples/calibration/pa6_uniaxial_quick.toml)
+    "uniaxial": ["stages.0.motions.0.velocity_m_s=[0.0, 0.0, -20e-3]", "stages.0.max_duration_s=0.12",
+                 "stages.3.motions.0.velocity_m_s=[0.0, 0.0, -5e-3]", "stages.3.max_duration_s=0.08"],
+}
 
 READOUTS = {
     "heap": ["angle_of_repose_deg"],
@@ -67,6 +74,8 @@ READOUTS = {
 SERIES = {
     "shipped": [],
     "mur0.01": ["interactions.0.rolling_friction=0.01"],
+    # the PA6 base campaign's least-misfit point (docs/diagnosis.md)
+    "pa6_best": ["interactions.0.edem_interfacial_energy_j_m2=7.2e-3", "interactions.0.rolling_friction=0.051"],
 }
 
 

@@ -31,7 +31,7 @@ import subprocess
 import sys
 import time
 
-LAWS = [("jkr", "examples/uniaxial/quick.toml"),
+LAWS = [("jkr", "examples/calibration/pa6_uniaxial_quick.toml"),  # the lid speeds of the other two
         ("thornton_ning", "examples/uniaxial/quick_thornton_ning.toml"),
         ("eepa", "examples/uniaxial/quick_eepa.toml")]
 

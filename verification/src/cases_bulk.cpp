@@ -30,7 +30,7 @@ struct Readout {
 
 struct BulkPreset {
     const char* name;                    ///< the series' name (its cache folder)
-    const char* file;                    ///< examples/<file>/quick.toml
+    const char* file;                    ///< under examples/
     std::vector<std::string> overrides;  ///< beyond the time step, the seed and no output files
     std::vector<double> fractions;       ///< of the Rayleigh step, coarse to fine
     std::vector<Readout> readouts;
@@ -38,16 +38,18 @@ struct BulkPreset {
 
 /// The readouts a calibration campaign uses (examples/calibration/pa6_quick.toml; the peak
 /// strength is not one: the unconfined curves of the static/kinetic rule rarely have a peak).
-/// The uniaxial preset as shipped, the heap as shipped, and the heap at a tenth of its
+/// The quick presets of the PA6 campaign (examples/calibration/pa6_uniaxial_quick.toml and
+/// pa6_heap_quick.toml: the shipped presets before their lid speeds doubled and their pour factory
+/// went from 2 000 to 200 placement attempts a step), and that heap at a tenth of its
 /// particle–particle rolling friction (0.01, where it builds a low cone rather than the steep heaps
 /// and columns of μ_r = 0.1 under the static/kinetic type A rule), each at 0.4 … 0.05 of the
 /// Rayleigh step: a heap run at 0.05 (about 6 million steps) costs 10–15 min on one core of the
 /// 2-core reference machine beside one other job.
 const std::vector<BulkPreset>& bulk_presets() {
     static const std::vector<BulkPreset> p = {
-        {"heap", "heap", {}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
-        {"heap_mur0.01", "heap", {"interactions.0.rolling_friction=0.01"}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
-        {"uniaxial", "uniaxial", {}, {0.4, 0.2, 0.1, 0.05},
+        {"heap", "calibration/pa6_heap_quick.toml", {}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"heap_mur0.01", "calibration/pa6_heap_quick.toml", {"interactions.0.rolling_friction=0.01"}, {0.4, 0.2, 0.1, 0.05}, {{"angle_of_repose_deg", "angle of repose (deg)"}}},
+        {"uniaxial", "calibration/pa6_uniaxial_quick.toml", {}, {0.4, 0.2, 0.1, 0.05},
          {{"unconfined_yield_strength_pa", "unconfined yield strength (Pa)"}, {"porosity_at_consolidation", "porosity at 988 Pa"}}},
     };
     return p;
@@ -59,7 +61,7 @@ constexpr unsigned kSeeds = 3;
 /// input and Tabor version, else run now (one thread; the summary is written last, atomically,
 /// by the runner, so a folder without it is an unfinished run and is run again).
 nlohmann::json run_or_cached(const BulkPreset& preset, double fraction, unsigned seed, const fs::path& dir) {
-    const std::string file = std::string(TABOR_SOURCE_DIR) + "/examples/" + preset.file + "/quick.toml";
+    const std::string file = std::string(TABOR_SOURCE_DIR) + "/examples/" + preset.file;
     std::vector<std::string> overrides = {fmt::format("run.timestep_fraction_of_rayleigh={}", fraction), fmt::format("run.seed={}", seed),
                                           "output.vtk=false", "scenario.figures=false"};
     overrides.insert(overrides.end(), preset.overrides.begin(), preset.overrides.end());
