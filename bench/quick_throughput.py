@@ -52,6 +52,9 @@ CANDIDATES = {
     },
     "uniaxial": {},
 }
+# sleeping settled particles ([run.sleep], default speed and time): the base layer during the pour,
+# the heap during its rest stages
+CANDIDATES["heap"]["sleep"] = ["run.sleep.enabled=true"]
 
 CANDIDATES["heap"]["attempts20_quantile_rest"] = CANDIDATES["heap"]["attempts20"] + CANDIDATES["heap"]["quantile_rest"]
 
