@@ -119,7 +119,7 @@ TEST(ScenarioDrivers, HeapQuickReadout) {
 }
 
 // Uniaxial: the quick preset with half the mass. The compaction stage stops on 988 Pa, so the
-// consolidation stress is >= 988 Pa and (one step of overshoot at 20 mm/s) well below 10x that;
+// consolidation stress is >= 988 Pa and (one step of overshoot at 40 mm/s) well below 10x that;
 // the porosity of a compacted sphere packing lies in (0.3, 0.8) (dense random packing 0.36,
 // loose cohesive beds up to ~0.7); fc, when a plateau is found, is positive and below the
 // consolidation stress x 2 (a bed cannot carry much more unconfined than it was consolidated to);
