@@ -49,16 +49,16 @@ CANDIDATES = {
         "quantile_rest": ['stages.2.name="land"', "stages.2.stop=[]", "stages.2.max_duration_s=0.012",
                           'stages.3.name="rest"', 'stages.3.stop=[{kind="speed_quantile", quantile=0.95, below_m_s=1e-3}]',
                           "stages.3.max_duration_s=0.02"],
+        # sleeping settled particles ([run.sleep], default speed and time): the base layer during
+        # the pour, the heap during its rest stages
+        "sleep": ["run.sleep.enabled=true"],
     },
     "uniaxial": {},
 }
-# sleeping settled particles ([run.sleep], default speed and time): the base layer during the pour,
-# the heap during its rest stages
-CANDIDATES["heap"]["sleep"] = ["run.sleep.enabled=true"]
-
 CANDIDATES["heap"]["attempts20_quantile_rest"] = CANDIDATES["heap"]["attempts20"] + CANDIDATES["heap"]["quantile_rest"]
 
-# The protocol each preset replaced, as overrides on today's file (empty: no change adopted yet).
+# The protocol each preset replaced, as overrides on today's file: the frozen copies of
+# examples/calibration/ with which the committed run caches were made.
 PREVIOUS = {
     # the default 2 000 placement attempts a step of the pour factory (the protocol of the PA6
     # campaign's run cache, examples/calibration/pa6_heap_quick.toml)

@@ -78,7 +78,7 @@ bool finite_number(const nlohmann::json& v) { return v.is_number() && std::isfin
 // be positive and inside the domain (height below the 0.9 mm outlet, radius < half the 2.4 mm period).
 // The pour keeps the factory's default 2 000 attempts a step: with the preset's 200 this reduced
 // heap (seed 1) has a sector of 2.2 deg whose flank line meets the base 1.34 mm out, beyond the
-// half period, which the readout does not yet reject (docs/scenarios.md, heap readout limits).
+// half period, which the readout does not yet reject (docs/scenarios.md, "A limit of the sector fit").
 TEST(ScenarioDrivers, HeapQuickReadout) {
     const fs::path out = temp_dir("heap");
     const auto s = run_preset("heap/quick.toml",
